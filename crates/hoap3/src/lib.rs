@@ -1,0 +1,3 @@
+//! HOAP-3 humanoid: models, trajectory generators, the authors' recorded data.
+pub mod seed_data;
+pub mod walk;

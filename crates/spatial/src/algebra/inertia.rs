@@ -1,0 +1,148 @@
+//! Rigid-body spatial inertia stored as (mass, first moment, rotational inertia).
+use super::{skew, Force, Motion, Transform};
+use core::ops::{Add, AddAssign};
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+/// The spatial inertia of a rigid body in some frame O (Featherstone eq. 2.63):
+/// `I = [Ī  [h]×; [h]×ᵀ  m·1]` with
+/// - `mass` m (kg),
+/// - `first_moment` h = m·c (kg·m), c the centre of mass in O coordinates,
+/// - `rotational` Ī (kg·m²), the rotational inertia about O's origin: `Ī = I_c + m [c]×[c]×ᵀ`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// First moment of mass h = m c (kg·m).
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia Ī about the frame origin (kg·m², symmetric).
+    pub rotational: Matrix3<f64>,
+}
+
+impl Default for Inertia {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+impl Inertia {
+    /// A massless body.
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        first_moment: Vector3::new(0.0, 0.0, 0.0),
+        rotational: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// From the raw (m, h, Ī) triple.
+    pub fn new(mass: f64, first_moment: Vector3<f64>, rotational: Matrix3<f64>) -> Self {
+        Self {
+            mass,
+            first_moment,
+            rotational,
+        }
+    }
+
+    /// From mass m, centre of mass c (in this frame) and the rotational inertia `inertia_com`
+    /// about the centre of mass, with axes parallel to this frame's.
+    pub fn from_com(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> Self {
+        let cx = skew(&com);
+        Self::new(mass, com * mass, inertia_com + cx * cx.transpose() * mass)
+    }
+
+    /// The centre of mass c = h / m (the origin for a massless body).
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.first_moment / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// The rotational inertia about the centre of mass, `I_c = Ī − m [c]×[c]×ᵀ`.
+    pub fn inertia_about_com(&self) -> Matrix3<f64> {
+        let c = self.com();
+        let cx = skew(&c);
+        self.rotational - cx * cx.transpose() * self.mass
+    }
+
+    /// `I m` for a motion vector: `[Ī ω + h × v; m v − h × ω]` (a force, e.g. momentum).
+    #[inline(always)]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        let h = &self.first_moment;
+        Force::new(
+            self.rotational * m.angular + h.cross(&m.linear),
+            m.linear * self.mass - h.cross(&m.angular),
+        )
+    }
+
+    /// The inertia expressed in the parent frame A when `self` is expressed in frame B and
+    /// `x = B_X_A`: `I_A = Xᵀ I_B X` (Featherstone eq. 2.66 read backwards).
+    /// With `h' = Eᵀh`, `Ī' = EᵀĪE`: `h_A = h' + m r`, `Ī_A = Ī' − [r]×[h']× − [h_A]×[r]×`.
+    #[inline(always)]
+    pub fn transform_to_parent(&self, x: &Transform) -> Inertia {
+        let et = x.rotation.transpose();
+        let hp = et * self.first_moment;
+        let ib = et * self.rotational * x.rotation;
+        let r = &x.translation;
+        let ha = hp + r * self.mass;
+        let rx = skew(r);
+        let ibar = ib - rx * skew(&hp) - skew(&ha) * rx;
+        Inertia::new(self.mass, ha, symmetrize(&ibar))
+    }
+
+    /// The inertia expressed in frame B when `self` is expressed in frame A and `x = B_X_A`:
+    /// `I_B = X* I_A X⁻¹`.
+    pub fn transform(&self, x: &Transform) -> Inertia {
+        self.transform_to_parent(&x.inverse())
+    }
+
+    /// The 6×6 matrix (tests and diagnostics only).
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let hx = skew(&self.first_moment);
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotational);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        m
+    }
+
+    /// Kinetic energy `½ vᵀ I v` of a body moving with spatial velocity `v` (J).
+    #[inline]
+    pub fn kinetic_energy(&self, v: &Motion) -> f64 {
+        0.5 * v.dot(&self.mul_motion(v))
+    }
+
+    /// True when every entry is finite.
+    pub fn is_finite(&self) -> bool {
+        self.mass.is_finite()
+            && self.first_moment.iter().all(|x| x.is_finite())
+            && self.rotational.iter().all(|x| x.is_finite())
+    }
+}
+
+impl Add for Inertia {
+    type Output = Inertia;
+    #[inline(always)]
+    fn add(self, o: Inertia) -> Inertia {
+        Inertia::new(
+            self.mass + o.mass,
+            self.first_moment + o.first_moment,
+            self.rotational + o.rotational,
+        )
+    }
+}
+
+impl AddAssign for Inertia {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Inertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.rotational += o.rotational;
+    }
+}
+
+#[inline(always)]
+pub(crate) fn symmetrize(m: &Matrix3<f64>) -> Matrix3<f64> {
+    (m + m.transpose()) * 0.5
+}

@@ -1,0 +1,42 @@
+//! Forward kinematics: the world (root-frame) pose of every body and named frame.
+//!
+//! `⁰T_i = ⁰T_λ(i) · (X_up,i)⁻¹` as poses: with `X_up,i = (E, r)`, body i sits in its parent at
+//! orientation `Eᵀ` and position `r`, so `R_i = R_λ Eᵀ`, `p_i = p_λ + R_λ r`.
+use super::{check_len, update_transforms};
+use crate::algebra::Pose;
+use crate::data::Data;
+use crate::model::{Location, Model};
+
+/// Computes `data.x_up`, `data.body_pose` and `data.frame_pose` for configuration `q`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    check_len(model, "q", q.len());
+    update_transforms(model, data, q);
+    update_poses(model, data);
+}
+
+/// Body and frame poses from the transforms already in `data.x_up`.
+pub(crate) fn update_poses(model: &Model, data: &mut Data) {
+    for i in 0..model.dof() {
+        let local = data.x_up[i].to_pose();
+        data.body_pose[i] = match model.parent(i) {
+            Some(p) => data.body_pose[p].compose(&local),
+            None => local,
+        };
+    }
+    for (k, frame) in model.frames.iter().enumerate() {
+        let local = frame.placement.to_pose();
+        data.frame_pose[k] = match frame.body {
+            Some(b) => data.body_pose[b].compose(&local),
+            None => local,
+        };
+    }
+}
+
+/// The world pose of a link or frame after [`forward_kinematics`] (the root's is the identity).
+pub fn pose_of(data: &Data, location: Location) -> Pose {
+    match location {
+        Location::Root => Pose::IDENTITY,
+        Location::Body(i) => data.body_pose[i],
+        Location::Frame(k) => data.frame_pose[k],
+    }
+}

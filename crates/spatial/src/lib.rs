@@ -1,0 +1,39 @@
+//! # spatial — rigid-body tree dynamics in Featherstone's spatial algebra
+//!
+//! The engine of rigidtree: 6D spatial vectors and transforms ([`algebra`]), an immutable
+//! kinematic tree ([`Model`], built by [`ModelBuilder`] or imported from URDF), a reusable
+//! workspace ([`Data`]) and the algorithms as free functions over `(&Model, &mut Data, …)`:
+//!
+//! | function | computes | reference |
+//! |---|---|---|
+//! | [`rnea`] | τ = ID(q, q̇, q̈) | Featherstone 2008, Table 5.1 |
+//! | [`crba`] | H(q) | Table 6.2 |
+//! | [`ltdl`], [`ltdl_solve`], [`forward_dynamics_crba`] | H = LᵀDL, q̈ = H⁻¹(τ − C) | §6.5 |
+//! | [`aba`] | q̈ = FD(q, q̇, τ) | Table 7.1 |
+//!
+//! Conventions: spatial vectors `[angular; linear]`, SI units, joint order = model order,
+//! right-handed frames, gravity −9.81 m/s² along the root's z unless set. No algorithm allocates.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+extern crate alloc;
+
+pub mod algebra;
+pub mod algorithms;
+mod data;
+pub mod model;
+pub mod random;
+
+pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
+pub use algorithms::aba::{aba, forward_dynamics_aba};
+pub use algorithms::center_of_mass::center_of_mass;
+pub use algorithms::crba::{crba, mass_matrix};
+pub use algorithms::energy::{kinetic_energy, potential_energy};
+pub use algorithms::jacobian::{frame_jacobian, point_jacobian};
+pub use algorithms::kinematics::{forward_kinematics, pose_of};
+pub use algorithms::ltdl::{forward_dynamics, forward_dynamics_crba, ltdl, ltdl_solve};
+pub use algorithms::rnea::{gravity_torques, inverse_dynamics, nonlinear_effects, rnea};
+pub use algorithms::DynamicsError;
+pub use data::Data;
+pub use model::{
+    Body, Frame, Joint, JointKind, JointLimits, Location, Model, ModelBuilder, ModelError,
+};

@@ -1,0 +1,286 @@
+//! The immutable model: a kinematic tree of rigid bodies stored in an arena.
+//!
+//! Bodies are stored in depth-first (pre-)order from the root, so `parent[i] < i` and the subtree
+//! of body `i` is the contiguous range `i..subtree_end(i)`. Every body carries exactly one degree
+//! of freedom (links welded by fixed joints are merged into the body they hang from and kept as
+//! named [`Frame`]s), so body index = DoF index = the joint order of `q`, `q̇`, `q̈` and `τ`.
+//! The root link is fixed to the world; its frame is the world frame.
+mod builder;
+mod joint;
+#[cfg(feature = "urdf")]
+pub mod urdf;
+
+pub use builder::{BodySpec, FrameSpec, ModelBuilder};
+pub use joint::{rotation_about, rotation_from_rpy, rpy_from_rotation, Joint, JointKind};
+
+use crate::algebra::{Inertia, Transform};
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+use nalgebra::Vector3;
+
+/// Sentinel parent index of a body attached to the root.
+pub(crate) const NO_PARENT: usize = usize::MAX;
+
+/// Joint limits as given by the model description; `None` where not given.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct JointLimits {
+    /// Position range `[lower, upper]` (rad or m).
+    pub position: Option<[f64; 2]>,
+    /// Largest speed |q̇| (rad/s or m/s).
+    pub velocity: Option<f64>,
+    /// Largest effort |τ| (N·m or N).
+    pub effort: Option<f64>,
+}
+
+/// One moving body and the joint that connects it to its parent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// The link name (the body frame is this link's frame).
+    pub name: String,
+    /// The name of the joint connecting it to its parent.
+    pub joint_name: String,
+    /// The joint; its axis is in this body's frame.
+    pub joint: Joint,
+    /// Parent body index, `None` for a body attached to the root link.
+    pub parent: Option<usize>,
+    /// Joint placement `X_tree`: parent body frame → this body's frame at q = 0.
+    pub placement: Transform,
+    /// Spatial inertia in this body's frame (including links welded to it).
+    pub inertia: Inertia,
+    /// Joint limits.
+    pub limits: JointLimits,
+}
+
+/// A named frame welded to a body (or to the root), e.g. a sole, hand or sensor frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The frame (link) name.
+    pub name: String,
+    /// The body it is welded to; `None` for the root link.
+    pub body: Option<usize>,
+    /// `F_X_B`: from the body's frame to this frame.
+    pub placement: Transform,
+}
+
+/// Where a link or frame name is in a model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Location {
+    /// The root link (fixed to the world).
+    Root,
+    /// A moving body.
+    Body(usize),
+    /// A named frame.
+    Frame(usize),
+}
+
+/// An immutable kinematic tree; see the module documentation for its invariants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub(crate) root_name: String,
+    pub(crate) root_inertia: Inertia,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) gravity: Vector3<f64>,
+    // Precomputed topology and scales (derived from the above in `finish`).
+    pub(crate) parents: Vec<usize>,
+    pub(crate) subtree_end: Vec<usize>,
+    pub(crate) depth: Vec<usize>,
+    pub(crate) pivot_scale: Vec<f64>,
+}
+
+/// Standard gravity, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+impl Model {
+    /// Number of degrees of freedom (= number of moving bodies).
+    #[inline(always)]
+    pub fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The moving bodies in model (depth-first) order.
+    #[inline]
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The named frames.
+    #[inline]
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The root link's name.
+    pub fn root_name(&self) -> &str {
+        &self.root_name
+    }
+
+    /// The root link's inertia (it does not move, but counts for mass and centre of mass).
+    pub fn root_inertia(&self) -> &Inertia {
+        &self.root_inertia
+    }
+
+    /// Gravity (m/s²) in root coordinates; default `(0, 0, −9.81)`.
+    #[inline]
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// The same model under another gravity vector (root coordinates, m/s²).
+    pub fn with_gravity(&self, gravity: Vector3<f64>) -> Model {
+        let mut m = self.clone();
+        m.gravity = gravity;
+        m
+    }
+
+    /// Parent index of body `i` (`None` when attached to the root).
+    #[inline(always)]
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        match self.parents[i] {
+            NO_PARENT => None,
+            p => Some(p),
+        }
+    }
+
+    /// One past the last body of the subtree rooted at `i`: the subtree is `i..subtree_end(i)`.
+    #[inline]
+    pub fn subtree_end(&self, i: usize) -> usize {
+        self.subtree_end[i]
+    }
+
+    /// Number of joints between body `i` and the root (1 for a child of the root).
+    #[inline]
+    pub fn depth(&self, i: usize) -> usize {
+        self.depth[i]
+    }
+
+    /// The joint names in model order (the column order of q, q̇, q̈, τ).
+    pub fn joint_names(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        self.bodies.iter().map(|b| b.joint_name.as_str())
+    }
+
+    /// Index of the joint with this name.
+    pub fn joint_index(&self, joint: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.joint_name == joint)
+    }
+
+    /// Index of the body (link) with this name.
+    pub fn body_index(&self, link: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == link)
+    }
+
+    /// Index of the named frame.
+    pub fn frame_index(&self, frame: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == frame)
+    }
+
+    /// Finds a link or frame by name.
+    pub fn locate(&self, name: &str) -> Option<Location> {
+        if name == self.root_name {
+            Some(Location::Root)
+        } else if let Some(i) = self.body_index(name) {
+            Some(Location::Body(i))
+        } else {
+            self.frame_index(name).map(Location::Frame)
+        }
+    }
+
+    /// Total mass of all links, root included (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.root_inertia.mass + self.bodies.iter().map(|b| b.inertia.mass).sum::<f64>()
+    }
+
+    /// The threshold below which an articulated pivot `D_i` counts as zero (singular H).
+    #[inline(always)]
+    pub(crate) fn pivot_tolerance(&self, i: usize) -> f64 {
+        self.pivot_scale[i]
+    }
+
+    /// Recomputes the derived topology arrays; called by the builder and transformations.
+    pub(crate) fn finish(mut self) -> Model {
+        let n = self.bodies.len();
+        self.parents = self
+            .bodies
+            .iter()
+            .map(|b| b.parent.unwrap_or(NO_PARENT))
+            .collect();
+        self.depth = Vec::with_capacity(n);
+        for i in 0..n {
+            let d = match self.parents[i] {
+                NO_PARENT => 1,
+                p => self.depth[p] + 1,
+            };
+            self.depth.push(d);
+        }
+        self.subtree_end = (0..n).map(|i| i + 1).collect();
+        for i in (0..n).rev() {
+            if let Some(p) = self.parent(i) {
+                self.subtree_end[p] = self.subtree_end[p].max(self.subtree_end[i]);
+            }
+        }
+        self.pivot_scale = crate::algorithms::pivot_scales(&self);
+        self
+    }
+}
+
+/// An error in a model description or transformation, naming the element at fault.
+#[allow(missing_docs)] // variant fields are named for what they hold
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// Two links, joints or frames share a name.
+    DuplicateName(String),
+    /// A body or frame names a parent that does not exist.
+    UnknownParent { element: String, parent: String },
+    /// Links not connected to the root (a cycle, or another root).
+    Disconnected(Vec<String>),
+    /// A joint axis that is zero or not finite.
+    ZeroAxis { joint: String },
+    /// Negative or non-finite mass.
+    InvalidMass { link: String, mass: f64 },
+    /// A rotational inertia that is not symmetric positive semi-definite.
+    InvalidInertia { link: String, reason: String },
+    /// A number that is NaN or infinite.
+    NotFinite { element: String, what: String },
+    /// A link, frame or joint name that the model does not have.
+    UnknownName(String),
+    /// Anything else, already phrased.
+    Other(String),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::DuplicateName(n) => write!(f, "duplicate name \"{n}\""),
+            ModelError::UnknownParent { element, parent } => {
+                write!(f, "\"{element}\": unknown parent link \"{parent}\"")
+            }
+            ModelError::Disconnected(names) => write!(
+                f,
+                "links not connected to the root (several roots or a cycle): {}",
+                names
+                    .iter()
+                    .map(|n| alloc::format!("\"{n}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            ModelError::ZeroAxis { joint } => {
+                write!(f, "joint \"{joint}\": axis is zero or not finite")
+            }
+            ModelError::InvalidMass { link, mass } => {
+                write!(f, "link \"{link}\": invalid mass {mass}")
+            }
+            ModelError::InvalidInertia { link, reason } => {
+                write!(f, "link \"{link}\": invalid inertia: {reason}")
+            }
+            ModelError::NotFinite { element, what } => {
+                write!(f, "\"{element}\": {what} is not a finite number")
+            }
+            ModelError::UnknownName(n) => write!(f, "no link, frame or joint named \"{n}\""),
+            ModelError::Other(s) => f.write_str(s),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ModelError {}

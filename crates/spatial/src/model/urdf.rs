@@ -1,0 +1,369 @@
+//! URDF import (feature `urdf`, through urdf-rs).
+//!
+//! - `revolute`, `continuous` (revolute without position limits, one coordinate) and `prismatic`
+//!   joints become bodies; `fixed` joints weld their child link into the parent body: inertias
+//!   are combined exactly and the child is kept as a named [`Frame`](super::Frame).
+//! - The root link (the one link that is no joint's child) is fixed to the world.
+//! - `<inertial>` origins (xyz and rpy) are honoured; links without `<inertial>` are massless.
+//! - Visual, collision, `<transmission>` and `<gazebo>` elements are ignored.
+//! - Refused with an error naming the element: floating and planar (and spherical) joints,
+//!   several roots or a cycle, a zero axis, negative mass, a rotational inertia that is not
+//!   positive semi-definite, NaN or infinite numbers, a missing file.
+//! - Warned about: a `<mimic>` joint (loaded as an independent joint) and an inertia that breaks
+//!   the triangle inequality (an error with [`UrdfOptions::strict`]).
+use super::builder::{check_inertia, triangle_inequality_violation};
+use super::{
+    rotation_from_rpy, BodySpec, FrameSpec, Joint, JointKind, JointLimits, Model, ModelBuilder,
+};
+use crate::algebra::{Inertia, Transform};
+use nalgebra::{Matrix3, Vector3};
+use std::collections::{HashMap, HashSet};
+use std::fmt;
+use std::path::Path;
+
+/// Import options.
+#[derive(Clone, Debug, Default)]
+pub struct UrdfOptions {
+    /// Treat an inertia that breaks the triangle inequality as an error, not a warning.
+    pub strict: bool,
+}
+
+/// A URDF import error: one line naming the file (when known) and the element at fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfError {
+    /// The file, if the URDF came from one.
+    pub file: Option<String>,
+    /// What is wrong, naming the link or joint.
+    pub message: String,
+}
+
+impl fmt::Display for UrdfError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.file {
+            Some(file) => write!(f, "{file}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+impl std::error::Error for UrdfError {}
+
+/// A model and the warnings its import produced.
+#[derive(Clone, Debug)]
+pub struct Imported {
+    /// The model.
+    pub model: Model,
+    /// Warnings, one line each (mimic joints, triangle inequality).
+    pub warnings: Vec<String>,
+}
+
+/// Imports a URDF file (warnings dropped; see [`from_file_with`]).
+pub fn from_file(path: impl AsRef<Path>) -> Result<Model, UrdfError> {
+    from_file_with(path, &UrdfOptions::default()).map(|i| i.model)
+}
+
+/// Imports a URDF file with options, returning the warnings too.
+pub fn from_file_with(
+    path: impl AsRef<Path>,
+    options: &UrdfOptions,
+) -> Result<Imported, UrdfError> {
+    let path = path.as_ref();
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| UrdfError {
+        file: Some(file.clone()),
+        message: format!("cannot read: {e}"),
+    })?;
+    from_str_with(&text, options).map_err(|mut e| {
+        e.file = Some(file);
+        e
+    })
+}
+
+/// Imports URDF text (warnings dropped).
+pub fn from_str(text: &str) -> Result<Model, UrdfError> {
+    from_str_with(text, &UrdfOptions::default()).map(|i| i.model)
+}
+
+fn err(message: impl Into<String>) -> UrdfError {
+    UrdfError {
+        file: None,
+        message: message.into(),
+    }
+}
+
+fn finite3(v: &[f64; 3], element: &str, what: &str) -> Result<Vector3<f64>, UrdfError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(Vector3::new(v[0], v[1], v[2]))
+    } else {
+        Err(err(format!("{element}: {what} is not a finite number")))
+    }
+}
+
+fn pose_transform(pose: &urdf_rs::Pose, element: &str) -> Result<Transform, UrdfError> {
+    let xyz = finite3(&pose.xyz.0, element, "origin xyz")?;
+    let rpy = finite3(&pose.rpy.0, element, "origin rpy")?;
+    Ok(Transform::from_pose(
+        &rotation_from_rpy(rpy.x, rpy.y, rpy.z),
+        &xyz,
+    ))
+}
+
+/// The inertia of a URDF link in its own frame.
+fn link_inertia(
+    link: &urdf_rs::Link,
+    options: &UrdfOptions,
+    warnings: &mut Vec<String>,
+) -> Result<Inertia, UrdfError> {
+    let name = format!("link \"{}\"", link.name);
+    let inertial = &link.inertial;
+    let m = inertial.mass.value;
+    if !m.is_finite() {
+        return Err(err(format!("{name}: mass is not a finite number")));
+    }
+    if m < 0.0 {
+        return Err(err(format!("{name}: negative mass {m}")));
+    }
+    let i = &inertial.inertia;
+    let t = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
+    if !t.iter().all(|x| x.is_finite()) {
+        return Err(err(format!("{name}: inertia is not a finite number")));
+    }
+    let tensor = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    let com = finite3(&inertial.origin.xyz.0, &name, "inertial origin xyz")?;
+    let rpy = finite3(&inertial.origin.rpy.0, &name, "inertial origin rpy")?;
+    let r = rotation_from_rpy(rpy.x, rpy.y, rpy.z);
+    let inertia = Inertia::from_com(m, com, r * tensor * r.transpose());
+    check_inertia(&link.name, &inertia).map_err(|e| err(e.to_string()))?;
+    if let Some(p) = triangle_inequality_violation(&inertia) {
+        let msg = format!(
+            "{name}: principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality",
+            p[0], p[1], p[2]
+        );
+        if options.strict {
+            return Err(err(msg));
+        }
+        warnings.push(msg);
+    }
+    Ok(inertia)
+}
+
+/// Imports URDF text with options.
+pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, UrdfError> {
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| err(format!("malformed URDF: {}", one_line(&e.to_string()))))?;
+    let mut warnings = Vec::new();
+    if robot.links.is_empty() {
+        return Err(err("the URDF has no link"));
+    }
+    let mut link_names = HashSet::new();
+    for l in &robot.links {
+        if !link_names.insert(l.name.as_str()) {
+            return Err(err(format!("duplicate link \"{}\"", l.name)));
+        }
+    }
+    let mut joint_names = HashSet::new();
+    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    for j in &robot.joints {
+        if !joint_names.insert(j.name.as_str()) {
+            return Err(err(format!("duplicate joint \"{}\"", j.name)));
+        }
+        for l in [&j.parent.link, &j.child.link] {
+            if !link_names.contains(l.as_str()) {
+                return Err(err(format!("joint \"{}\": unknown link \"{l}\"", j.name)));
+            }
+        }
+        if let Some(other) = parent_joint.insert(j.child.link.as_str(), j) {
+            return Err(err(format!(
+                "link \"{}\" is the child of two joints, \"{}\" and \"{}\" (a closed loop)",
+                j.child.link, other.name, j.name
+            )));
+        }
+    }
+    let roots: Vec<&str> = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !parent_joint.contains_key(l))
+        .collect();
+    match roots.len() {
+        1 => {}
+        0 => return Err(err("no root link: the joints form a cycle")),
+        _ => {
+            return Err(err(format!(
+                "several root links: {}",
+                roots
+                    .iter()
+                    .map(|r| format!("\"{r}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )))
+        }
+    }
+    let root = roots[0];
+    // Every link must reach the root by following parents (else there is a cycle).
+    for l in &robot.links {
+        let mut cur = l.name.as_str();
+        let mut steps = 0;
+        while let Some(j) = parent_joint.get(cur) {
+            cur = j.parent.link.as_str();
+            steps += 1;
+            if steps > robot.links.len() {
+                return Err(err(format!("link \"{}\" is on a cycle of joints", l.name)));
+            }
+        }
+    }
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+
+    // For every link: the moving body (or root) it belongs to, and its placement in that body.
+    // Resolved in depth-first order from the root following document order of the joints.
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    for j in &robot.joints {
+        children.entry(j.parent.link.as_str()).or_default().push(j);
+    }
+    struct Owner<'a> {
+        body: &'a str,
+        placement: Transform, // owner body frame → this link frame
+    }
+    let mut owner: HashMap<&str, Owner> = HashMap::new();
+    owner.insert(
+        root,
+        Owner {
+            body: root,
+            placement: Transform::IDENTITY,
+        },
+    );
+    let mut inertia: HashMap<&str, Inertia> = HashMap::new();
+    inertia.insert(root, link_inertia(links[root], options, &mut warnings)?);
+    let mut bodies: Vec<BodySpec> = Vec::new();
+    let mut frames: Vec<FrameSpec> = Vec::new();
+    let mut stack: Vec<&str> = vec![root];
+    let mut order: Vec<&str> = Vec::new();
+    while let Some(link) = stack.pop() {
+        order.push(link);
+        if let Some(js) = children.get(link) {
+            for j in js.iter().rev() {
+                stack.push(j.child.link.as_str());
+            }
+        }
+        if link == root {
+            continue;
+        }
+        let j = parent_joint[link];
+        let jname = format!("joint \"{}\"", j.name);
+        let origin = pose_transform(&j.origin, &jname)?;
+        let parent_owner = &owner[j.parent.link.as_str()];
+        let placement = origin.compose(&parent_owner.placement);
+        let parent_body = parent_owner.body;
+        let own = link_inertia(links[link], options, &mut warnings)?;
+        if j.mimic.is_some() {
+            warnings.push(format!(
+                "{jname}: <mimic> is not supported yet; loaded as an independent joint"
+            ));
+        }
+        let kind = match j.joint_type {
+            urdf_rs::JointType::Fixed => None,
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                Some(JointKind::Revolute)
+            }
+            urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+            ref other => {
+                return Err(err(format!(
+                    "{jname}: {} joints are not supported",
+                    format!("{other:?}").to_lowercase()
+                )))
+            }
+        };
+        match kind {
+            None => {
+                // Weld: the link's inertia moves into its owner body, the link becomes a frame.
+                let into_owner = own.transform_to_parent(&placement);
+                *inertia.get_mut(parent_body).expect("owner inertia") += into_owner;
+                owner.insert(
+                    link,
+                    Owner {
+                        body: parent_body,
+                        placement,
+                    },
+                );
+                frames.push(FrameSpec {
+                    name: link.to_string(),
+                    parent: parent_body.to_string(),
+                    placement,
+                });
+            }
+            Some(kind) => {
+                let axis = finite3(&j.axis.xyz.0, &jname, "axis")?;
+                let joint = Joint::with_kind(kind, axis)
+                    .ok_or_else(|| err(format!("{jname}: axis is zero")))?;
+                let lim = &j.limit;
+                for (what, v) in [
+                    ("lower limit", lim.lower),
+                    ("upper limit", lim.upper),
+                    ("effort limit", lim.effort),
+                    ("velocity limit", lim.velocity),
+                ] {
+                    if v.is_nan() {
+                        return Err(err(format!("{jname}: {what} is not a number")));
+                    }
+                }
+                let position = match j.joint_type {
+                    urdf_rs::JointType::Continuous => None,
+                    _ if lim.lower.is_finite()
+                        && lim.upper.is_finite()
+                        && !(lim.lower == 0.0 && lim.upper == 0.0) =>
+                    {
+                        if lim.lower > lim.upper {
+                            return Err(err(format!(
+                                "{jname}: lower limit {} is above upper limit {}",
+                                lim.lower, lim.upper
+                            )));
+                        }
+                        Some([lim.lower, lim.upper])
+                    }
+                    _ => None,
+                };
+                let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
+                let limits = JointLimits {
+                    position,
+                    velocity: positive(lim.velocity),
+                    effort: positive(lim.effort),
+                };
+                owner.insert(
+                    link,
+                    Owner {
+                        body: link,
+                        placement: Transform::IDENTITY,
+                    },
+                );
+                inertia.insert(link, own);
+                bodies.push(BodySpec {
+                    name: link.to_string(),
+                    joint_name: j.name.clone(),
+                    joint,
+                    parent: parent_body.to_string(),
+                    placement,
+                    inertia: Inertia::ZERO,
+                    limits,
+                });
+            }
+        }
+    }
+    let _ = order;
+    let mut builder = ModelBuilder::new(root).root_inertia(inertia[root]);
+    for mut b in bodies {
+        b.inertia = inertia[b.name.as_str()];
+        builder.push_body(b);
+    }
+    for f in frames {
+        builder.push_frame(f);
+    }
+    let model = builder.build().map_err(|e| err(e.to_string()))?;
+    Ok(Imported { model, warnings })
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}

@@ -1,0 +1,139 @@
+//! No heap allocation inside the algorithms: a counting global allocator over 1,000 calls each.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+use spatial::random::{humanoid_tree, random_state, Rng};
+use spatial::*;
+
+fn count(mut f: impl FnMut()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..1000 {
+        f();
+    }
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn algorithms_do_not_allocate() {
+    let model = humanoid_tree(7);
+    let n = model.dof();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(1);
+    let (q, qd, qdd) = random_state(&mut rng, n);
+    let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
+    let f_ext = vec![Force::new(rng.vector3(1.0), rng.vector3(1.0)); n];
+    let mut x = qdd.clone();
+    // Sanity: the counter counts.
+    assert!(count(|| drop(std::hint::black_box(vec![1.0; 3]))) >= 1000);
+    let checks: Vec<(&str, usize)> = vec![
+        (
+            "rnea",
+            count(|| {
+                std::hint::black_box(rnea(&model, &mut data, &q, &qd, &qdd, None));
+            }),
+        ),
+        (
+            "rnea f_ext",
+            count(|| {
+                std::hint::black_box(rnea(&model, &mut data, &q, &qd, &qdd, Some(&f_ext)));
+            }),
+        ),
+        (
+            "nonlinear_effects",
+            count(|| {
+                nonlinear_effects(&model, &mut data, &q, &qd, None);
+            }),
+        ),
+        (
+            "gravity_torques",
+            count(|| {
+                gravity_torques(&model, &mut data, &q);
+            }),
+        ),
+        (
+            "crba",
+            count(|| {
+                crba(&model, &mut data, &q);
+            }),
+        ),
+        (
+            "ltdl",
+            count(|| {
+                crba(&model, &mut data, &q);
+                ltdl(&model, &mut data).unwrap();
+            }),
+        ),
+        (
+            "ltdl_solve",
+            count(|| {
+                ltdl_solve(&model, &data, &mut x);
+            }),
+        ),
+        (
+            "forward_dynamics_crba",
+            count(|| {
+                forward_dynamics_crba(&model, &mut data, &q, &qd, &tau, None).unwrap();
+            }),
+        ),
+        (
+            "aba",
+            count(|| {
+                aba(&model, &mut data, &q, &qd, &tau, None).unwrap();
+            }),
+        ),
+        (
+            "aba f_ext",
+            count(|| {
+                aba(&model, &mut data, &q, &qd, &tau, Some(&f_ext)).unwrap();
+            }),
+        ),
+        (
+            "forward_kinematics",
+            count(|| forward_kinematics(&model, &mut data, &q)),
+        ),
+        (
+            "center_of_mass",
+            count(|| {
+                std::hint::black_box(center_of_mass(&model, &mut data, &q));
+            }),
+        ),
+        (
+            "kinetic_energy",
+            count(|| {
+                kinetic_energy(&model, &mut data, &q, &qd);
+            }),
+        ),
+        (
+            "potential_energy",
+            count(|| {
+                potential_energy(&model, &mut data, &q);
+            }),
+        ),
+    ];
+    for (name, allocations) in &checks {
+        assert_eq!(
+            *allocations, 0,
+            "{name} allocated {allocations} times in 1,000 calls"
+        );
+    }
+}
