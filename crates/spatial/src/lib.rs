@@ -19,6 +19,8 @@ extern crate alloc;
 
 pub mod algebra;
 pub mod algorithms;
+#[cfg(feature = "std")]
+pub mod batch;
 mod data;
 pub mod model;
 pub mod random;

@@ -44,6 +44,6 @@ pub fn point_jacobian(
 
 /// The 6 × n Jacobian of a frame's origin (see [`point_jacobian`]).
 pub fn frame_jacobian(model: &Model, data: &Data, location: Location, out: &mut DMatrix<f64>) {
-    let origin = super::kinematics::pose_of(data, location).translation;
+    let origin = super::kinematics::pose_of(model, data, location).translation;
     point_jacobian(model, data, location, &origin, out);
 }

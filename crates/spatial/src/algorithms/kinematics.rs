@@ -33,10 +33,18 @@ pub(crate) fn update_poses(model: &Model, data: &mut Data) {
 }
 
 /// The world pose of a link or frame after [`forward_kinematics`] (the root's is the identity).
-pub fn pose_of(data: &Data, location: Location) -> Pose {
+/// For a body this is its link frame (see [`Body::link_offset`](crate::Body::link_offset)).
+pub fn pose_of(model: &Model, data: &Data, location: Location) -> Pose {
     match location {
         Location::Root => Pose::IDENTITY,
-        Location::Body(i) => data.body_pose[i],
+        Location::Body(i) => {
+            let offset = &model.bodies[i].link_offset;
+            if *offset == crate::Transform::IDENTITY {
+                data.body_pose[i]
+            } else {
+                data.body_pose[i].compose(&offset.to_pose())
+            }
+        }
         Location::Frame(k) => data.frame_pose[k],
     }
 }

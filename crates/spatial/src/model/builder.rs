@@ -44,7 +44,7 @@ pub struct FrameSpec {
 pub struct ModelBuilder {
     root_name: String,
     root_inertia: Inertia,
-    bodies: Vec<BodySpec>,
+    bodies: Vec<(BodySpec, Transform)>,
     frames: Vec<FrameSpec>,
     gravity: Vector3<f64>,
 }
@@ -75,13 +75,18 @@ impl ModelBuilder {
 
     /// Adds a body.
     pub fn body(mut self, body: BodySpec) -> Self {
-        self.bodies.push(body);
+        self.push_body(body);
         self
     }
 
     /// Adds a body in place.
     pub fn push_body(&mut self, body: BodySpec) {
-        self.bodies.push(body);
+        self.bodies.push((body, Transform::IDENTITY));
+    }
+
+    /// Adds a body whose link frame differs from its joint frame by `link_offset` (`L_X_B`).
+    pub fn push_body_with_link_offset(&mut self, body: BodySpec, link_offset: Transform) {
+        self.bodies.push((body, link_offset));
     }
 
     /// Adds a frame.
@@ -124,20 +129,24 @@ impl ModelBuilder {
     pub fn build(self) -> Result<Model, ModelError> {
         // Unique names among links (root, bodies), frames and joints.
         let mut links: Vec<&str> = vec![self.root_name.as_str()];
-        links.extend(self.bodies.iter().map(|b| b.name.as_str()));
+        links.extend(self.bodies.iter().map(|(b, _)| b.name.as_str()));
         links.extend(self.frames.iter().map(|f| f.name.as_str()));
         let mut sorted = links.clone();
         sorted.sort_unstable();
         if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
             return Err(ModelError::DuplicateName(w[0].to_string()));
         }
-        let mut joints: Vec<&str> = self.bodies.iter().map(|b| b.joint_name.as_str()).collect();
+        let mut joints: Vec<&str> = self
+            .bodies
+            .iter()
+            .map(|(b, _)| b.joint_name.as_str())
+            .collect();
         joints.sort_unstable();
         if let Some(w) = joints.windows(2).find(|w| w[0] == w[1]) {
             return Err(ModelError::DuplicateName(w[0].to_string()));
         }
         check_inertia(&self.root_name, &self.root_inertia)?;
-        for b in &self.bodies {
+        for (b, _) in &self.bodies {
             check_inertia(&b.name, &b.inertia)?;
             if !b.placement.is_finite() {
                 return Err(ModelError::NotFinite {
@@ -159,11 +168,11 @@ impl ModelBuilder {
             if name == self.root_name {
                 Some(n)
             } else {
-                self.bodies.iter().position(|b| b.name == name)
+                self.bodies.iter().position(|(b, _)| b.name == name)
             }
         };
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); n + 1];
-        for (i, b) in self.bodies.iter().enumerate() {
+        for (i, (b, _)) in self.bodies.iter().enumerate() {
             let p = index_of(&b.parent).ok_or_else(|| ModelError::UnknownParent {
                 element: b.name.clone(),
                 parent: b.parent.clone(),
@@ -182,7 +191,7 @@ impl ModelBuilder {
         if order.len() != n {
             let mut lost: Vec<String> = (0..n)
                 .filter(|&i| new_index[i] == usize::MAX)
-                .map(|i| self.bodies[i].name.clone())
+                .map(|i| self.bodies[i].0.name.clone())
                 .collect();
             lost.sort();
             return Err(ModelError::Disconnected(lost));
@@ -190,7 +199,7 @@ impl ModelBuilder {
         let bodies: Vec<Body> = order
             .iter()
             .map(|&i| {
-                let b = &self.bodies[i];
+                let (b, link_offset) = &self.bodies[i];
                 let p = index_of(&b.parent).unwrap();
                 Body {
                     name: b.name.clone(),
@@ -200,6 +209,7 @@ impl ModelBuilder {
                     placement: b.placement,
                     inertia: b.inertia,
                     limits: b.limits,
+                    link_offset: *link_offset,
                 }
             })
             .collect();

@@ -7,6 +7,8 @@
 //! The root link is fixed to the world; its frame is the world frame.
 mod builder;
 mod joint;
+pub mod lock;
+pub mod reroot;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 
@@ -20,6 +22,7 @@ use core::fmt;
 use nalgebra::Vector3;
 
 /// Sentinel parent index of a body attached to the root.
+#[allow(missing_docs)]
 pub(crate) const NO_PARENT: usize = usize::MAX;
 
 /// Joint limits as given by the model description; `None` where not given.
@@ -50,6 +53,10 @@ pub struct Body {
     pub inertia: Inertia,
     /// Joint limits.
     pub limits: JointLimits,
+    /// `L_X_B`: from the body (joint) frame to the link's own frame. The identity for models
+    /// imported from URDF; a re-rooted model's reversed joints rotate about an axis through the
+    /// old child's origin, so their bodies' joint frames differ from the link frames.
+    pub link_offset: Transform,
 }
 
 /// A named frame welded to a body (or to the root), e.g. a sole, hand or sensor frame.

@@ -1,0 +1,159 @@
+//! Many states at once: the batch path shared by the CLI and the Python module.
+//!
+//! A batch of N samples is stored row-major: sample k of an n-DoF quantity occupies
+//! `[k·n, (k+1)·n)` of a flat slice (the layout of a C-contiguous `(N, n)` numpy array and of the
+//! CLI's CSV chunks). With the `parallel` feature (default) samples are split into blocks that run
+//! on the rayon thread pool, each block with its own [`Data`]; results are identical to a loop of
+//! single calls, whatever the number of threads.
+use crate::algorithms::DynamicsError;
+use crate::data::Data;
+use crate::model::Model;
+use crate::{aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea};
+use std::fmt;
+
+/// Samples per parallel task: large enough to amortise a `Data`, small enough to balance.
+const BLOCK: usize = 64;
+
+/// A failure of one sample in a batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchError {
+    /// Index of the first failing sample.
+    pub sample: usize,
+    /// The algorithm's error.
+    pub error: DynamicsError,
+}
+
+impl fmt::Display for BatchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "sample {}: {}", self.sample, self.error)
+    }
+}
+
+impl std::error::Error for BatchError {}
+
+/// Runs `f(data, k, inputs_k, out_k)` for every sample; inputs are `n_in`-wide rows, outputs
+/// `n_out`-wide rows. Returns the first error by sample index.
+fn run<F>(
+    model: &Model,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    n_out: usize,
+    f: F,
+) -> Result<(), BatchError>
+where
+    F: Fn(&mut Data, &[&[f64]], &mut [f64]) -> Result<(), DynamicsError> + Sync,
+{
+    let n = model.dof();
+    let samples = if n_out == 0 { 0 } else { out.len() / n_out };
+    assert_eq!(
+        out.len(),
+        samples * n_out,
+        "output length is not a multiple of {n_out}"
+    );
+    for (i, x) in inputs.iter().enumerate() {
+        assert_eq!(
+            x.len(),
+            samples * n,
+            "input {i} has {} values, expected {samples} × {n}",
+            x.len()
+        );
+    }
+    let block = |data: &mut Data, b: usize, out_block: &mut [f64]| -> Result<(), BatchError> {
+        let first = b * BLOCK;
+        let mut rows: [&[f64]; 4] = [&[]; 4];
+        for (k, out_row) in out_block.chunks_exact_mut(n_out).enumerate() {
+            let s = first + k;
+            for (i, x) in inputs.iter().enumerate() {
+                rows[i] = &x[s * n..(s + 1) * n];
+            }
+            f(data, &rows[..inputs.len()], out_row)
+                .map_err(|error| BatchError { sample: s, error })?;
+        }
+        Ok(())
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        if samples > BLOCK {
+            let results: Vec<Result<(), BatchError>> = out
+                .par_chunks_mut(BLOCK * n_out)
+                .enumerate()
+                .map_init(
+                    || Data::new(model),
+                    |data, (b, chunk)| block(data, b, chunk),
+                )
+                .collect();
+            return results.into_iter().collect();
+        }
+    }
+    let mut data = Data::new(model);
+    for (b, chunk) in out.chunks_mut(BLOCK * n_out.max(1)).enumerate() {
+        block(&mut data, b, chunk)?;
+    }
+    Ok(())
+}
+
+/// Batched [`rnea`]: `tau[k] = ID(q[k], qd[k], qdd[k])`.
+pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+    run(model, &[q, qd, qdd], tau, model.dof(), |data, x, out| {
+        out.copy_from_slice(rnea(model, data, x[0], x[1], x[2], None));
+        Ok(())
+    })
+    .expect("inverse dynamics cannot fail");
+}
+
+/// Batched [`nonlinear_effects`]: `c[k] = C(q[k], qd[k])`.
+pub fn nonlinear_effects_batch(model: &Model, q: &[f64], qd: &[f64], c: &mut [f64]) {
+    run(model, &[q, qd], c, model.dof(), |data, x, out| {
+        out.copy_from_slice(nonlinear_effects(model, data, x[0], x[1], None));
+        Ok(())
+    })
+    .expect("cannot fail");
+}
+
+/// Batched [`gravity_torques`]: `g[k] = G(q[k])`.
+pub fn gravity_torques_batch(model: &Model, q: &[f64], g: &mut [f64]) {
+    run(model, &[q], g, model.dof(), |data, x, out| {
+        out.copy_from_slice(gravity_torques(model, data, x[0]));
+        Ok(())
+    })
+    .expect("cannot fail");
+}
+
+/// Batched [`crba`]: `h[k]` = H(q[k]) as an n × n row-major block (H is symmetric).
+pub fn mass_matrix(model: &Model, q: &[f64], h: &mut [f64]) {
+    let n = model.dof();
+    run(model, &[q], h, n * n, |data, x, out| {
+        out.copy_from_slice(crba(model, data, x[0]).as_slice());
+        Ok(())
+    })
+    .expect("cannot fail");
+}
+
+/// Forward-dynamics method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForwardMethod {
+    /// The Articulated Body Algorithm.
+    Aba,
+    /// CRBA + sparse LᵀDL.
+    Crba,
+}
+
+/// Batched forward dynamics: `qdd[k] = FD(q[k], qd[k], tau[k])`.
+pub fn forward_dynamics(
+    model: &Model,
+    method: ForwardMethod,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), BatchError> {
+    run(model, &[q, qd, tau], qdd, model.dof(), |data, x, out| {
+        let r = match method {
+            ForwardMethod::Aba => aba(model, data, x[0], x[1], x[2], None)?,
+            ForwardMethod::Crba => forward_dynamics_crba(model, data, x[0], x[1], x[2], None)?,
+        };
+        out.copy_from_slice(r);
+        Ok(())
+    })
+}
