@@ -13,6 +13,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod ltdl;
 pub mod rnea;
+pub mod zmp;
 
 use crate::algebra::{Inertia, Transform};
 use crate::data::Data;

@@ -141,6 +141,19 @@ impl Model {
         m
     }
 
+    /// The same model with the inertia of one link (a body or the root) replaced, e.g. for a
+    /// payload or design sweep. `inertia` is in that link's body frame.
+    pub fn with_inertia(&self, link: &str, inertia: Inertia) -> Result<Model, ModelError> {
+        builder::check_inertia(link, &inertia)?;
+        let mut m = self.clone();
+        match self.locate(link) {
+            Some(Location::Root) => m.root_inertia = inertia,
+            Some(Location::Body(i)) => m.bodies[i].inertia = inertia,
+            _ => return Err(ModelError::UnknownName(link.into())),
+        }
+        Ok(m.finish())
+    }
+
     /// Parent index of body `i` (`None` when attached to the root).
     #[inline(always)]
     pub fn parent(&self, i: usize) -> Option<usize> {

@@ -39,7 +39,13 @@ pub fn reroot(model: &Model, target: &str) -> Result<Model, ModelError> {
     let mut data = Data::new(model);
     crate::algorithms::kinematics::forward_kinematics(model, &mut data, &vec![0.0; n]);
     let n_pose = crate::algorithms::kinematics::pose_of(model, &data, location);
-    let gravity = n_pose.rotation.transpose() * model.gravity;
+    let mut gravity = n_pose.rotation.transpose() * model.gravity;
+    // Quarter turns given as rpy leave ~1e-16 round-off: keep an axis-aligned gravity exact.
+    let g = gravity.norm();
+    gravity
+        .iter_mut()
+        .filter(|c| c.abs() < 1e-14 * g)
+        .for_each(|c| *c = 0.0);
 
     // Bodies on the path from the owner up to the root (owner first).
     let mut path = Vec::new();
