@@ -1,4 +1,7 @@
 //! HOAP-3 humanoid: models, trajectory generators, the authors' recorded data.
+pub mod dance;
 pub mod models;
 pub mod seed_data;
+pub mod spline;
+pub mod trajectory;
 pub mod walk;

@@ -35,8 +35,8 @@ fn data_dir() -> PathBuf {
 }
 
 /// The 1 kHz walk and its report, computed once per test binary.
-fn walk() -> Option<&'static (SeedTrajectory, WalkReport)> {
-    static WALK: OnceLock<(SeedTrajectory, WalkReport)> = OnceLock::new();
+fn walk() -> Option<&'static (JointTrajectory, WalkReport)> {
+    static WALK: OnceLock<(JointTrajectory, WalkReport)> = OnceLock::new();
     let dir = seed_dir()?;
     Some(WALK.get_or_init(|| {
         walk_m03_with_report(&dir.join("walk_m03/m03.csv"))
@@ -436,12 +436,13 @@ fn parse_errors_name_file_line_and_field() {
 
 #[test]
 fn csv_header_and_number_format() {
-    let t = SeedTrajectory {
+    let t = JointTrajectory {
         time: vec![0.0, 0.005],
         joint_names: vec!["a".into(), "b".into()],
         q: vec![vec![-0.0, 0.1], vec![1.0 / 3.0, -2.5]],
         qd: vec![vec![0.0, 1e-7], vec![3.0, 4.0]],
         qdd: vec![vec![5.0, 6.0], vec![7.0, 8.0]],
+        root: None,
     };
     let s = String::from_utf8(t.to_csv_bytes()).unwrap();
     assert_eq!(

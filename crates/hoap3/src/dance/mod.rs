@@ -1,0 +1,1 @@
+//! The upper-body dance: hand-target choreography and arm inverse kinematics.
