@@ -355,3 +355,45 @@ fn the_bundled_hoap3_urdf_loads() {
         assert!(matches!(m.locate(f), Some(Location::Frame(_))), "{f}");
     }
 }
+
+#[test]
+fn exported_models_reimport_with_the_same_dynamics() {
+    use spatial::model::{export::to_urdf, lock::lock, reroot::reroot};
+    use spatial::random::{random_tree, TreeOptions};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
+    let hoap3 = urdf::from_file(path).unwrap();
+    let upright = hoap3.with_gravity(nalgebra::Vector3::new(0.0, -9.81, 0.0));
+    let mut cases = vec![
+        hoap3.clone(),
+        reroot(&upright, "R_FOOT").unwrap(),
+        lock(
+            &reroot(&upright, "CHEST").unwrap(),
+            &[("WAIST_CHEST_joint".into(), 0.2)],
+        )
+        .unwrap(),
+        upright,
+    ];
+    for seed in 0..5 {
+        let m = random_tree(
+            seed,
+            15,
+            &TreeOptions {
+                prismatic_probability: 0.3,
+                ..Default::default()
+            },
+        );
+        cases.push(reroot(&m, "link7").unwrap());
+    }
+    for (k, model) in cases.iter().enumerate() {
+        let text = to_urdf(model, "exported");
+        let back = urdf::from_str(&text).unwrap_or_else(|e| panic!("case {k}: {e}\n{text}"));
+        assert_eq!(back.dof(), model.dof());
+        assert!((back.total_mass() - model.total_mass()).abs() < 1e-12);
+        let mut rng = Rng::new(k as u64);
+        for _ in 0..3 {
+            let (q, qd, qdd) = random_state(&mut rng, model.dof());
+            let e = dynamics_difference(model, &back, &q, &qd, &qdd);
+            assert!(e < 1e-12, "case {k}: exported model differs by {e:e}");
+        }
+    }
+}

@@ -6,6 +6,8 @@
 //! named [`Frame`]s), so body index = DoF index = the joint order of `q`, `q̇`, `q̈` and `τ`.
 //! The root link is fixed to the world; its frame is the world frame.
 mod builder;
+#[cfg(feature = "std")]
+pub mod export;
 mod joint;
 pub mod lock;
 pub mod reroot;
