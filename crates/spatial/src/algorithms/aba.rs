@@ -10,7 +10,7 @@
 //! a₀ = −a_g
 //! for i = 1..n:   a' = X_up,i a_λ(i) + cᵢ,  q̈ᵢ = (uᵢ − Uᵢᵀ a') / Dᵢ,  aᵢ = a' + Sᵢ q̈ᵢ
 //! ```
-use super::{check_len, singular, DynamicsError};
+use super::{check_len, multiversion, singular, DynamicsError};
 use crate::algebra::{ArticulatedInertia, Force, Motion};
 use crate::data::Data;
 use crate::model::Model;
@@ -34,6 +34,28 @@ pub fn aba<'d>(
     if let Some(f) = f_ext {
         check_len(model, "f_ext", f.len());
     }
+    aba_dispatch(model, data, q, qd, tau, f_ext)?;
+    Ok(&data.qdd)
+}
+
+multiversion!(fn aba_dispatch => aba_impl(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<(), DynamicsError>);
+
+#[inline(always)]
+fn aba_impl(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<(), DynamicsError> {
     let n = model.dof();
     for (i, body) in model.bodies.iter().enumerate() {
         let joint = &body.joint;
@@ -95,7 +117,7 @@ pub fn aba<'d>(
         data.qdd[i] = qdd;
         data.a[i] = a + joint.motion(qdd);
     }
-    Ok(&data.qdd)
+    Ok(())
 }
 
 /// Allocating convenience form of [`aba`] without external forces.

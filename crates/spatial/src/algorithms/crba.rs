@@ -10,7 +10,7 @@
 //! ```
 //! Entries `H_ij` with neither of i, j an ancestor of the other are zero (branch-induced
 //! sparsity) and are never written.
-use super::{check_len, update_transforms};
+use super::{check_len, multiversion, update_transforms};
 use crate::data::Data;
 use crate::model::Model;
 use nalgebra::DMatrix;
@@ -29,8 +29,13 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> DMatrix<f64> {
     crba(model, &mut data, q).clone()
 }
 
-/// CRBA on the transforms already in `data.x_up`.
-pub(crate) fn crba_from_transforms(model: &Model, data: &mut Data) {
+multiversion!(
+    /// CRBA on the transforms already in `data.x_up`.
+    pub(crate) fn crba_from_transforms => crba_from_transforms_impl(model: &Model, data: &mut Data)
+);
+
+#[inline(always)]
+fn crba_from_transforms_impl(model: &Model, data: &mut Data) {
     let n = model.dof();
     for i in 0..n {
         data.composite[i] = model.bodies[i].inertia;

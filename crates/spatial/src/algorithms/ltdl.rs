@@ -5,7 +5,10 @@
 //! `λ(i) < i`, L has exactly the sparsity of H below the diagonal: row k is non-zero only at the
 //! ancestors of k. The factorisation works only on those entries, in O(Σ depth²) time, and
 //! the solves in O(Σ depth).
-use super::{check_len, crba::crba_from_transforms, rnea::rnea_general, singular, DynamicsError};
+use super::{
+    check_len, crba::crba_from_transforms, multiversion, rnea::rnea_general, singular,
+    DynamicsError,
+};
 use crate::algebra::Force;
 use crate::data::Data;
 use crate::model::Model;
@@ -14,6 +17,13 @@ use alloc::vec::Vec;
 /// Factorises `data.mass_matrix` into `data.ltdl` (H itself is kept). Fails, naming the joint,
 /// when a pivot is zero (singular H).
 pub fn ltdl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
+    ltdl_dispatch(model, data)
+}
+
+multiversion!(fn ltdl_dispatch => ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError>);
+
+#[inline(always)]
+fn ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
     let n = model.dof();
     let l = &mut data.ltdl;
     l.copy_from(&data.mass_matrix);
@@ -42,6 +52,13 @@ pub fn ltdl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
 /// `Lᵀ w = b`, `z = D⁻¹ w`, `L x = z`.
 pub fn ltdl_solve(model: &Model, data: &Data, x: &mut [f64]) {
     check_len(model, "x", x.len());
+    ltdl_solve_dispatch(model, data, x)
+}
+
+multiversion!(fn ltdl_solve_dispatch => ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]));
+
+#[inline(always)]
+fn ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]) {
     let l = &data.ltdl;
     let n = model.dof();
     for k in (0..n).rev() {

@@ -16,12 +16,37 @@ pub mod rnea;
 pub mod zmp;
 
 use crate::algebra::{Inertia, Transform};
+
+/// Defines `$name` as a dispatcher to `$imp` compiled twice: for the baseline target and, on
+/// x86-64 with `std`, with AVX2 and FMA enabled (chosen at run time, once per call by a cached
+/// CPU-feature check). Rust never contracts `a * b + c` into an FMA by itself, so both versions
+/// give bit-identical results; the wide version only schedules and packs better.
+macro_rules! multiversion {
+    ($(#[$m:meta])* $vis:vis fn $name:ident => $imp:ident ( $($a:ident : $t:ty),* $(,)? ) $(-> $r:ty)?) => {
+        $(#[$m])*
+        $vis fn $name($($a: $t),*) $(-> $r)? {
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            {
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn wide($($a: $t),*) $(-> $r)? {
+                    $imp($($a),*)
+                }
+                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                    // SAFETY: the CPU supports the features `wide` was compiled for.
+                    return unsafe { wide($($a),*) };
+                }
+            }
+            $imp($($a),*)
+        }
+    };
+}
 use crate::data::Data;
 use crate::model::{JointKind, Model};
 use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 use core::fmt;
+pub(crate) use multiversion;
 
 /// A forward-dynamics failure: the joint-space inertia is singular at a joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,9 +88,13 @@ pub(crate) fn check_len(model: &Model, what: &str, len: usize) {
     );
 }
 
-/// Fills `data.x_up` for configuration `q`.
-#[inline]
-pub(crate) fn update_transforms(model: &Model, data: &mut Data, q: &[f64]) {
+multiversion!(
+    /// Fills `data.x_up` for configuration `q`.
+    pub(crate) fn update_transforms => update_transforms_impl(model: &Model, data: &mut Data, q: &[f64])
+);
+
+#[inline(always)]
+fn update_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, b) in model.bodies.iter().enumerate() {
         data.x_up[i] = b.joint.transform(q[i], &b.placement);
     }

@@ -11,7 +11,7 @@
 //! for i = n..1:   τᵢ = Sᵢᵀ fᵢ,   f_λ(i) += X_up,iᵀ fᵢ
 //! ```
 //! Gravity enters as the fictitious base acceleration `a₀ = [0; −g]` (g in root coordinates).
-use super::check_len;
+use super::{check_len, multiversion};
 use crate::algebra::{Force, Motion};
 use crate::data::Data;
 use crate::model::Model;
@@ -59,8 +59,21 @@ pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Ve
     rnea(model, &mut data, q, qd, qdd, None).to_vec()
 }
 
-/// The RNEA with `None` meaning a zero vector, and gravity switchable (off gives `H q̈ + c`).
-pub(crate) fn rnea_general(
+multiversion!(
+    /// The RNEA with `None` meaning a zero vector, and gravity switchable (off gives `H q̈ + c`).
+    pub(crate) fn rnea_general => rnea_general_impl(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: Option<&[f64]>,
+        qdd: Option<&[f64]>,
+        f_ext: Option<&[Force]>,
+        gravity: bool,
+    )
+);
+
+#[inline(always)]
+fn rnea_general_impl(
     model: &Model,
     data: &mut Data,
     q: &[f64],

@@ -1,0 +1,36 @@
+//! Runs one algorithm N times on the 23-DoF humanoid tree, for instruction counting under
+//! `valgrind --tool=callgrind` (machine-load independent): `count <algo> <N>`.
+use spatial::random::{humanoid_tree, random_state, Rng};
+use spatial::*;
+use std::hint::black_box;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let algo = args.get(1).map(String::as_str).unwrap_or("rnea");
+    let calls: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let model = humanoid_tree(1);
+    let mut data = Data::new(&model);
+    let (q, qd, qdd) = random_state(&mut Rng::new(2), model.dof());
+    let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
+    for _ in 0..calls {
+        match algo {
+            "rnea" => {
+                black_box(rnea(&model, &mut data, black_box(&q), &qd, &qdd, None));
+            }
+            "crba" => {
+                black_box(crba(&model, &mut data, black_box(&q)));
+            }
+            "fd" => {
+                black_box(
+                    forward_dynamics_crba(&model, &mut data, black_box(&q), &qd, &tau, None)
+                        .unwrap(),
+                );
+            }
+            "aba" => {
+                black_box(aba(&model, &mut data, black_box(&q), &qd, &tau, None).unwrap());
+            }
+            "none" => {}
+            _ => panic!("unknown algorithm {algo}"),
+        }
+    }
+}
