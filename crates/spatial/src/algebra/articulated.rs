@@ -1,4 +1,5 @@
 //! Articulated-body inertia: a general symmetric 6×6 stored as three 3×3 blocks.
+use super::inertia::congruence_sym;
 use super::{skew, Force, Inertia, Motion, Transform};
 use nalgebra::{Matrix3, Matrix6};
 
@@ -65,14 +66,35 @@ impl ArticulatedInertia {
     #[inline(always)]
     pub fn transform_to_parent(&self, x: &Transform) -> ArticulatedInertia {
         let e = &x.rotation;
-        let a = e.tr_mul(&(self.angular * e));
+        let a = congruence_sym(e, &self.angular);
         let h = e.tr_mul(&(self.coupling * e));
-        let m = e.tr_mul(&(self.linear * e));
-        let rx = skew(&x.translation);
-        let hr = h * rx;
-        let rm = rx * m;
+        let m = congruence_sym(e, &self.linear);
+        let r = &x.translation;
+        // H'R has rows (H'ᵢ × r); R M' has columns r × M'ⱼ; (R M') R has rows (R M')ᵢ × r.
+        let hr = Matrix3::from_rows(&[
+            h.row(0).transpose().cross(r).transpose(),
+            h.row(1).transpose().cross(r).transpose(),
+            h.row(2).transpose().cross(r).transpose(),
+        ]);
+        let rm = Matrix3::from_columns(&[
+            r.cross(&m.column(0)),
+            r.cross(&m.column(1)),
+            r.cross(&m.column(2)),
+        ]);
+        let rmr = |i: usize| rm.row(i).transpose().cross(r);
+        let (r0, r1, r2) = (rmr(0), rmr(1), rmr(2));
+        // A_A = A' − H'R − (H'R)ᵀ − R M' R, symmetric: fill from the upper triangle.
+        let s = |i: usize, j: usize, rr: f64| a[(i, j)] - hr[(i, j)] - hr[(j, i)] - rr;
+        let (s00, s01, s02, s11, s12, s22) = (
+            s(0, 0, r0[0]),
+            s(0, 1, r0[1]),
+            s(0, 2, r0[2]),
+            s(1, 1, r1[1]),
+            s(1, 2, r1[2]),
+            s(2, 2, r2[2]),
+        );
         ArticulatedInertia {
-            angular: a - hr - hr.transpose() - rm * rx,
+            angular: Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22),
             coupling: h + rm,
             linear: m,
         }

@@ -79,14 +79,31 @@ impl Inertia {
     /// With `h' = Eᵀh`, `Ī' = EᵀĪE`: `h_A = h' + m r`, `Ī_A = Ī' − [r]×[h']× − [h_A]×[r]×`.
     #[inline(always)]
     pub fn transform_to_parent(&self, x: &Transform) -> Inertia {
-        let et = x.rotation.transpose();
-        let hp = et * self.first_moment;
-        let ib = et * self.rotational * x.rotation;
+        let e = &x.rotation;
+        let hp = e.tr_mul(&self.first_moment);
+        let ib = congruence_sym(e, &self.rotational);
         let r = &x.translation;
-        let ha = hp + r * self.mass;
-        let rx = skew(r);
-        let ibar = ib - rx * skew(&hp) - skew(&ha) * rx;
-        Inertia::new(self.mass, ha, symmetrize(&ibar))
+        let m = self.mass;
+        // −[r]×[h']× − [h' + m r]×[r]× = −(h' rᵀ + r h'ᵀ) − m r rᵀ + (2 r·h' + m r·r) 1,
+        // using [a]×[b]× = b aᵀ − (a·b) 1.
+        let d = 2.0 * r.dot(&hp) + m * r.dot(r);
+        let sym = |i: usize, j: usize| -> f64 {
+            let base = ib[(i, j)] - hp[i] * r[j] - r[i] * hp[j] - m * r[i] * r[j];
+            if i == j {
+                base + d
+            } else {
+                base
+            }
+        };
+        let (a, b, c, dd, ee, f) = (
+            sym(0, 0),
+            sym(0, 1),
+            sym(0, 2),
+            sym(1, 1),
+            sym(1, 2),
+            sym(2, 2),
+        );
+        Inertia::new(m, hp + r * m, Matrix3::new(a, b, c, b, dd, ee, c, ee, f))
     }
 
     /// The inertia expressed in frame B when `self` is expressed in frame A and `x = B_X_A`:
@@ -142,7 +159,19 @@ impl AddAssign for Inertia {
     }
 }
 
+/// `Eᵀ S E` for a symmetric S, computed on the six unique entries (the result is exactly
+/// symmetric).
 #[inline(always)]
-pub(crate) fn symmetrize(m: &Matrix3<f64>) -> Matrix3<f64> {
-    (m + m.transpose()) * 0.5
+pub(crate) fn congruence_sym(e: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    let se = s * e;
+    let entry = |i: usize, j: usize| e.column(i).dot(&se.column(j));
+    let (a, b, c, d, f, g) = (
+        entry(0, 0),
+        entry(0, 1),
+        entry(0, 2),
+        entry(1, 1),
+        entry(1, 2),
+        entry(2, 2),
+    );
+    Matrix3::new(a, b, c, b, d, f, c, f, g)
 }

@@ -66,9 +66,11 @@ impl Transform {
     /// `X⁻¹ m` for a motion vector in B coordinates: `[Eᵀ ω; Eᵀ v + r × Eᵀ ω]`.
     #[inline(always)]
     pub fn inverse_apply_motion(&self, m: &Motion) -> Motion {
-        let et = self.rotation.transpose();
-        let w = et * m.angular;
-        Motion::new(w, et * m.linear + self.translation.cross(&w))
+        let w = self.rotation.tr_mul(&m.angular);
+        Motion::new(
+            w,
+            self.rotation.tr_mul(&m.linear) + self.translation.cross(&w),
+        )
     }
 
     /// `X* f` for a force vector in A coordinates: `[E (n − r × f); E f]`.
@@ -85,9 +87,11 @@ impl Transform {
     /// force from a child body to its parent): `[Eᵀ n + r × Eᵀ f; Eᵀ f]`.
     #[inline(always)]
     pub fn transpose_apply_force(&self, f: &Force) -> Force {
-        let et = self.rotation.transpose();
-        let lin = et * f.linear;
-        Force::new(et * f.angular + self.translation.cross(&lin), lin)
+        let lin = self.rotation.tr_mul(&f.linear);
+        Force::new(
+            self.rotation.tr_mul(&f.angular) + self.translation.cross(&lin),
+            lin,
+        )
     }
 
     /// Composition `self · other`: if `other = B_X_A` and `self = C_X_B`, the result is `C_X_A`.
@@ -95,7 +99,7 @@ impl Transform {
     pub fn compose(&self, other: &Transform) -> Transform {
         Transform::new(
             self.rotation * other.rotation,
-            other.translation + other.rotation.transpose() * self.translation,
+            other.translation + other.rotation.tr_mul(&self.translation),
         )
     }
 

@@ -91,42 +91,57 @@ fn rnea_general_impl(
     } else {
         Motion::ZERO
     };
+    let n = model.dof();
+    assert!(
+        data.v.len() == n
+            && data.a.len() == n
+            && data.f.len() == n
+            && data.x_up.len() == n
+            && data.tau.len() == n
+    );
+    assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
     for (i, body) in model.bodies.iter().enumerate() {
         let joint = &body.joint;
         let x = joint.transform(q[i], &body.placement);
-        data.x_up[i] = x;
-        let qd_i = qd.map_or(0.0, |v| v[i]);
-        let qdd_i = qdd.map_or(0.0, |v| v[i]);
-        let (v, a) = match model.parent(i) {
-            Some(p) => {
-                let v = x.apply_motion(&data.v[p]) + joint.motion(qd_i);
-                let a =
-                    x.apply_motion(&data.a[p]) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
-                (v, a)
-            }
-            None => {
-                // v_λ = 0, so v × S q̇ = 0.
-                (
-                    joint.motion(qd_i),
-                    x.apply_motion(&a0) + joint.motion(qdd_i),
-                )
-            }
+        // SAFETY (all unchecked accesses below): every per-body buffer has length n (asserted
+        // above) and parents satisfy p < i < n (a model invariant).
+        unsafe { *data.x_up.get_unchecked_mut(i) = x };
+        let qd_i = qd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
+        let qdd_i = qdd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
+        let p = unsafe { *model.parents.get_unchecked(i) };
+        let (v, a) = if p != crate::model::NO_PARENT {
+            let (vp, ap) = unsafe { (data.v.get_unchecked(p), data.a.get_unchecked(p)) };
+            let v = x.apply_motion(vp) + joint.motion(qd_i);
+            let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
+            (v, a)
+        } else {
+            // v_λ = 0, so v × S q̇ = 0.
+            (
+                joint.motion(qd_i),
+                x.apply_motion(&a0) + joint.motion(qdd_i),
+            )
         };
         let inertia = &body.inertia;
         let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         if let Some(fe) = f_ext {
             f -= fe[i];
         }
-        data.v[i] = v;
-        data.a[i] = a;
-        data.f[i] = f;
+        unsafe {
+            *data.v.get_unchecked_mut(i) = v;
+            *data.a.get_unchecked_mut(i) = a;
+            *data.f.get_unchecked_mut(i) = f;
+        }
     }
-    for i in (0..model.dof()).rev() {
-        let f = data.f[i];
-        data.tau[i] = model.bodies[i].joint.project(&f);
-        if let Some(p) = model.parent(i) {
-            let fp = data.x_up[i].transpose_apply_force(&f);
-            data.f[p] += fp;
+    for (i, body) in model.bodies.iter().enumerate().rev() {
+        // SAFETY: as above.
+        unsafe {
+            let f = *data.f.get_unchecked(i);
+            *data.tau.get_unchecked_mut(i) = body.joint.project(&f);
+            let p = *model.parents.get_unchecked(i);
+            if p != crate::model::NO_PARENT {
+                let fp = data.x_up.get_unchecked(i).transpose_apply_force(&f);
+                *data.f.get_unchecked_mut(p) += fp;
+            }
         }
     }
 }

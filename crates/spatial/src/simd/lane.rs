@@ -1,0 +1,301 @@
+//! Lane types: `W` doubles, one per sample, with the arithmetic the lane algorithms need.
+//!
+//! [`F64x4`] is one AVX register (`__m256d`), [`F64x8`] two of them (8 samples at once: two
+//! independent dependency chains per operation, which hides the FMA latency better). Both are
+//! written with `std::arch::x86_64` intrinsics from AVX, AVX2 and FMA only, so they need Rust
+//! 1.80 (the workspace's `rust-version`), not the AVX-512 intrinsics of Rust 1.89.
+//!
+//! # Safety
+//! Every method is `#[inline(always)]` and calls AVX/FMA intrinsics. The types are only ever
+//! created inside the `#[target_feature(enable = "avx2,fma")]` entry points of
+//! [`super::kernels`], which are called only after `is_x86_feature_detected!` confirmed both
+//! features; there the methods are inlined into code compiled for those features.
+use core::arch::x86_64::*;
+use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A vector of `WIDTH` doubles, lane `l` belonging to sample `l` of a group.
+pub(crate) trait Lane:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+{
+    /// Number of lanes (samples).
+    const WIDTH: usize;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// Every lane zero.
+    fn zero() -> Self;
+    /// Lane `l` is `f(l)`.
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lane `l`.
+    fn lane(self, l: usize) -> f64;
+    /// `self · b + c` with one rounding.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self · b` with one rounding.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// `self · b − c` with one rounding.
+    fn mul_sub(self, b: Self, c: Self) -> Self;
+    /// Round to the nearest integer, ties to even.
+    fn round(self) -> Self;
+    /// Round towards −∞.
+    fn floor(self) -> Self;
+    /// True when every lane satisfies `lane > t` (false for NaN lanes).
+    fn all_gt(self, t: f64) -> bool;
+    /// True when some lane has `|lane| > t` (NaN lanes do not count).
+    fn any_abs_gt(self, t: f64) -> bool;
+}
+
+/// Four samples in one `__m256d`.
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+pub(crate) struct F64x4(__m256d);
+
+/// Eight samples in two `__m256d`.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+pub(crate) struct F64x8(__m256d, __m256d);
+
+macro_rules! binop {
+    ($t:ident, $tr:ident, $f:ident, $tra:ident, $fa:ident, |$a:ident, $b:ident| $x:expr) => {
+        impl $tr for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn $f(self, o: $t) -> $t {
+                let ($a, $b) = (self, o);
+                // SAFETY: see the module documentation.
+                unsafe { $x }
+            }
+        }
+        impl $tra for $t {
+            #[inline(always)]
+            fn $fa(&mut self, o: $t) {
+                *self = $tr::$f(*self, o);
+            }
+        }
+    };
+}
+
+// ---------------------------------------------------------------- F64x4
+
+binop!(F64x4, Add, add, AddAssign, add_assign, |a, b| F64x4(_mm256_add_pd(a.0, b.0)));
+binop!(F64x4, Sub, sub, SubAssign, sub_assign, |a, b| F64x4(_mm256_sub_pd(a.0, b.0)));
+binop!(F64x4, Mul, mul, MulAssign, mul_assign, |a, b| F64x4(_mm256_mul_pd(a.0, b.0)));
+
+impl Div for F64x4 {
+    type Output = F64x4;
+    #[inline(always)]
+    fn div(self, o: F64x4) -> F64x4 {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_div_pd(self.0, o.0)) }
+    }
+}
+
+impl Neg for F64x4 {
+    type Output = F64x4;
+    #[inline(always)]
+    fn neg(self) -> F64x4 {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+    }
+}
+
+impl Lane for F64x4 {
+    const WIDTH: usize = 4;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_set1_pd(x)) }
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_setzero_pd()) }
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        let (a, b, c, d) = (f(0), f(1), f(2), f(3));
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_setr_pd(a, b, c, d)) }
+    }
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        // SAFETY: `__m256d` and `[f64; 4]` have the same size and every bit pattern is valid.
+        let a: [f64; 4] = unsafe { core::mem::transmute(self.0) };
+        a[l]
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_fmadd_pd(self.0, b.0, c.0)) }
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_fnmadd_pd(self.0, b.0, c.0)) }
+    }
+    #[inline(always)]
+    fn mul_sub(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_fmsub_pd(self.0, b.0, c.0)) }
+    }
+    #[inline(always)]
+    fn round(self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x4(_mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
+                self.0,
+            ))
+        }
+    }
+    #[inline(always)]
+    fn floor(self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x4(_mm256_floor_pd(self.0)) }
+    }
+    #[inline(always)]
+    fn all_gt(self, t: f64) -> bool {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let m = _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, _mm256_set1_pd(t));
+            _mm256_movemask_pd(m) == 0xF
+        }
+    }
+    #[inline(always)]
+    fn any_abs_gt(self, t: f64) -> bool {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0);
+            let m = _mm256_cmp_pd::<_CMP_GT_OQ>(abs, _mm256_set1_pd(t));
+            _mm256_movemask_pd(m) != 0
+        }
+    }
+}
+
+// ---------------------------------------------------------------- F64x8
+
+binop!(F64x8, Add, add, AddAssign, add_assign, |a, b| F64x8(_mm256_add_pd(a.0, b.0), _mm256_add_pd(a.1, b.1)));
+binop!(F64x8, Sub, sub, SubAssign, sub_assign, |a, b| F64x8(_mm256_sub_pd(a.0, b.0), _mm256_sub_pd(a.1, b.1)));
+binop!(F64x8, Mul, mul, MulAssign, mul_assign, |a, b| F64x8(_mm256_mul_pd(a.0, b.0), _mm256_mul_pd(a.1, b.1)));
+
+impl Div for F64x8 {
+    type Output = F64x8;
+    #[inline(always)]
+    fn div(self, o: F64x8) -> F64x8 {
+        // SAFETY: see the module documentation.
+        unsafe { F64x8(_mm256_div_pd(self.0, o.0), _mm256_div_pd(self.1, o.1)) }
+    }
+}
+
+impl Neg for F64x8 {
+    type Output = F64x8;
+    #[inline(always)]
+    fn neg(self) -> F64x8 {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let s = _mm256_set1_pd(-0.0);
+            F64x8(_mm256_xor_pd(self.0, s), _mm256_xor_pd(self.1, s))
+        }
+    }
+}
+
+impl Lane for F64x8 {
+    const WIDTH: usize = 8;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let v = _mm256_set1_pd(x);
+            F64x8(v, v)
+        }
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x8(_mm256_setzero_pd(), _mm256_setzero_pd()) }
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        let (a, b, c, d) = (f(0), f(1), f(2), f(3));
+        let (e, g, h, i) = (f(4), f(5), f(6), f(7));
+        // SAFETY: see the module documentation.
+        unsafe { F64x8(_mm256_setr_pd(a, b, c, d), _mm256_setr_pd(e, g, h, i)) }
+    }
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        // SAFETY: two `__m256d` (repr(C), no padding) have the layout of `[f64; 8]`.
+        let a: [f64; 8] = unsafe { core::mem::transmute(self) };
+        a[l]
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x8(
+                _mm256_fmadd_pd(self.0, b.0, c.0),
+                _mm256_fmadd_pd(self.1, b.1, c.1),
+            )
+        }
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x8(
+                _mm256_fnmadd_pd(self.0, b.0, c.0),
+                _mm256_fnmadd_pd(self.1, b.1, c.1),
+            )
+        }
+    }
+    #[inline(always)]
+    fn mul_sub(self, b: Self, c: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x8(
+                _mm256_fmsub_pd(self.0, b.0, c.0),
+                _mm256_fmsub_pd(self.1, b.1, c.1),
+            )
+        }
+    }
+    #[inline(always)]
+    fn round(self) -> Self {
+        const R: i32 = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+        // SAFETY: see the module documentation.
+        unsafe { F64x8(_mm256_round_pd::<R>(self.0), _mm256_round_pd::<R>(self.1)) }
+    }
+    #[inline(always)]
+    fn floor(self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe { F64x8(_mm256_floor_pd(self.0), _mm256_floor_pd(self.1)) }
+    }
+    #[inline(always)]
+    fn all_gt(self, t: f64) -> bool {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let t = _mm256_set1_pd(t);
+            let m = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, t),
+                _mm256_cmp_pd::<_CMP_GT_OQ>(self.1, t),
+            );
+            _mm256_movemask_pd(m) == 0xF
+        }
+    }
+    #[inline(always)]
+    fn any_abs_gt(self, t: f64) -> bool {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let s = _mm256_set1_pd(-0.0);
+            let t = _mm256_set1_pd(t);
+            let m = _mm256_or_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_andnot_pd(s, self.0), t),
+                _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_andnot_pd(s, self.1), t),
+            );
+            _mm256_movemask_pd(m) != 0
+        }
+    }
+}
