@@ -5,3 +5,8 @@ pub mod seed_data;
 pub mod spline;
 pub mod trajectory;
 pub mod walk;
+
+/// The README's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
