@@ -37,24 +37,41 @@ multiversion!(
 #[inline(always)]
 fn crba_from_transforms_impl(model: &Model, data: &mut Data) {
     let n = model.dof();
-    for i in 0..n {
-        data.composite[i] = model.bodies[i].inertia;
+    assert!(data.composite.len() == n && data.x_up.len() == n && data.mass_matrix.len() == n * n);
+    for (c, b) in data.composite.iter_mut().zip(&model.bodies) {
+        *c = b.inertia;
     }
+    let h = data.mass_matrix.as_mut_slice(); // column-major n × n
     for i in (0..n).rev() {
-        let joint = &model.bodies[i].joint;
-        let mut f = data.composite[i].mul_motion(&joint.motion(1.0));
-        data.mass_matrix[(i, i)] = joint.project(&f);
-        let mut j = i;
-        while let Some(p) = model.parent(j) {
-            f = data.x_up[j].transpose_apply_force(&f);
-            j = p;
-            let h = model.bodies[j].joint.project(&f);
-            data.mass_matrix[(i, j)] = h;
-            data.mass_matrix[(j, i)] = h;
-        }
-        if let Some(p) = model.parent(i) {
-            let c = data.composite[i].transform_to_parent(&data.x_up[i]);
-            data.composite[p] += c;
+        // SAFETY (unchecked accesses): i, j < n; every buffer has n (or n²) entries (asserted);
+        // parents satisfy p < i.
+        unsafe {
+            let joint = &model.bodies.get_unchecked(i).joint;
+            let mut f = data
+                .composite
+                .get_unchecked(i)
+                .mul_motion(&joint.motion(1.0));
+            *h.get_unchecked_mut(i * n + i) = joint.project(&f);
+            let mut j = i;
+            loop {
+                let p = *model.parents.get_unchecked(j);
+                if p == crate::model::NO_PARENT {
+                    break;
+                }
+                f = data.x_up.get_unchecked(j).transpose_apply_force(&f);
+                j = p;
+                let hij = model.bodies.get_unchecked(j).joint.project(&f);
+                *h.get_unchecked_mut(j * n + i) = hij;
+                *h.get_unchecked_mut(i * n + j) = hij;
+            }
+            let p = *model.parents.get_unchecked(i);
+            if p != crate::model::NO_PARENT {
+                let c = data
+                    .composite
+                    .get_unchecked(i)
+                    .transform_to_parent(data.x_up.get_unchecked(i));
+                *data.composite.get_unchecked_mut(p) += c;
+            }
         }
     }
 }

@@ -25,24 +25,30 @@ multiversion!(fn ltdl_dispatch => ltdl_impl(model: &Model, data: &mut Data) -> R
 #[inline(always)]
 fn ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
     let n = model.dof();
-    let l = &mut data.ltdl;
-    l.copy_from(&data.mass_matrix);
+    data.ltdl.copy_from(&data.mass_matrix);
+    let l = data.ltdl.as_mut_slice(); // column-major: (r, c) at c·n + r
+    assert!(l.len() == n * n && model.parents.len() == n);
+    let parent = |i: usize| unsafe { *model.parents.get_unchecked(i) };
+    const NONE: usize = crate::model::NO_PARENT;
     for k in (0..n).rev() {
-        let d = l[(k, k)];
-        if !(d > model.pivot_tolerance(k)) {
-            return Err(singular(model, k));
-        }
-        let inv_d = 1.0 / d;
-        let mut i = model.parent(k);
-        while let Some(ii) = i {
-            let a = l[(k, ii)] * inv_d;
-            let mut j = Some(ii);
-            while let Some(jj) = j {
-                l[(ii, jj)] -= a * l[(k, jj)];
-                j = model.parent(jj);
+        // SAFETY (unchecked accesses): k and its ancestors are < n; l has n² entries.
+        unsafe {
+            let d = *l.get_unchecked(k * n + k);
+            if !(d > model.pivot_tolerance(k)) {
+                return Err(singular(model, k));
             }
-            l[(k, ii)] = a;
-            i = model.parent(ii);
+            let inv_d = 1.0 / d;
+            let mut i = parent(k);
+            while i != NONE {
+                let a = *l.get_unchecked(i * n + k) * inv_d;
+                let mut j = i;
+                while j != NONE {
+                    *l.get_unchecked_mut(j * n + i) -= a * *l.get_unchecked(j * n + k);
+                    j = parent(j);
+                }
+                *l.get_unchecked_mut(i * n + k) = a;
+                i = parent(i);
+            }
         }
     }
     Ok(())
@@ -59,27 +65,33 @@ multiversion!(fn ltdl_solve_dispatch => ltdl_solve_impl(model: &Model, data: &Da
 
 #[inline(always)]
 fn ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]) {
-    let l = &data.ltdl;
     let n = model.dof();
-    for k in (0..n).rev() {
-        let xk = x[k];
-        let mut i = model.parent(k);
-        while let Some(ii) = i {
-            x[ii] -= l[(k, ii)] * xk;
-            i = model.parent(ii);
+    let l = data.ltdl.as_slice(); // column-major: (r, c) at c·n + r
+    assert!(l.len() == n * n && x.len() == n && model.parents.len() == n);
+    let parent = |i: usize| unsafe { *model.parents.get_unchecked(i) };
+    const NONE: usize = crate::model::NO_PARENT;
+    // SAFETY (unchecked accesses): indices are k < n and ancestors of k.
+    unsafe {
+        for k in (0..n).rev() {
+            let xk = *x.get_unchecked(k);
+            let mut i = parent(k);
+            while i != NONE {
+                *x.get_unchecked_mut(i) -= *l.get_unchecked(i * n + k) * xk;
+                i = parent(i);
+            }
         }
-    }
-    for k in 0..n {
-        x[k] /= l[(k, k)];
-    }
-    for k in 0..n {
-        let mut acc = x[k];
-        let mut i = model.parent(k);
-        while let Some(ii) = i {
-            acc -= l[(k, ii)] * x[ii];
-            i = model.parent(ii);
+        for k in 0..n {
+            *x.get_unchecked_mut(k) /= *l.get_unchecked(k * n + k);
         }
-        x[k] = acc;
+        for k in 0..n {
+            let mut acc = *x.get_unchecked(k);
+            let mut i = parent(k);
+            while i != NONE {
+                acc -= *l.get_unchecked(i * n + k) * *x.get_unchecked(i);
+                i = parent(i);
+            }
+            *x.get_unchecked_mut(k) = acc;
+        }
     }
 }
 

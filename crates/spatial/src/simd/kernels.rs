@@ -1,0 +1,820 @@
+//! The lane algorithms — RNEA, CRBA, sparse LᵀDL with its solve, FD through CRBA + LᵀDL, and
+//! ABA — over one group of `L::WIDTH` samples, and the `#[target_feature]` entry points that
+//! run whole blocks of groups.
+//!
+//! They are line-by-line the scalar algorithms of [`crate::algorithms`] (Featherstone's Tables
+//! 5.1, 6.2, 6.3/6.4 and 7.1) with `f64` replaced by a lane type; the model's topology and
+//! constants are read from [`ModelK`], a flat copy of what they need from the [`Model`], and are
+//! the same for every lane, so every branch (joint kind, axis, parent) is uniform.
+//!
+//! The joint-space inertia is stored compactly: row `i` holds `H_ij` for `j = i, λ(i), λ(λ(i)),
+//! …` (`depth(i)` entries), which is exactly the branch-induced sparsity pattern; the LᵀDL
+//! factorisation works in place on it (row `k` from the position of ancestor `ii` on lines up
+//! with row `ii` from its start, so Table 6.3's inner loop is a contiguous update).
+use super::lane::Lane;
+use super::spatial::{cmul, AbL, InL, Shape, M3, S3, S6, V3, XL};
+use super::trig::sin_cos;
+use crate::batch::BatchError;
+use crate::model::{JointKind, Model};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// No parent (a body attached to the root).
+const NONE: usize = usize::MAX;
+/// `BodyK::axis` of a joint axis that is not ±x, ±y or ±z.
+const GENERAL: usize = 3;
+
+/// The per-body constants of the lane algorithms.
+#[derive(Clone, Debug)]
+pub(crate) struct BodyK {
+    parent: usize,
+    revolute: bool,
+    /// 0, 1, 2 for an axis ±x, ±y, ±z (the model's fast paths), [`GENERAL`] otherwise.
+    axis: usize,
+    /// ±1 for an aligned axis, 1 otherwise.
+    sign: f64,
+    /// The unit axis.
+    u: [f64; 3],
+    /// `u_i u_j` (revolute about a general axis: Rodrigues' formula).
+    uu: [[f64; 3]; 3],
+    shape: Shape,
+    /// The placement `X_tree`: rotation rows and translation.
+    tree_e: [[f64; 3]; 3],
+    tree_r: [f64; 3],
+    /// `E_treeᵀ u` (prismatic).
+    w: [f64; 3],
+    mass: f64,
+    h: [f64; 3],
+    rot: [[f64; 3]; 3],
+    tol: f64,
+    /// Offset of row i in the compact H / LᵀDL storage, and its length `depth(i)`.
+    row: usize,
+    depth: usize,
+}
+
+/// What the lane algorithms read from a [`Model`].
+#[derive(Clone, Debug)]
+pub(crate) struct ModelK {
+    bodies: Vec<BodyK>,
+    gravity: [f64; 3],
+    /// For every entry of the compact H, its column (the ancestor index).
+    col: Vec<usize>,
+}
+
+fn rows(m: &nalgebra::Matrix3<f64>) -> [[f64; 3]; 3] {
+    [
+        [m.m11, m.m12, m.m13],
+        [m.m21, m.m22, m.m23],
+        [m.m31, m.m32, m.m33],
+    ]
+}
+
+impl ModelK {
+    pub(crate) fn new(model: &Model) -> ModelK {
+        let mut bodies = Vec::with_capacity(model.dof());
+        let mut col = Vec::new();
+        for (i, b) in model.bodies.iter().enumerate() {
+            let u = b.joint.axis();
+            // The same test as the joint's own fast-path detection.
+            let (axis, sign) = match (u.x, u.y, u.z) {
+                (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => (0, x),
+                (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => (1, y),
+                (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => (2, z),
+                _ => (GENERAL, 1.0),
+            };
+            let revolute = b.joint.kind() == JointKind::Revolute;
+            let plain = b.placement.rotation == nalgebra::Matrix3::identity();
+            let shape = match (revolute, plain, axis) {
+                (true, true, 0) => Shape::X,
+                (true, true, 1) => Shape::Y,
+                (true, true, 2) => Shape::Z,
+                (false, true, _) => Shape::Identity,
+                _ => Shape::Full,
+            };
+            let w = b.placement.rotation.tr_mul(&u);
+            let row = col.len();
+            let mut j = i;
+            loop {
+                col.push(j);
+                match model.parent(j) {
+                    Some(p) => j = p,
+                    None => break,
+                }
+            }
+            let t = &b.placement.translation;
+            let h = &b.inertia.first_moment;
+            bodies.push(BodyK {
+                parent: model.parents[i],
+                revolute,
+                axis,
+                sign,
+                u: [u.x, u.y, u.z],
+                uu: [
+                    [u.x * u.x, u.x * u.y, u.x * u.z],
+                    [u.y * u.x, u.y * u.y, u.y * u.z],
+                    [u.z * u.x, u.z * u.y, u.z * u.z],
+                ],
+                shape,
+                tree_e: rows(&b.placement.rotation),
+                tree_r: [t.x, t.y, t.z],
+                w: [w.x, w.y, w.z],
+                mass: b.inertia.mass,
+                h: [h.x, h.y, h.z],
+                rot: rows(&b.inertia.rotational),
+                tol: model.pivot_tolerance(i),
+                row,
+                depth: col.len() - row,
+            });
+        }
+        let g = model.gravity;
+        ModelK {
+            bodies,
+            gravity: [g.x, g.y, g.z],
+            col,
+        }
+    }
+
+    fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+}
+
+/// Which batch function a block computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kernel {
+    /// τ = ID(q, q̇, q̈); inputs q, q̇, q̈.
+    Rnea,
+    /// C(q, q̇); inputs q, q̇.
+    NonlinearEffects,
+    /// G(q); input q.
+    Gravity,
+    /// H(q), n × n row-major; input q.
+    MassMatrix,
+    /// q̈ by the ABA; inputs q, q̇, τ.
+    ForwardAba,
+    /// q̈ by CRBA + LᵀDL; inputs q, q̇, τ.
+    ForwardCrba,
+}
+
+/// The lane workspace (the lane [`crate::Data`]) of one rayon task.
+pub(crate) struct Lanes<L> {
+    k: ModelK,
+    /// Gathered inputs: q, q̇, and q̈ or τ.
+    q: Vec<L>,
+    qd: Vec<L>,
+    q3: Vec<L>,
+    x: Vec<XL<L>>,
+    v: Vec<S6<L>>,
+    a: Vec<S6<L>>,
+    f: Vec<S6<L>>,
+    tau: Vec<L>,
+    h: Vec<L>,
+    comp: Vec<InL<L>>,
+    art: Vec<AbL<L>>,
+    pa: Vec<S6<L>>,
+    c: Vec<S6<L>>,
+    uf: Vec<S6<L>>,
+    d: Vec<L>,
+    u: Vec<L>,
+}
+
+/// An all-zero value of a plain aggregate of lanes.
+fn zeroed<T: Copy>() -> T {
+    // SAFETY: only used for the lane types and aggregates of them (structs and arrays of
+    // `__m256d`), for which all-zero bits are the value 0.0 in every lane.
+    unsafe { core::mem::zeroed() }
+}
+
+impl<L: Lane> Lanes<L> {
+    pub(crate) fn new(model: &Model) -> Self {
+        let k = ModelK::new(model);
+        let n = k.dof();
+        let nh = k.col.len();
+        Lanes {
+            k,
+            q: vec![zeroed(); n],
+            qd: vec![zeroed(); n],
+            q3: vec![zeroed(); n],
+            x: vec![zeroed(); n],
+            v: vec![zeroed(); n],
+            a: vec![zeroed(); n],
+            f: vec![zeroed(); n],
+            tau: vec![zeroed(); n],
+            h: vec![zeroed(); nh],
+            comp: vec![zeroed(); n],
+            art: vec![zeroed(); n],
+            pa: vec![zeroed(); n],
+            c: vec![zeroed(); n],
+            uf: vec![zeroed(); n],
+            d: vec![zeroed(); n],
+            u: vec![zeroed(); n],
+        }
+    }
+}
+
+// ------------------------------------------------------------------ joint helpers
+
+/// `X_J(q) X_tree` into `x` (see [`crate::Joint::transform`]).
+#[inline(always)]
+fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
+    let c = L::splat;
+    if !b.revolute {
+        let (t, w) = match b.shape {
+            Shape::Identity => (&b.tree_r, &b.u),
+            _ => (&b.tree_r, &b.w),
+        };
+        x.r = V3::splat(t).add_scaled(&V3::splat(w), q);
+        if b.shape == Shape::Full {
+            for (i, row) in b.tree_e.iter().enumerate() {
+                for (j, e) in row.iter().enumerate() {
+                    x.e.m[i][j] = c(*e);
+                }
+            }
+        }
+        return;
+    }
+    x.r = V3::splat(&b.tree_r);
+    if b.axis == GENERAL {
+        let (s, co) = sin_cos(q);
+        let k = c(1.0) - co;
+        let (ux, uy, uz) = (c(b.u[0]), c(b.u[1]), c(b.u[2]));
+        let uu = |i: usize, j: usize| c(b.uu[i][j]);
+        let r = [
+            [
+                k.mul_add(uu(0, 0), co),
+                k.mul_sub(uu(0, 1), s * uz),
+                k.mul_add(uu(0, 2), s * uy),
+            ],
+            [
+                k.mul_add(uu(0, 1), s * uz),
+                k.mul_add(uu(1, 1), co),
+                k.mul_sub(uu(1, 2), s * ux),
+            ],
+            [
+                k.mul_sub(uu(0, 2), s * uy),
+                k.mul_add(uu(1, 2), s * ux),
+                k.mul_add(uu(2, 2), co),
+            ],
+        ];
+        // E = Rᵀ E_tree: E_ij = Σ_k R_ki t_kj.
+        let t = &b.tree_e;
+        for i in 0..3 {
+            for j in 0..3 {
+                x.e.m[i][j] = r[2][i].mul_add(
+                    c(t[2][j]),
+                    r[1][i].mul_add(c(t[1][j]), r[0][i] * c(t[0][j])),
+                );
+            }
+        }
+        return;
+    }
+    let (s, co) = sin_cos(q * c(b.sign));
+    if b.shape != Shape::Full {
+        x.e.m[0][0] = co;
+        x.e.m[0][1] = s;
+        return;
+    }
+    // E = E_J E_tree: only two rows of E_tree mix.
+    let t = &b.tree_e;
+    let mix = |p: &[f64; 3], q: &[f64; 3], plus: bool| {
+        let f = |j: usize| {
+            if plus {
+                co.mul_add(c(p[j]), s * c(q[j]))
+            } else {
+                co.mul_sub(c(p[j]), s * c(q[j]))
+            }
+        };
+        [f(0), f(1), f(2)]
+    };
+    let keep = |p: &[f64; 3]| [c(p[0]), c(p[1]), c(p[2])];
+    x.e.m = match b.axis {
+        0 => [keep(&t[0]), mix(&t[1], &t[2], true), mix(&t[2], &t[1], false)],
+        1 => [mix(&t[0], &t[2], false), keep(&t[1]), mix(&t[2], &t[0], true)],
+        _ => [mix(&t[0], &t[1], true), mix(&t[1], &t[0], false), keep(&t[2])],
+    };
+}
+
+/// The part of a spatial vector a joint acts on: angular (revolute) or linear (prismatic).
+#[inline(always)]
+fn part<L>(b: &BodyK, m: &S6<L>) -> &V3<L> {
+    if b.revolute {
+        &m.ang
+    } else {
+        &m.lin
+    }
+}
+
+#[inline(always)]
+fn part_mut<L>(b: &BodyK, m: &mut S6<L>) -> &mut V3<L> {
+    if b.revolute {
+        &mut m.ang
+    } else {
+        &mut m.lin
+    }
+}
+
+/// `m += S s`.
+#[inline(always)]
+fn add_motion<L: Lane>(b: &BodyK, m: &mut S6<L>, s: L) {
+    let p = part_mut(b, m);
+    if b.axis == GENERAL {
+        *p = p.add_scaled(&V3::splat(&b.u), s);
+    } else {
+        let e = p.get_mut(b.axis);
+        *e = s.mul_add(L::splat(b.sign), *e);
+    }
+}
+
+/// `S s`.
+#[inline(always)]
+fn motion<L: Lane>(b: &BodyK, s: L) -> S6<L> {
+    let mut m = S6::zero();
+    add_motion(b, &mut m, s);
+    m
+}
+
+/// `Sᵀ f`.
+#[inline(always)]
+fn project<L: Lane>(b: &BodyK, f: &S6<L>) -> L {
+    let p = part(b, f);
+    if b.axis == GENERAL {
+        p.dot(&V3::splat(&b.u))
+    } else if b.sign > 0.0 {
+        p.get(b.axis)
+    } else {
+        -p.get(b.axis)
+    }
+}
+
+/// `acc += w × (e_k t)`.
+#[inline(always)]
+fn add_cross_axis<L: Lane>(acc: &mut V3<L>, w: &V3<L>, k: usize, t: L) {
+    match k {
+        0 => {
+            acc.y = w.z.mul_add(t, acc.y);
+            acc.z = w.y.neg_mul_add(t, acc.z);
+        }
+        1 => {
+            acc.x = w.z.neg_mul_add(t, acc.x);
+            acc.z = w.x.mul_add(t, acc.z);
+        }
+        _ => {
+            acc.x = w.y.mul_add(t, acc.x);
+            acc.y = w.x.neg_mul_add(t, acc.y);
+        }
+    }
+}
+
+/// `acc += v × S s` (see [`crate::Joint::cross_motion`]).
+#[inline(always)]
+fn add_joint_cross<L: Lane>(b: &BodyK, acc: &mut S6<L>, v: &S6<L>, s: L) {
+    if b.axis == GENERAL {
+        let us = V3::splat(&b.u).scale(s);
+        if b.revolute {
+            acc.ang = acc.ang.add_cross(&v.ang, &us);
+            acc.lin = acc.lin.add_cross(&v.lin, &us);
+        } else {
+            acc.lin = acc.lin.add_cross(&v.ang, &us);
+        }
+    } else {
+        let t = s * L::splat(b.sign);
+        if b.revolute {
+            add_cross_axis(&mut acc.ang, &v.ang, b.axis, t);
+            add_cross_axis(&mut acc.lin, &v.lin, b.axis, t);
+        } else {
+            add_cross_axis(&mut acc.lin, &v.ang, b.axis, t);
+        }
+    }
+}
+
+/// `I m` for the body's own (constant) inertia.
+#[inline(always)]
+fn body_mul<L: Lane>(b: &BodyK, m: &S6<L>) -> S6<L> {
+    let h = V3::splat(&b.h);
+    S6 {
+        ang: cmul(&b.rot, &m.ang).add_cross(&h, &m.lin),
+        lin: m.lin.scale(L::splat(b.mass)).sub_cross(&h, &m.ang),
+    }
+}
+
+/// `I S` for a composite inertia.
+#[inline(always)]
+fn composite_s<L: Lane>(b: &BodyK, c: &InL<L>) -> S6<L> {
+    if b.revolute && b.axis != GENERAL {
+        // I [σ e_k; 0] = σ [Ī e_k; e_k × h].
+        let k = b.axis;
+        let h = &c.h;
+        let z = L::zero();
+        let ekh = match k {
+            0 => V3 { x: z, y: -h.z, z: h.y },
+            1 => V3 { x: h.z, y: z, z: -h.x },
+            _ => V3 { x: -h.y, y: h.x, z },
+        };
+        let f = S6 {
+            ang: c.i.row(k),
+            lin: ekh,
+        };
+        if b.sign > 0.0 {
+            f
+        } else {
+            f.scale(L::splat(-1.0))
+        }
+    } else {
+        c.mul_motion(&motion(b, L::splat(1.0)))
+    }
+}
+
+/// `I^A S` for an articulated inertia.
+#[inline(always)]
+fn articulated_s<L: Lane>(b: &BodyK, ia: &AbL<L>) -> S6<L> {
+    if b.revolute && b.axis != GENERAL {
+        // I^A [σ e_k; 0] = σ [A e_k; Hᵀ e_k].
+        let k = b.axis;
+        let f = S6 {
+            ang: ia.a.row(k),
+            lin: ia.h.row(k),
+        };
+        if b.sign > 0.0 {
+            f
+        } else {
+            f.scale(L::splat(-1.0))
+        }
+    } else {
+        ia.mul_motion(&motion(b, L::splat(1.0)))
+    }
+}
+
+// ------------------------------------------------------------------ algorithms
+
+/// RNEA (Table 5.1) on the gathered `q`, `q̇` (if `with_qd`), `q̈` (if `with_qdd`), with
+/// gravity; τ into `ws.tau`, transforms into `ws.x`.
+#[inline(always)]
+fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
+    let k = &ws.k;
+    let n = k.dof();
+    let g = &k.gravity;
+    let a0 = S6 {
+        ang: V3::zero(),
+        lin: V3::splat(&[-g[0], -g[1], -g[2]]),
+    };
+    for i in 0..n {
+        let b = &k.bodies[i];
+        joint_transform(b, ws.q[i], &mut ws.x[i]);
+        let x = ws.x[i];
+        let sh = b.shape;
+        let (v, a) = if b.parent != NONE {
+            let p = b.parent;
+            let mut a = x.apply_motion(sh, &ws.a[p]);
+            if with_qdd {
+                add_motion(b, &mut a, ws.q3[i]);
+            }
+            if with_qd {
+                let qd = ws.qd[i];
+                let mut v = x.apply_motion(sh, &ws.v[p]);
+                add_motion(b, &mut v, qd);
+                add_joint_cross(b, &mut a, &v, qd);
+                (v, a)
+            } else {
+                (S6::zero(), a)
+            }
+        } else {
+            let mut a = x.apply_motion(sh, &a0);
+            if with_qdd {
+                add_motion(b, &mut a, ws.q3[i]);
+            }
+            let v = if with_qd {
+                motion(b, ws.qd[i])
+            } else {
+                S6::zero()
+            };
+            (v, a)
+        };
+        let ia = body_mul(b, &a);
+        let f = if with_qd {
+            v.add_cross_force(&body_mul(b, &v), &ia)
+        } else {
+            ia
+        };
+        ws.v[i] = v;
+        ws.a[i] = a;
+        ws.f[i] = f;
+    }
+    for i in (0..n).rev() {
+        let b = &k.bodies[i];
+        let f = ws.f[i];
+        ws.tau[i] = project(b, &f);
+        if b.parent != NONE {
+            let fp = ws.x[i].transpose_apply_force(b.shape, &f);
+            ws.f[b.parent] += fp;
+        }
+    }
+}
+
+/// The transforms alone (for the CRBA on its own).
+#[inline(always)]
+fn transforms<L: Lane>(ws: &mut Lanes<L>) {
+    for (i, b) in ws.k.bodies.iter().enumerate() {
+        joint_transform(b, ws.q[i], &mut ws.x[i]);
+    }
+}
+
+/// CRBA (Table 6.2) on `ws.x`, into the compact `ws.h`.
+#[inline(always)]
+fn crba<L: Lane>(ws: &mut Lanes<L>) {
+    let k = &ws.k;
+    let n = k.dof();
+    for (c, b) in ws.comp.iter_mut().zip(&k.bodies) {
+        *c = InL {
+            m: L::splat(b.mass),
+            h: V3::splat(&b.h),
+            i: S3::splat(&b.rot),
+        };
+    }
+    for i in (0..n).rev() {
+        let b = &k.bodies[i];
+        let ci = ws.comp[i];
+        let mut f = composite_s(b, &ci);
+        let row = b.row;
+        ws.h[row] = project(b, &f);
+        let mut j = i;
+        for t in 1..b.depth {
+            let bj = &k.bodies[j];
+            f = ws.x[j].transpose_apply_force(bj.shape, &f);
+            j = bj.parent;
+            ws.h[row + t] = project(&k.bodies[j], &f);
+        }
+        if b.parent != NONE {
+            let c = ci.transform_to_parent(b.shape, &ws.x[i]);
+            ws.comp[b.parent].add_assign(&c);
+        }
+    }
+}
+
+/// LᵀDL (Table 6.3) of the compact `ws.h` in place; false at a pivot not above the joint's
+/// tolerance in some lane.
+#[inline(always)]
+fn ltdl<L: Lane>(ws: &mut Lanes<L>) -> bool {
+    let k = &ws.k;
+    let h = &mut ws.h;
+    for kk in (0..k.dof()).rev() {
+        let b = &k.bodies[kk];
+        let rk = b.row;
+        let d = h[rk];
+        if !d.all_gt(b.tol) {
+            return false;
+        }
+        let inv_d = L::splat(1.0) / d;
+        for t in 1..b.depth {
+            let ii = k.col[rk + t];
+            let bi = &k.bodies[ii];
+            let ri = bi.row;
+            let a = h[rk + t] * inv_d;
+            for tt in 0..bi.depth {
+                h[ri + tt] = a.neg_mul_add(h[rk + t + tt], h[ri + tt]);
+            }
+            h[rk + t] = a;
+        }
+    }
+    true
+}
+
+/// Solves `H x = b` with the factors in `ws.h` (Table 6.4), `x` holding b on entry.
+#[inline(always)]
+fn ltdl_solve<L: Lane>(k: &ModelK, h: &[L], x: &mut [L]) {
+    let n = k.dof();
+    for kk in (0..n).rev() {
+        let b = &k.bodies[kk];
+        let xk = x[kk];
+        for t in 1..b.depth {
+            let ii = k.col[b.row + t];
+            x[ii] = h[b.row + t].neg_mul_add(xk, x[ii]);
+        }
+    }
+    for (xk, b) in x.iter_mut().zip(&k.bodies) {
+        *xk = *xk / h[b.row];
+    }
+    for kk in 0..n {
+        let b = &k.bodies[kk];
+        let mut acc = x[kk];
+        for t in 1..b.depth {
+            let ii = k.col[b.row + t];
+            acc = h[b.row + t].neg_mul_add(x[ii], acc);
+        }
+        x[kk] = acc;
+    }
+}
+
+/// ABA (Table 7.1) on q, q̇, τ = `ws.q3`; q̈ into `ws.tau`. False at a singular pivot in some
+/// lane.
+#[inline(always)]
+fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
+    let k = &ws.k;
+    let n = k.dof();
+    for i in 0..n {
+        let b = &k.bodies[i];
+        joint_transform(b, ws.q[i], &mut ws.x[i]);
+        let qd = ws.qd[i];
+        let (v, c) = if b.parent != NONE {
+            let mut v = ws.x[i].apply_motion(b.shape, &ws.v[b.parent]);
+            add_motion(b, &mut v, qd);
+            let mut c = S6::zero();
+            add_joint_cross(b, &mut c, &v, qd);
+            (v, c)
+        } else {
+            (motion(b, qd), S6::zero())
+        };
+        ws.v[i] = v;
+        ws.c[i] = c;
+        ws.pa[i] = v.add_cross_force(&body_mul(b, &v), &S6::zero());
+        let hz = V3::splat(&b.h);
+        let z = L::zero();
+        ws.art[i] = AbL {
+            a: S3::splat(&b.rot),
+            h: M3 {
+                m: [[z, -hz.z, hz.y], [hz.z, z, -hz.x], [-hz.y, hz.x, z]],
+            },
+            m: S3::diagonal(L::splat(b.mass)),
+        };
+    }
+    for i in (0..n).rev() {
+        let b = &k.bodies[i];
+        let ia = ws.art[i];
+        let uf = articulated_s(b, &ia);
+        let d = project(b, &uf);
+        if !d.all_gt(b.tol) {
+            return false;
+        }
+        let u = ws.q3[i] - project(b, &ws.pa[i]);
+        ws.uf[i] = uf;
+        ws.d[i] = d;
+        ws.u[i] = u;
+        if b.parent != NONE {
+            let inv_d = L::splat(1.0) / d;
+            let mut ia = ia;
+            ia.sub_outer(&uf, inv_d);
+            let pa = (ws.pa[i] + ia.mul_motion(&ws.c[i])).add_scaled(&uf, u * inv_d);
+            let x = &ws.x[i];
+            let ip = ia.transform_to_parent(b.shape, x);
+            ws.art[b.parent].add_assign(&ip);
+            let pp = x.transpose_apply_force(b.shape, &pa);
+            ws.pa[b.parent] += pp;
+        }
+    }
+    let g = &k.gravity;
+    let a0 = S6 {
+        ang: V3::zero(),
+        lin: V3::splat(&[-g[0], -g[1], -g[2]]),
+    };
+    for i in 0..n {
+        let b = &k.bodies[i];
+        let ap = if b.parent != NONE { ws.a[b.parent] } else { a0 };
+        let a = ws.x[i].apply_motion(b.shape, &ap) + ws.c[i];
+        let qdd = (ws.u[i] - ws.uf[i].dot(&a)) / ws.d[i];
+        ws.tau[i] = qdd;
+        let mut a = a;
+        add_motion(b, &mut a, qdd);
+        ws.a[i] = a;
+    }
+    true
+}
+
+// ------------------------------------------------------------------ groups and blocks
+
+/// `dst[i] = lane l of sample l's row`: gathers `n` lanes from `W` consecutive rows.
+#[inline(always)]
+fn gather<L: Lane>(dst: &mut [L], src: &[f64], s0: usize, n: usize) {
+    let rows = &src[s0 * n..(s0 + L::WIDTH) * n];
+    for (i, d) in dst.iter_mut().enumerate() {
+        *d = L::from_fn(|l| rows[l * n + i]);
+    }
+}
+
+/// The inverse of [`gather`] into `W` consecutive rows of `dst`.
+#[inline(always)]
+fn scatter<L: Lane>(src: &[L], dst: &mut [f64], n: usize) {
+    for (i, v) in src.iter().enumerate() {
+        for l in 0..L::WIDTH {
+            dst[l * n + i] = v.lane(l);
+        }
+    }
+}
+
+/// One group of `W` samples from `s0`; `out` holds their `W` output rows. False when a pivot
+/// was singular in some lane (nothing useful written).
+#[inline(always)]
+fn group<L: Lane>(
+    ws: &mut Lanes<L>,
+    kernel: Kernel,
+    inputs: &[&[f64]],
+    s0: usize,
+    out: &mut [f64],
+) -> bool {
+    let n = ws.k.dof();
+    gather(&mut ws.q, inputs[0], s0, n);
+    if inputs.len() > 1 {
+        gather(&mut ws.qd, inputs[1], s0, n);
+    }
+    if inputs.len() > 2 {
+        gather(&mut ws.q3, inputs[2], s0, n);
+    }
+    match kernel {
+        Kernel::Rnea => rnea(ws, true, true),
+        Kernel::NonlinearEffects => rnea(ws, true, false),
+        Kernel::Gravity => rnea(ws, false, false),
+        Kernel::MassMatrix => {
+            transforms(ws);
+            crba(ws);
+            let nn = n * n;
+            for l in 0..L::WIDTH {
+                out[l * nn..(l + 1) * nn].fill(0.0);
+            }
+            for (i, b) in ws.k.bodies.iter().enumerate() {
+                for t in 0..b.depth {
+                    let j = ws.k.col[b.row + t];
+                    let v = ws.h[b.row + t];
+                    for l in 0..L::WIDTH {
+                        let x = v.lane(l);
+                        out[l * nn + i * n + j] = x;
+                        out[l * nn + j * n + i] = x;
+                    }
+                }
+            }
+            return true;
+        }
+        Kernel::ForwardAba => {
+            if !aba(ws) {
+                return false;
+            }
+        }
+        Kernel::ForwardCrba => {
+            rnea(ws, true, false);
+            for (c, t) in ws.tau.iter_mut().zip(&ws.q3) {
+                *c = *t - *c;
+            }
+            crba(ws);
+            if !ltdl(ws) {
+                return false;
+            }
+            ltdl_solve(&ws.k, &ws.h, &mut ws.tau);
+        }
+    }
+    scatter(&ws.tau, out, n);
+    true
+}
+
+/// The scalar path for one sample: `(sample index, its output row)`.
+pub(crate) type Scalar<'a> = dyn FnMut(usize, &mut [f64]) -> Result<(), BatchError> + 'a;
+
+/// Every whole group of a block (`out` = the block's rows, `first` = the index of its first
+/// sample in `inputs`); a group with a singular pivot in some lane is redone sample by sample
+/// by `scalar`, which reports the first failing sample exactly as a loop of single calls would.
+/// Returns the number of samples done (the rest, fewer than a group, is the caller's).
+#[inline(always)]
+fn run_block<L: Lane>(
+    ws: &mut Lanes<L>,
+    kernel: Kernel,
+    inputs: &[&[f64]],
+    first: usize,
+    out: &mut [f64],
+    n_out: usize,
+    scalar: &mut Scalar<'_>,
+) -> Result<usize, BatchError> {
+    if n_out == 0 {
+        return Ok(0);
+    }
+    let w = L::WIDTH;
+    let groups = out.len() / n_out / w;
+    for (g, rows) in out.chunks_exact_mut(w * n_out).take(groups).enumerate() {
+        let s0 = first + g * w;
+        if !group(ws, kernel, inputs, s0, rows) {
+            for (l, row) in rows.chunks_exact_mut(n_out).enumerate() {
+                scalar(s0 + l, row)?;
+            }
+        }
+    }
+    Ok(groups * w)
+}
+
+macro_rules! entry {
+    ($name:ident, $lane:ty) => {
+        /// [`run_block`] for this lane type, compiled for AVX2 + FMA.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2 and FMA.
+        #[target_feature(enable = "avx2,fma")]
+        pub(crate) unsafe fn $name(
+            ws: &mut Lanes<$lane>,
+            kernel: Kernel,
+            inputs: &[&[f64]],
+            first: usize,
+            out: &mut [f64],
+            n_out: usize,
+            scalar: &mut Scalar<'_>,
+        ) -> Result<usize, BatchError> {
+            run_block(ws, kernel, inputs, first, out, n_out, scalar)
+        }
+    };
+}
+
+entry!(run_block_x4, super::lane::F64x4);
+entry!(run_block_x8, super::lane::F64x8);

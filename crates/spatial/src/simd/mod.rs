@@ -1,0 +1,181 @@
+//! Several samples at once in SIMD lanes: the engine of [`crate::batch`] on x86-64 CPUs with
+//! AVX2 and FMA.
+//!
+//! # Design
+//! - **Structure of arrays across samples.** A lane value holds one `f64` of each of `W`
+//!   samples (`W` = 4: one AVX register; `W` = 8: two, for more independent work per
+//!   instruction). The spatial algebra is rebuilt on lanes (`spatial.rs`: 3-vectors and 3×3
+//!   matrices of lanes, spatial vectors, transforms, rigid-body and articulated inertias) and
+//!   the algorithms on top of it (`kernels.rs`: RNEA, CRBA, the sparse LᵀDL factorisation and
+//!   solve, FD through CRBA + LᵀDL, and ABA — Featherstone's Tables 5.1, 6.2, 6.3/6.4 and 7.1).
+//!   Every lane shares the model, so the topology, joint kinds and axes are read once per body
+//!   for all `W` samples and every branch is uniform across lanes.
+//! - **Same formulas, not the same roundings.** The lane code fuses products into FMAs and
+//!   evaluates `sin`/`cos` with its own polynomial (`trig.rs`), so its results are within a few
+//!   ulps of a loop of scalar calls (≤ 1e−14 relative, tested), not bit-identical.
+//! - **Runtime dispatch.** [`active_backend`] checks AVX2 and FMA once per batch call; the
+//!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
+//!   (or other architectures) the batch runs the scalar loop, unchanged.
+//! - **Blocks and tails.** `batch` keeps its rayon blocks of 64 samples (a multiple of both
+//!   widths), each with its own scalar [`Data`](crate::Data) and lane workspace; a block's
+//!   samples are gathered from the row-major inputs `W` at a time, and the last `< W` samples of
+//!   the batch go through the scalar path.
+//! - **Singular pivots.** When a pivot `D_i` of the ABA or the LᵀDL is not above the joint's
+//!   tolerance in some lane, the whole group is redone sample by sample by the scalar path,
+//!   which returns the first failing sample and names the joint exactly as the loop would.
+//!
+//! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
+use crate::batch::BatchError;
+use crate::model::Model;
+use core::sync::atomic::{AtomicU8, Ordering};
+
+#[cfg(target_arch = "x86_64")]
+mod kernels;
+#[cfg(target_arch = "x86_64")]
+mod lane;
+#[cfg(target_arch = "x86_64")]
+mod spatial;
+#[cfg(target_arch = "x86_64")]
+mod trig;
+
+/// How the batch functions evaluate their samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// The fastest the CPU supports (the default).
+    Auto,
+    /// A loop of single scalar calls (bit-identical to calling the algorithms one by one).
+    Scalar,
+    /// 4 samples per group (AVX2 + FMA).
+    Lanes4,
+    /// 8 samples per group (AVX2 + FMA, two registers per lane value).
+    Lanes8,
+}
+
+/// 0 = no override.
+static FORCED: AtomicU8 = AtomicU8::new(0);
+
+fn code(b: Backend) -> u8 {
+    match b {
+        Backend::Auto => 0,
+        Backend::Scalar => 1,
+        Backend::Lanes4 => 2,
+        Backend::Lanes8 => 3,
+    }
+}
+
+/// Makes every later batch call of the process use `backend` (`Auto` restores the default).
+/// A lane backend the CPU cannot run falls back to the scalar loop. For tests and benchmarks;
+/// it is process-wide, so concurrent callers must agree.
+#[doc(hidden)]
+pub fn force_backend(backend: Backend) {
+    FORCED.store(code(backend), Ordering::Relaxed);
+}
+
+/// True when this CPU can run the lane backends.
+pub fn lanes_supported() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The backend the batch functions use now: the override of [`force_backend`] if any, else the
+/// fastest supported; never a lane backend the CPU cannot run.
+pub fn active_backend() -> Backend {
+    let wanted = match FORCED.load(Ordering::Relaxed) {
+        1 => Backend::Scalar,
+        2 => Backend::Lanes4,
+        3 => Backend::Lanes8,
+        _ => Backend::Auto,
+    };
+    if wanted == Backend::Scalar || !lanes_supported() {
+        return Backend::Scalar;
+    }
+    match wanted {
+        Backend::Auto => Backend::Lanes8,
+        b => b,
+    }
+}
+
+/// Which batch function a block computes (see `kernels::Kernel`).
+#[cfg(target_arch = "x86_64")]
+pub(crate) use kernels::Kernel;
+
+/// Which batch function a block computes.
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(dead_code)]
+pub(crate) enum Kernel {
+    Rnea,
+    NonlinearEffects,
+    Gravity,
+    MassMatrix,
+    ForwardAba,
+    ForwardCrba,
+}
+
+/// The scalar path for one sample: `(sample index, its output row)`.
+pub(crate) type Scalar<'a> = dyn FnMut(usize, &mut [f64]) -> Result<(), BatchError> + 'a;
+
+/// The lane workspace of one batch task (nothing for the scalar backend).
+pub(crate) enum Workspace {
+    Scalar,
+    #[cfg(target_arch = "x86_64")]
+    X4(alloc::boxed::Box<kernels::Lanes<lane::F64x4>>),
+    #[cfg(target_arch = "x86_64")]
+    X8(alloc::boxed::Box<kernels::Lanes<lane::F64x8>>),
+}
+
+impl Workspace {
+    /// The workspace of `backend` (as returned by [`active_backend`]) for `model`.
+    pub(crate) fn new(model: &Model, backend: Backend) -> Workspace {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match backend {
+                Backend::Lanes4 => {
+                    return Workspace::X4(alloc::boxed::Box::new(kernels::Lanes::new(model)))
+                }
+                Backend::Lanes8 | Backend::Auto => {
+                    return Workspace::X8(alloc::boxed::Box::new(kernels::Lanes::new(model)))
+                }
+                Backend::Scalar => {}
+            }
+        }
+        let _ = (model, backend);
+        Workspace::Scalar
+    }
+
+    /// Runs the whole lane groups of a block (`out` = its output rows, `n_out` wide; `first` =
+    /// the index in `inputs` of its first sample) and returns how many samples were done; the
+    /// remaining `< W` are the caller's. Groups with a singular pivot are redone by `scalar`.
+    pub(crate) fn run(
+        &mut self,
+        kernel: Kernel,
+        inputs: &[&[f64]],
+        first: usize,
+        out: &mut [f64],
+        n_out: usize,
+        scalar: &mut Scalar<'_>,
+    ) -> Result<usize, BatchError> {
+        match self {
+            Workspace::Scalar => {
+                let _ = (kernel, inputs, first, out, n_out, scalar);
+                Ok(0)
+            }
+            // SAFETY: a lane workspace is only made for a backend that `active_backend`
+            // returned, i.e. after AVX2 and FMA were detected.
+            #[cfg(target_arch = "x86_64")]
+            Workspace::X4(ws) => unsafe {
+                kernels::run_block_x4(ws, kernel, inputs, first, out, n_out, scalar)
+            },
+            #[cfg(target_arch = "x86_64")]
+            Workspace::X8(ws) => unsafe {
+                kernels::run_block_x8(ws, kernel, inputs, first, out, n_out, scalar)
+            },
+        }
+    }
+}

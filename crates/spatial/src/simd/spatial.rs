@@ -1,0 +1,703 @@
+//! The spatial algebra of [`crate::algebra`] with every scalar replaced by a lane: 3-vectors,
+//! 3×3 matrices (general and symmetric), spatial vectors, Plücker transforms and the two
+//! inertia types. Same formulas as the scalar types, written with FMAs where a product is
+//! added to something; the result of a lane is therefore within a few ulps of the scalar one,
+//! not bit-identical.
+//!
+//! Transforms carry a [`Shape`] (uniform over the lanes, known per body from the model): the
+//! rotation of a revolute joint about ±x, ±y or ±z whose placement does not rotate is applied as
+//! a plane rotation (4 products instead of 9), which is where most of the speed comes from on
+//! robots described by URDFs with axis-aligned joints.
+use super::lane::Lane;
+use core::ops::{Add, AddAssign, Sub};
+
+/// A 3-vector of lanes.
+#[derive(Clone, Copy)]
+pub(crate) struct V3<L> {
+    pub x: L,
+    pub y: L,
+    pub z: L,
+}
+
+impl<L: Lane> V3<L> {
+    #[inline(always)]
+    pub fn zero() -> Self {
+        V3 {
+            x: L::zero(),
+            y: L::zero(),
+            z: L::zero(),
+        }
+    }
+
+    /// Every lane the constant vector `v`.
+    #[inline(always)]
+    pub fn splat(v: &[f64; 3]) -> Self {
+        V3 {
+            x: L::splat(v[0]),
+            y: L::splat(v[1]),
+            z: L::splat(v[2]),
+        }
+    }
+
+    #[inline(always)]
+    pub fn scale(&self, s: L) -> Self {
+        V3 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+
+    /// `self × o`.
+    #[inline(always)]
+    pub fn cross(&self, o: &Self) -> Self {
+        V3 {
+            x: self.y.mul_sub(o.z, self.z * o.y),
+            y: self.z.mul_sub(o.x, self.x * o.z),
+            z: self.x.mul_sub(o.y, self.y * o.x),
+        }
+    }
+
+    /// `self + a × b`.
+    #[inline(always)]
+    pub fn add_cross(&self, a: &Self, b: &Self) -> Self {
+        V3 {
+            x: a.y.mul_add(b.z, a.z.neg_mul_add(b.y, self.x)),
+            y: a.z.mul_add(b.x, a.x.neg_mul_add(b.z, self.y)),
+            z: a.x.mul_add(b.y, a.y.neg_mul_add(b.x, self.z)),
+        }
+    }
+
+    /// `self − a × b`.
+    #[inline(always)]
+    pub fn sub_cross(&self, a: &Self, b: &Self) -> Self {
+        V3 {
+            x: a.z.mul_add(b.y, a.y.neg_mul_add(b.z, self.x)),
+            y: a.x.mul_add(b.z, a.z.neg_mul_add(b.x, self.y)),
+            z: a.y.mul_add(b.x, a.x.neg_mul_add(b.y, self.z)),
+        }
+    }
+
+    /// `self + a s`.
+    #[inline(always)]
+    pub fn add_scaled(&self, a: &Self, s: L) -> Self {
+        V3 {
+            x: a.x.mul_add(s, self.x),
+            y: a.y.mul_add(s, self.y),
+            z: a.z.mul_add(s, self.z),
+        }
+    }
+
+    #[inline(always)]
+    pub fn dot(&self, o: &Self) -> L {
+        self.z.mul_add(o.z, self.y.mul_add(o.y, self.x * o.x))
+    }
+
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> L {
+        match k {
+            0 => self.x,
+            1 => self.y,
+            _ => self.z,
+        }
+    }
+
+    #[inline(always)]
+    pub fn get_mut(&mut self, k: usize) -> &mut L {
+        match k {
+            0 => &mut self.x,
+            1 => &mut self.y,
+            _ => &mut self.z,
+        }
+    }
+}
+
+impl<L: Lane> Add for V3<L> {
+    type Output = V3<L>;
+    #[inline(always)]
+    fn add(self, o: V3<L>) -> V3<L> {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+}
+
+impl<L: Lane> Sub for V3<L> {
+    type Output = V3<L>;
+    #[inline(always)]
+    fn sub(self, o: V3<L>) -> V3<L> {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+}
+
+impl<L: Lane> AddAssign for V3<L> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: V3<L>) {
+        self.x += o.x;
+        self.y += o.y;
+        self.z += o.z;
+    }
+}
+
+/// `m v` for a constant matrix `m` (rows).
+#[inline(always)]
+pub(crate) fn cmul<L: Lane>(m: &[[f64; 3]; 3], v: &V3<L>) -> V3<L> {
+    let row = |r: &[f64; 3]| {
+        L::splat(r[2]).mul_add(v.z, L::splat(r[1]).mul_add(v.y, L::splat(r[0]) * v.x))
+    };
+    V3 {
+        x: row(&m[0]),
+        y: row(&m[1]),
+        z: row(&m[2]),
+    }
+}
+
+/// A general 3×3 matrix of lanes, `m[row][column]`.
+#[derive(Clone, Copy)]
+pub(crate) struct M3<L> {
+    pub m: [[L; 3]; 3],
+}
+
+impl<L: Lane> M3<L> {
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> V3<L> {
+        V3 {
+            x: self.m[i][0],
+            y: self.m[i][1],
+            z: self.m[i][2],
+        }
+    }
+
+    #[inline(always)]
+    pub fn col(&self, j: usize) -> V3<L> {
+        V3 {
+            x: self.m[0][j],
+            y: self.m[1][j],
+            z: self.m[2][j],
+        }
+    }
+
+    #[inline(always)]
+    pub fn from_rows(r: [V3<L>; 3]) -> Self {
+        M3 {
+            m: [
+                [r[0].x, r[0].y, r[0].z],
+                [r[1].x, r[1].y, r[1].z],
+                [r[2].x, r[2].y, r[2].z],
+            ],
+        }
+    }
+
+    #[inline(always)]
+    pub fn from_cols(c: [V3<L>; 3]) -> Self {
+        M3 {
+            m: [
+                [c[0].x, c[1].x, c[2].x],
+                [c[0].y, c[1].y, c[2].y],
+                [c[0].z, c[1].z, c[2].z],
+            ],
+        }
+    }
+
+    /// `M v`.
+    #[inline(always)]
+    pub fn mul_vec(&self, v: &V3<L>) -> V3<L> {
+        V3 {
+            x: self.row(0).dot(v),
+            y: self.row(1).dot(v),
+            z: self.row(2).dot(v),
+        }
+    }
+
+    /// `Mᵀ v`.
+    #[inline(always)]
+    pub fn tr_mul_vec(&self, v: &V3<L>) -> V3<L> {
+        V3 {
+            x: self.col(0).dot(v),
+            y: self.col(1).dot(v),
+            z: self.col(2).dot(v),
+        }
+    }
+}
+
+/// A symmetric 3×3 matrix of lanes (upper triangle).
+#[derive(Clone, Copy)]
+pub(crate) struct S3<L> {
+    pub xx: L,
+    pub xy: L,
+    pub xz: L,
+    pub yy: L,
+    pub yz: L,
+    pub zz: L,
+}
+
+impl<L: Lane> S3<L> {
+    /// From a constant matrix (its upper triangle).
+    #[inline(always)]
+    pub fn splat(m: &[[f64; 3]; 3]) -> Self {
+        S3 {
+            xx: L::splat(m[0][0]),
+            xy: L::splat(m[0][1]),
+            xz: L::splat(m[0][2]),
+            yy: L::splat(m[1][1]),
+            yz: L::splat(m[1][2]),
+            zz: L::splat(m[2][2]),
+        }
+    }
+
+    #[inline(always)]
+    pub fn diagonal(d: L) -> Self {
+        let z = L::zero();
+        S3 {
+            xx: d,
+            xy: z,
+            xz: z,
+            yy: d,
+            yz: z,
+            zz: d,
+        }
+    }
+
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> V3<L> {
+        match i {
+            0 => V3 {
+                x: self.xx,
+                y: self.xy,
+                z: self.xz,
+            },
+            1 => V3 {
+                x: self.xy,
+                y: self.yy,
+                z: self.yz,
+            },
+            _ => V3 {
+                x: self.xz,
+                y: self.yz,
+                z: self.zz,
+            },
+        }
+    }
+
+    /// From a matrix that is symmetric up to rounding (its upper triangle).
+    #[inline(always)]
+    pub fn from_upper(m: &M3<L>) -> Self {
+        S3 {
+            xx: m.m[0][0],
+            xy: m.m[0][1],
+            xz: m.m[0][2],
+            yy: m.m[1][1],
+            yz: m.m[1][2],
+            zz: m.m[2][2],
+        }
+    }
+
+    #[inline(always)]
+    pub fn mul_vec(&self, v: &V3<L>) -> V3<L> {
+        V3 {
+            x: self.row(0).dot(v),
+            y: self.row(1).dot(v),
+            z: self.row(2).dot(v),
+        }
+    }
+
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &S3<L>) {
+        self.xx += o.xx;
+        self.xy += o.xy;
+        self.xz += o.xz;
+        self.yy += o.yy;
+        self.yz += o.yz;
+        self.zz += o.zz;
+    }
+}
+
+/// A spatial vector `[angular; linear]` of lanes (a motion `[ω; v]` or a force `[n; f]`).
+#[derive(Clone, Copy)]
+pub(crate) struct S6<L> {
+    pub ang: V3<L>,
+    pub lin: V3<L>,
+}
+
+impl<L: Lane> S6<L> {
+    #[inline(always)]
+    pub fn zero() -> Self {
+        S6 {
+            ang: V3::zero(),
+            lin: V3::zero(),
+        }
+    }
+
+    /// Motion cross product `self × m` (eq. 2.31).
+    #[inline(always)]
+    pub fn cross_motion(&self, m: &S6<L>) -> S6<L> {
+        S6 {
+            ang: self.ang.cross(&m.ang),
+            lin: self.ang.cross(&m.lin).add_cross(&self.lin, &m.ang),
+        }
+    }
+
+    /// `acc + self ×* f` (force cross product, eq. 2.32, accumulated).
+    #[inline(always)]
+    pub fn add_cross_force(&self, f: &S6<L>, acc: &S6<L>) -> S6<L> {
+        S6 {
+            ang: acc
+                .ang
+                .add_cross(&self.ang, &f.ang)
+                .add_cross(&self.lin, &f.lin),
+            lin: acc.lin.add_cross(&self.ang, &f.lin),
+        }
+    }
+
+    #[inline(always)]
+    pub fn dot(&self, o: &S6<L>) -> L {
+        let a = self.ang.dot(&o.ang);
+        self.lin
+            .z
+            .mul_add(o.lin.z, self.lin.y.mul_add(o.lin.y, self.lin.x.mul_add(o.lin.x, a)))
+    }
+
+    #[inline(always)]
+    pub fn scale(&self, s: L) -> S6<L> {
+        S6 {
+            ang: self.ang.scale(s),
+            lin: self.lin.scale(s),
+        }
+    }
+
+    /// `self + o s`.
+    #[inline(always)]
+    pub fn add_scaled(&self, o: &S6<L>, s: L) -> S6<L> {
+        S6 {
+            ang: self.ang.add_scaled(&o.ang, s),
+            lin: self.lin.add_scaled(&o.lin, s),
+        }
+    }
+}
+
+impl<L: Lane> Add for S6<L> {
+    type Output = S6<L>;
+    #[inline(always)]
+    fn add(self, o: S6<L>) -> S6<L> {
+        S6 {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
+    }
+}
+
+impl<L: Lane> AddAssign for S6<L> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: S6<L>) {
+        self.ang += o.ang;
+        self.lin += o.lin;
+    }
+}
+
+/// The structure of a transform's rotation `E`, the same in every lane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// `E = 1` (a prismatic joint whose placement does not rotate).
+    Identity,
+    /// `E = Rot_x(θ)ᵀ` (revolute about ±x, placement without rotation); `(cos, sin)` of `±q`.
+    X,
+    /// `E = Rot_y(θ)ᵀ`.
+    Y,
+    /// `E = Rot_z(θ)ᵀ`.
+    Z,
+    /// A general rotation, all nine entries.
+    Full,
+}
+
+/// A Plücker transform `B_X_A = rot(E) xlt(r)` of lanes (see [`crate::Transform`]). For the
+/// plane-rotation shapes only `e.m[0][0] = cos θ` and `e.m[0][1] = sin θ` are set; for
+/// [`Shape::Identity`] `e` is not used.
+#[derive(Clone, Copy)]
+pub(crate) struct XL<L> {
+    pub e: M3<L>,
+    pub r: V3<L>,
+}
+
+impl<L: Lane> XL<L> {
+    /// `E v`.
+    #[inline(always)]
+    pub fn rot(&self, sh: Shape, v: &V3<L>) -> V3<L> {
+        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
+        match sh {
+            Shape::Identity => *v,
+            Shape::X => V3 {
+                x: v.x,
+                y: c.mul_add(v.y, s * v.z),
+                z: c.mul_sub(v.z, s * v.y),
+            },
+            Shape::Y => V3 {
+                x: c.mul_sub(v.x, s * v.z),
+                y: v.y,
+                z: s.mul_add(v.x, c * v.z),
+            },
+            Shape::Z => V3 {
+                x: c.mul_add(v.x, s * v.y),
+                y: c.mul_sub(v.y, s * v.x),
+                z: v.z,
+            },
+            Shape::Full => self.e.mul_vec(v),
+        }
+    }
+
+    /// `Eᵀ v`.
+    #[inline(always)]
+    pub fn rot_t(&self, sh: Shape, v: &V3<L>) -> V3<L> {
+        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
+        match sh {
+            Shape::Identity => *v,
+            Shape::X => V3 {
+                x: v.x,
+                y: c.mul_sub(v.y, s * v.z),
+                z: s.mul_add(v.y, c * v.z),
+            },
+            Shape::Y => V3 {
+                x: c.mul_add(v.x, s * v.z),
+                y: v.y,
+                z: c.mul_sub(v.z, s * v.x),
+            },
+            Shape::Z => V3 {
+                x: c.mul_sub(v.x, s * v.y),
+                y: s.mul_add(v.x, c * v.y),
+                z: v.z,
+            },
+            Shape::Full => self.e.tr_mul_vec(v),
+        }
+    }
+
+    /// `X m = [E ω; E (v − r × ω)]`.
+    #[inline(always)]
+    pub fn apply_motion(&self, sh: Shape, m: &S6<L>) -> S6<L> {
+        S6 {
+            ang: self.rot(sh, &m.ang),
+            lin: self.rot(sh, &m.lin.sub_cross(&self.r, &m.ang)),
+        }
+    }
+
+    /// `Xᵀ f = [Eᵀ n + r × Eᵀ f; Eᵀ f]` (a force from the child frame to the parent's).
+    #[inline(always)]
+    pub fn transpose_apply_force(&self, sh: Shape, f: &S6<L>) -> S6<L> {
+        let lin = self.rot_t(sh, &f.lin);
+        S6 {
+            ang: self.rot_t(sh, &f.ang).add_cross(&self.r, &lin),
+            lin,
+        }
+    }
+
+    /// `Eᵀ M E` for a general `M`.
+    #[inline(always)]
+    pub fn congruence(&self, sh: Shape, m: &M3<L>) -> M3<L> {
+        if sh == Shape::Identity {
+            return *m;
+        }
+        // B = M E row by row (row_i(B) = (Eᵀ row_i(M)ᵀ)ᵀ), then Eᵀ B column by column.
+        let b = M3::from_rows([
+            self.rot_t(sh, &m.row(0)),
+            self.rot_t(sh, &m.row(1)),
+            self.rot_t(sh, &m.row(2)),
+        ]);
+        M3::from_cols([
+            self.rot_t(sh, &b.col(0)),
+            self.rot_t(sh, &b.col(1)),
+            self.rot_t(sh, &b.col(2)),
+        ])
+    }
+
+    /// `Eᵀ S E` for a symmetric `S`.
+    #[inline(always)]
+    pub fn congruence_sym(&self, sh: Shape, s: &S3<L>) -> S3<L> {
+        if sh == Shape::Identity {
+            return *s;
+        }
+        let b = M3::from_rows([
+            self.rot_t(sh, &s.row(0)),
+            self.rot_t(sh, &s.row(1)),
+            self.rot_t(sh, &s.row(2)),
+        ]);
+        let c0 = self.rot_t(sh, &b.col(0));
+        let c1 = self.rot_t(sh, &b.col(1));
+        let c2 = self.rot_t(sh, &b.col(2));
+        S3 {
+            xx: c0.x,
+            xy: c1.x,
+            xz: c2.x,
+            yy: c1.y,
+            yz: c2.y,
+            zz: c2.z,
+        }
+    }
+}
+
+/// A rigid-body inertia of lanes (the composite inertias of the CRBA): mass, first moment,
+/// rotational inertia about the frame origin (see [`crate::Inertia`]).
+#[derive(Clone, Copy)]
+pub(crate) struct InL<L> {
+    pub m: L,
+    pub h: V3<L>,
+    pub i: S3<L>,
+}
+
+impl<L: Lane> InL<L> {
+    /// In the parent frame, `Xᵀ I X` for `x = B_X_A` (see [`crate::Inertia::transform_to_parent`]):
+    /// `h_A = h' + m r`, `Ī_A = Ī' − [r]×[h']× − [h_A]×[r]×`, which with
+    /// `[a]×[b]× = b aᵀ − (a·b) 1` is the symmetric `Ī' − h' rᵀ − r h_Aᵀ + (r·h' + r·h_A) 1`.
+    #[inline(always)]
+    pub fn transform_to_parent(&self, sh: Shape, x: &XL<L>) -> InL<L> {
+        let hp = x.rot_t(sh, &self.h);
+        let ib = x.congruence_sym(sh, &self.i);
+        let r = &x.r;
+        let ha = r.scale(self.m) + hp;
+        let d = r.dot(&hp) + r.dot(&ha);
+        // t_ij = h'_i r_j + r_i h_A,j (symmetric).
+        let t = |i: usize, j: usize| hp.get(i).mul_add(r.get(j), r.get(i) * ha.get(j));
+        InL {
+            m: self.m,
+            h: ha,
+            i: S3 {
+                xx: ib.xx - t(0, 0) + d,
+                xy: ib.xy - t(0, 1),
+                xz: ib.xz - t(0, 2),
+                yy: ib.yy - t(1, 1) + d,
+                yz: ib.yz - t(1, 2),
+                zz: ib.zz - t(2, 2) + d,
+            },
+        }
+    }
+
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &InL<L>) {
+        self.m += o.m;
+        self.h += o.h;
+        self.i.add_assign(&o.i);
+    }
+
+    /// `I m = [Ī ω + h × v; m v − h × ω]`.
+    #[inline(always)]
+    pub fn mul_motion(&self, mo: &S6<L>) -> S6<L> {
+        S6 {
+            ang: self.i.mul_vec(&mo.ang).add_cross(&self.h, &mo.lin),
+            lin: mo.lin.scale(self.m).sub_cross(&self.h, &mo.ang),
+        }
+    }
+}
+
+/// An articulated-body inertia `[A H; Hᵀ M]` of lanes (see [`crate::ArticulatedInertia`]).
+#[derive(Clone, Copy)]
+pub(crate) struct AbL<L> {
+    pub a: S3<L>,
+    pub h: M3<L>,
+    pub m: S3<L>,
+}
+
+impl<L: Lane> AbL<L> {
+    /// `[A ω + H v; Hᵀ ω + M v]`.
+    #[inline(always)]
+    pub fn mul_motion(&self, mo: &S6<L>) -> S6<L> {
+        let hv = self.h.mul_vec(&mo.lin);
+        let htw = self.h.tr_mul_vec(&mo.ang);
+        S6 {
+            ang: self.a.mul_vec(&mo.ang) + hv,
+            lin: htw + self.m.mul_vec(&mo.lin),
+        }
+    }
+
+    /// `self − U Uᵀ / d` (eq. 7.40) with `inv_d = 1/d`.
+    #[inline(always)]
+    pub fn sub_outer(&mut self, u: &S6<L>, inv_d: L) {
+        let nd = u.ang.scale(inv_d);
+        let fd = u.lin.scale(inv_d);
+        let (n, f) = (&u.ang, &u.lin);
+        let a = &mut self.a;
+        a.xx = nd.x.neg_mul_add(n.x, a.xx);
+        a.xy = nd.x.neg_mul_add(n.y, a.xy);
+        a.xz = nd.x.neg_mul_add(n.z, a.xz);
+        a.yy = nd.y.neg_mul_add(n.y, a.yy);
+        a.yz = nd.y.neg_mul_add(n.z, a.yz);
+        a.zz = nd.z.neg_mul_add(n.z, a.zz);
+        for i in 0..3 {
+            let ndi = nd.get(i);
+            for j in 0..3 {
+                self.h.m[i][j] = ndi.neg_mul_add(f.get(j), self.h.m[i][j]);
+            }
+        }
+        let m = &mut self.m;
+        m.xx = fd.x.neg_mul_add(f.x, m.xx);
+        m.xy = fd.x.neg_mul_add(f.y, m.xy);
+        m.xz = fd.x.neg_mul_add(f.z, m.xz);
+        m.yy = fd.y.neg_mul_add(f.y, m.yy);
+        m.yz = fd.y.neg_mul_add(f.z, m.yz);
+        m.zz = fd.z.neg_mul_add(f.z, m.zz);
+    }
+
+    /// `Xᵀ I X` for `x = B_X_A`: with the blocks rotated (`A' = EᵀAE`, …) and `R = [r]×`,
+    /// `M_A = M'`, `H_A = H' + R M'`, `A_A = A' − H'R − (H'R)ᵀ − R M' R`.
+    #[inline(always)]
+    pub fn transform_to_parent(&self, sh: Shape, x: &XL<L>) -> AbL<L> {
+        let a = x.congruence_sym(sh, &self.a);
+        let h = x.congruence(sh, &self.h);
+        let m = x.congruence_sym(sh, &self.m);
+        let r = &x.r;
+        // Rows of H'R: row_i(H') × r. Columns of RM': r × row_j(M').
+        let hr = [h.row(0).cross(r), h.row(1).cross(r), h.row(2).cross(r)];
+        let rm = M3::from_cols([r.cross(&m.row(0)), r.cross(&m.row(1)), r.cross(&m.row(2))]);
+        // Rows of RM'R: row_i(RM') × r (symmetric: only the upper triangle is needed).
+        let rmr0 = rm.row(0).cross(r);
+        let rmr1 = rm.row(1).cross(r);
+        let rmr2z = {
+            let w = rm.row(2);
+            w.x.mul_sub(r.y, w.y * r.x)
+        };
+        let s = |a: L, hij: L, hji: L, rmr: L| a - (hij + hji) - rmr;
+        AbL {
+            a: S3 {
+                xx: s(a.xx, hr[0].x, hr[0].x, rmr0.x),
+                xy: s(a.xy, hr[0].y, hr[1].x, rmr0.y),
+                xz: s(a.xz, hr[0].z, hr[2].x, rmr0.z),
+                yy: s(a.yy, hr[1].y, hr[1].y, rmr1.y),
+                yz: s(a.yz, hr[1].z, hr[2].y, rmr1.z),
+                zz: s(a.zz, hr[2].z, hr[2].z, rmr2z),
+            },
+            h: M3 {
+                m: [
+                    [
+                        h.m[0][0] + rm.m[0][0],
+                        h.m[0][1] + rm.m[0][1],
+                        h.m[0][2] + rm.m[0][2],
+                    ],
+                    [
+                        h.m[1][0] + rm.m[1][0],
+                        h.m[1][1] + rm.m[1][1],
+                        h.m[1][2] + rm.m[1][2],
+                    ],
+                    [
+                        h.m[2][0] + rm.m[2][0],
+                        h.m[2][1] + rm.m[2][1],
+                        h.m[2][2] + rm.m[2][2],
+                    ],
+                ],
+            },
+            m,
+        }
+    }
+
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &AbL<L>) {
+        self.a.add_assign(&o.a);
+        for i in 0..3 {
+            for j in 0..3 {
+                self.h.m[i][j] += o.h.m[i][j];
+            }
+        }
+        self.m.add_assign(&o.m);
+    }
+}
