@@ -1,0 +1,252 @@
+"""rigidtree: rigid-body tree dynamics (RNEA, CRBA, ABA) from a Rust engine.
+
+The main class is :class:`Model`, an immutable kinematic tree fixed to the world at its root
+link, loaded from URDF (``Model.from_urdf``) or built in (``Model.builtin("hoap3-right")``).
+The algorithms are its methods::
+
+    import numpy as np
+    import rigidtree
+
+    model = rigidtree.Model.from_urdf("models/hoap3.urdf")
+    q = np.zeros(model.dof)
+    tau = model.rnea(q, q, q)                  # inverse dynamics, shape (dof,)
+    H = model.mass_matrix(q)                   # (dof, dof)
+    qdd = model.aba(q, q, tau)                 # forward dynamics
+    Q = np.random.default_rng(0).uniform(-1, 1, (10_000, model.dof))
+    TAU = model.rnea(Q, Q, Q)                  # a batch: (10000, dof), in parallel, GIL released
+
+Every method takes one state, arrays of shape ``(dof,)``, or a batch of ``N`` states, shape
+``(N, dof)``, and returns the matching shape. Conventions: SI units; joint order
+``model.joint_names``; spatial vectors ``[angular; linear]``; gravity ``(0, 0, -9.81)`` m/s² in
+the root frame unless set.
+
+Errors: ``ValueError`` for a wrong shape, dtype, NaN or infinity (naming the argument);
+:class:`ModelError` for a bad model description or an unknown name; :class:`DynamicsError` for a
+singular joint-space inertia in forward dynamics; :class:`TrajectoryError` for a malformed
+trajectory CSV file. All three are ``ValueError`` subclasses.
+
+Trajectory files (the CSV format of the ``rigidtree`` command line) are read and written by
+:func:`read_trajectory` and :func:`write_trajectory` as :class:`Trajectory` objects.
+
+Kinematics and balance: ``forward_kinematics`` (4×4 poses of every link and frame),
+``center_of_mass``, ``zmp`` (multibody zero-moment point) and ``support_wrench``.
+
+The HOAP-3 models and the paper's generators (``walk``, ``dance``) are in the submodule
+:mod:`rigidtree.hoap3`.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from ._rigidtree import (
+    DynamicsError,
+    Model,
+    ModelError,
+    TrajectoryError,
+    __version__,
+    _read_trajectory,
+    _write_trajectory,
+)
+
+__all__ = [
+    "Model",
+    "ModelError",
+    "DynamicsError",
+    "TrajectoryError",
+    "Trajectory",
+    "read_trajectory",
+    "write_trajectory",
+    "hoap3",
+    "__version__",
+]
+
+
+class Trajectory:
+    """A whole trajectory in memory: the content of one trajectory CSV file.
+
+    Attributes:
+        time: the ``time`` column, a float64 array of shape ``(N,)``, or ``None`` if the file
+            has no ``time`` column.
+        root: the ``root`` column (the link or frame each row's tree is fixed at), a list of
+            ``N`` str (``""`` for an empty field), or ``None`` if the file has none.
+        columns: the numeric column names (every column but ``time`` and ``root``) in file
+            order, e.g. ``"q:R_KN_joint"``; per-joint columns are ``"<quantity>:<joint>"`` with
+            quantity ``q``, ``qd``, ``qdd`` or ``tau``.
+        data: the numeric values, a float64 array of shape ``(N, len(columns))``.
+    """
+
+    __slots__ = ("time", "root", "columns", "data")
+
+    def __init__(
+        self,
+        columns: Sequence[str],
+        data: "np.typing.ArrayLike",
+        time: Optional["np.typing.ArrayLike"] = None,
+        root: Optional[Sequence[str]] = None,
+    ) -> None:
+        self.columns: List[str] = [str(c) for c in columns]
+        arr = np.asarray(data, dtype=np.float64)
+        if arr.ndim == 1 and arr.size == 0:
+            arr = arr.reshape(0, len(self.columns))
+        if arr.ndim != 2 or arr.shape[1] != len(self.columns):
+            raise ValueError(
+                f"data: expected shape (N, {len(self.columns)}) (one column per name in "
+                f"columns), got {arr.shape}"
+            )
+        self.data: np.ndarray = arr
+        self.time: Optional[np.ndarray] = (
+            None if time is None else np.asarray(time, dtype=np.float64)
+        )
+        if self.time is not None and self.time.shape != (arr.shape[0],):
+            raise ValueError(
+                f"time: expected shape ({arr.shape[0]},) (one per row of data), "
+                f"got {self.time.shape}"
+            )
+        self.root: Optional[List[str]] = None if root is None else [str(r) for r in root]
+        if self.root is not None and len(self.root) != arr.shape[0]:
+            raise ValueError(
+                f"root: expected {arr.shape[0]} names (one per row of data), got {len(self.root)}"
+            )
+
+    @classmethod
+    def from_quantities(
+        cls,
+        joints: Union[Sequence[str], Model],
+        time: Optional["np.typing.ArrayLike"] = None,
+        root: Optional[Sequence[str]] = None,
+        **quantities: "np.typing.ArrayLike",
+    ) -> "Trajectory":
+        """Builds a trajectory from per-joint arrays.
+
+        Args:
+            joints: the joint names (or a :class:`Model`, for its ``joint_names``).
+            time: optional ``(N,)`` times.
+            root: optional ``N`` root names.
+            **quantities: arrays of shape ``(N, len(joints))`` by quantity name, e.g.
+                ``q=Q, qd=QD, qdd=QDD``; they become columns ``"q:<joint>"`` and so on, in the
+                order given.
+
+        Example:
+            ``Trajectory.from_quantities(model, time=t, q=Q, qd=QD, qdd=QDD)``
+        """
+        names = list(joints.joint_names if isinstance(joints, Model) else joints)
+        columns: List[str] = []
+        blocks = []
+        rows = None
+        for quantity, values in quantities.items():
+            arr = np.asarray(values, dtype=np.float64)
+            if arr.ndim != 2 or arr.shape[1] != len(names):
+                raise ValueError(
+                    f"{quantity}: expected shape (N, {len(names)}), got {arr.shape}"
+                )
+            if rows is not None and arr.shape[0] != rows:
+                raise ValueError(f"{quantity}: expected {rows} rows, got {arr.shape[0]}")
+            rows = arr.shape[0]
+            columns.extend(f"{quantity}:{j}" for j in names)
+            blocks.append(arr)
+        if rows is None:
+            rows = 0 if time is None else len(np.asarray(time))
+        data = np.hstack(blocks) if blocks else np.zeros((rows, 0))
+        return cls(columns, data, time=time, root=root)
+
+    def __len__(self) -> int:
+        """The number of rows ``N``."""
+        return int(self.data.shape[0])
+
+    def __repr__(self) -> str:
+        return (
+            f"Trajectory(rows={len(self)}, columns={len(self.columns)}, "
+            f"time={'yes' if self.time is not None else 'no'}, "
+            f"root={'yes' if self.root is not None else 'no'})"
+        )
+
+    def column(self, name: str) -> np.ndarray:
+        """The numeric column ``name``, shape ``(N,)`` (a copy).
+
+        Raises:
+            KeyError: no such column.
+        """
+        try:
+            k = self.columns.index(name)
+        except ValueError:
+            raise KeyError(f"no column named {name!r}") from None
+        return self.data[:, k].copy()
+
+    def values(self, quantity: str, joints: Union[Iterable[str], Model]) -> np.ndarray:
+        """The columns ``"<quantity>:<joint>"`` for every joint, shape ``(N, len(joints))``.
+
+        Args:
+            quantity: ``"q"``, ``"qd"``, ``"qdd"``, ``"tau"``, ...
+            joints: joint names in the order wanted, or a :class:`Model` (its
+                ``joint_names``), so that ``traj.values("q", model)`` is ready for
+                ``model.rnea``.
+
+        Raises:
+            KeyError: some columns are missing (all of them are named).
+        """
+        names = list(joints.joint_names if isinstance(joints, Model) else joints)
+        index = {c: k for k, c in enumerate(self.columns)}
+        wanted = [f"{quantity}:{j}" for j in names]
+        missing = [c for c in wanted if c not in index]
+        if missing:
+            raise KeyError("missing columns " + ", ".join(repr(c) for c in missing))
+        return np.ascontiguousarray(self.data[:, [index[c] for c in wanted]])
+
+    def to_dict(self) -> Dict[str, object]:
+        """``{"time": ..., "root": ..., "columns": ..., "data": ...}``."""
+        return {"time": self.time, "root": self.root, "columns": self.columns, "data": self.data}
+
+
+def read_trajectory(path: Union[str, "os.PathLike[str]"]) -> Trajectory:
+    """Reads a trajectory CSV file (the ``rigidtree`` command line's format) into memory.
+
+    The file needs a header row; ``time`` and ``root`` columns are optional; every other column
+    must hold finite numbers in every row.
+
+    Raises:
+        TrajectoryError: the file breaks the format (the message names file, line and column).
+        FileNotFoundError, OSError: the file cannot be read.
+    """
+    time, root, columns, data = _read_trajectory(os.fspath(path))
+    return Trajectory(columns, data, time=time, root=root)
+
+
+def write_trajectory(
+    path: Union[str, "os.PathLike[str]"],
+    trajectory: Union[Trajectory, Mapping[str, object]],
+) -> None:
+    """Writes a trajectory CSV file atomically (a failed write leaves no file).
+
+    Columns are ``time`` (if present), ``root`` (if present), then ``trajectory.columns``;
+    numbers are written in the shortest form that reads back to the same float64, so
+    ``read_trajectory(write_trajectory(...))`` is lossless.
+
+    Args:
+        path: the output file (``"-"`` is standard output).
+        trajectory: a :class:`Trajectory`, or a mapping with keys ``columns``, ``data`` and
+            optionally ``time`` and ``root``.
+
+    Raises:
+        ValueError: shapes do not fit (``data`` is not ``(N, len(columns))``, ...).
+        TrajectoryError: a value is NaN or infinite.
+        OSError: the file cannot be written.
+    """
+    if not isinstance(trajectory, Trajectory):
+        if not isinstance(trajectory, Mapping):
+            raise TypeError("trajectory: expected a Trajectory or a mapping")
+        trajectory = Trajectory(
+            trajectory["columns"],  # type: ignore[arg-type]
+            trajectory["data"],  # type: ignore[arg-type]
+            time=trajectory.get("time"),  # type: ignore[arg-type]
+            root=trajectory.get("root"),  # type: ignore[arg-type]
+        )
+    _write_trajectory(
+        os.fspath(path), trajectory.time, trajectory.root, trajectory.columns, trajectory.data
+    )
+
+
+from . import hoap3  # noqa: E402  (the submodule needs Model defined above)

@@ -1,0 +1,66 @@
+//! The `rigidtree` Python package's native module, `rigidtree._rigidtree` (built by maturin;
+//! see `crates/py/pyproject.toml`). The public Python API is re-exported by
+//! `python/rigidtree/__init__.py` and typed in `__init__.pyi`.
+//!
+//! Every argument is validated here before any engine call (the engine asserts on lengths), so
+//! no Rust panic reaches Python; batches go through `spatial::batch` with the GIL released.
+use pyo3::prelude::*;
+
+mod convert;
+mod errors;
+mod generators;
+mod model;
+mod par;
+mod trajectory;
+mod transform;
+
+/// Rigid-body tree dynamics (RNEA, CRBA, ABA) of the rigidtree engine.
+#[pymodule]
+#[pyo3(name = "_rigidtree")]
+fn rigidtree_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<model::PyModel>()?;
+    m.add("ModelError", py.get_type::<errors::ModelError>())?;
+    m.add("DynamicsError", py.get_type::<errors::DynamicsError>())?;
+    m.add("TrajectoryError", py.get_type::<errors::TrajectoryError>())?;
+    m.add_function(wrap_pyfunction!(model::model_from_recipe, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::write_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(generators::walk_py, m)?)?;
+    m.add_function(wrap_pyfunction!(generators::walk_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(generators::dance_py, m)?)?;
+    m.add_function(wrap_pyfunction!(generators::dance_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(batch_backend, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
+
+/// Test and benchmark hook: with `name` (`"auto"`, `"scalar"`, `"lanes4"`, `"lanes8"`), makes
+/// every later batch call of the process use that evaluation backend of `spatial::batch`;
+/// returns the backend in use. `"scalar"` makes a batch bit-identical to a loop of single calls;
+/// the lane backends (x86-64 with AVX2 and FMA) agree with it to rounding.
+#[pyfunction]
+#[pyo3(name = "_batch_backend", signature = (name=None))]
+fn batch_backend(name: Option<&str>) -> PyResult<&'static str> {
+    use spatial::simd::{active_backend, force_backend, Backend};
+    if let Some(name) = name {
+        let b = match name {
+            "auto" => Backend::Auto,
+            "scalar" => Backend::Scalar,
+            "lanes4" => Backend::Lanes4,
+            "lanes8" => Backend::Lanes8,
+            other => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "backend: expected \"auto\", \"scalar\", \"lanes4\" or \"lanes8\", got {other:?}"
+            )))
+            }
+        };
+        force_backend(b);
+    }
+    Ok(match active_backend() {
+        Backend::Auto => "auto",
+        Backend::Scalar => "scalar",
+        Backend::Lanes4 => "lanes4",
+        Backend::Lanes8 => "lanes8",
+    })
+}

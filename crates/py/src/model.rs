@@ -1,0 +1,1130 @@
+//! The Python `Model` class: an immutable kinematic tree and the dynamics algorithms as methods.
+use crate::convert::{self, detached_fill, matrices_out, rows_out};
+use crate::errors::{dynamics_error, model_error};
+use crate::par::for_each_sample;
+use nalgebra::Vector3;
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, ToPyArray};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use spatial::batch::{self, ForwardMethod};
+use spatial::{Data, Force, Location, Model as SpModel, Pose, Transform};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+/// Where a model came from and what was done to it: enough to rebuild it (pickling).
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// URDF text.
+    Urdf(String),
+    /// A built-in model name.
+    Builtin(String),
+}
+
+/// One transformation applied after loading.
+#[derive(Clone, Debug)]
+pub enum Step {
+    Reroot(String),
+    Lock(Vec<(String, f64)>),
+    Gravity([f64; 3]),
+}
+
+/// A rigid-body tree (immutable).
+///
+/// Build one with ``Model.from_urdf(path)`` or ``Model.builtin(name)``; ``reroot``, ``lock``
+/// and ``with_gravity`` return new models. The root link is fixed to the world and its frame is
+/// the world frame. Joint order (the columns of ``q``, ``qd``, ``qdd``, ``tau``) is
+/// ``joint_names``; every moving body has exactly one joint, so ``nbodies == dof``.
+///
+/// Every dynamics method takes one state (arrays of shape ``(dof,)``) or a batch of ``N``
+/// states (shape ``(N, dof)``, any strides or memory order) and returns results of the matching
+/// shape. Inputs may be float64 or any dtype numpy converts to it without loss (bool, integers,
+/// float16/32); complex, object and string arrays are refused. A batch runs in parallel on all
+/// cores with the GIL released (the same Rust batch path as the ``rigidtree`` command line). On
+/// CPUs with AVX2 and FMA the engine evaluates a batch several states at a time in SIMD lanes,
+/// so results agree with a loop of single calls to rounding (about 1e-15 relative for inverse
+/// dynamics and the mass matrix, more for forward dynamics of ill-conditioned models) rather
+/// than bit for bit; they do not depend on the number of threads. Do not modify an input array
+/// from another thread while a call that uses it is running.
+///
+/// Errors: a wrong shape, a refused dtype, NaN or infinity raise ``ValueError`` naming the
+/// argument; a singular joint-space inertia in forward dynamics raises ``DynamicsError``.
+#[pyclass(frozen, module = "rigidtree", name = "Model")]
+pub struct PyModel {
+    pub(crate) model: Arc<SpModel>,
+    pool: Mutex<Vec<Data>>,
+    source: Option<Source>,
+    steps: Vec<Step>,
+}
+
+impl PyModel {
+    pub fn new(model: SpModel, source: Option<Source>, steps: Vec<Step>) -> PyModel {
+        PyModel {
+            model: Arc::new(model),
+            pool: Mutex::new(Vec::new()),
+            source,
+            steps,
+        }
+    }
+
+    fn derived(&self, model: SpModel, step: Step) -> PyModel {
+        let mut steps = self.steps.clone();
+        steps.push(step);
+        PyModel::new(model, self.source.clone(), steps)
+    }
+
+    /// Runs `f` with a workspace from the pool (one state at a time per caller).
+    fn with_data<R>(&self, f: impl FnOnce(&SpModel, &mut Data) -> R) -> R {
+        let taken = self.pool.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        let mut data = taken.unwrap_or_else(|| Data::new(&self.model));
+        let r = f(&self.model, &mut data);
+        self.pool
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(data);
+        r
+    }
+
+    fn n(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// All link and frame names, in the order of `forward_kinematics`: root, moving links, frames.
+    fn all_frame_names(&self) -> Vec<String> {
+        let m = &self.model;
+        let mut names = Vec::with_capacity(1 + m.dof() + m.frames().len());
+        names.push(m.root_name().to_string());
+        names.extend(m.bodies().iter().map(|b| b.name.clone()));
+        names.extend(m.frames().iter().map(|f| f.name.clone()));
+        names
+    }
+
+    fn all_locations(&self) -> Vec<Location> {
+        let m = &self.model;
+        let mut locs = Vec::with_capacity(1 + m.dof() + m.frames().len());
+        locs.push(Location::Root);
+        locs.extend((0..m.dof()).map(Location::Body));
+        locs.extend((0..m.frames().len()).map(Location::Frame));
+        locs
+    }
+
+    fn rnea_impl<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let f = match f_ext {
+            Some(f) if !f.is_none() => Some(convert::forces(f, n, s.batch, "q")?),
+            _ => None,
+        };
+        let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
+        match (s.batch, f) {
+            (None, None) => Ok(self.with_data(|m, d| {
+                PyArray1::from_slice(py, spatial::rnea(m, d, q, qd, qdd, None)).into_any()
+            })),
+            (None, Some(f)) => {
+                let forces = to_forces(&self.model, f.slice());
+                Ok(self.with_data(|m, d| {
+                    PyArray1::from_slice(py, spatial::rnea(m, d, q, qd, qdd, Some(&forces)))
+                        .into_any()
+                }))
+            }
+            (Some(samples), None) => {
+                let model: &SpModel = &self.model;
+                let (tau, ()) = detached_fill(py, &[samples, n], |out| {
+                    batch::inverse_dynamics(model, q, qd, qdd, out)
+                });
+                Ok(tau)
+            }
+            (Some(samples), Some(f)) => {
+                let model: &SpModel = &self.model;
+                let fs = f.slice();
+                let (tau, r) = detached_fill(py, &[samples, n], |tau| {
+                    for_each_sample(model, samples, n, tau, |d, k, out| {
+                        let r = k * n..(k + 1) * n;
+                        let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
+                        let t = spatial::rnea(
+                            model,
+                            d,
+                            &q[r.clone()],
+                            &qd[r.clone()],
+                            &qdd[r],
+                            Some(&forces),
+                        );
+                        out.copy_from_slice(t);
+                        Ok(())
+                    })
+                });
+                r.expect("inverse dynamics cannot fail");
+                Ok(tau)
+            }
+        }
+    }
+
+    fn crba_impl<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q)], n)?;
+        let q = s.slice(0);
+        match s.batch {
+            None => self.with_data(|m, d| {
+                let h = spatial::crba(m, d, q);
+                Ok(ArrayView2::from_shape((n, n), h.as_slice())
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?
+                    .to_pyarray(py)
+                    .into_any())
+            }),
+            Some(samples) => {
+                let model: &SpModel = &self.model;
+                let (h, ()) =
+                    detached_fill(py, &[samples, n, n], |h| batch::mass_matrix(model, q, h));
+                Ok(h)
+            }
+        }
+    }
+
+    fn fd_impl<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        method: &str,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = match method {
+            "aba" => ForwardMethod::Aba,
+            "crba" => ForwardMethod::Crba,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "method: expected \"aba\" or \"crba\", got {other:?}"
+                )))
+            }
+        };
+        let n = self.n();
+        let s = convert::states(&[("q", q), ("qd", qd), ("tau", tau)], n)?;
+        let f = match f_ext {
+            Some(f) if !f.is_none() => Some(convert::forces(f, n, s.batch, "q")?),
+            _ => None,
+        };
+        let (q, qd, tau) = (s.slice(0), s.slice(1), s.slice(2));
+        let one =
+            |m: &SpModel, d: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], f: Option<&[Force]>| {
+                match method {
+                    ForwardMethod::Aba => spatial::aba(m, d, q, qd, tau, f).map(|x| x.to_vec()),
+                    ForwardMethod::Crba => {
+                        spatial::forward_dynamics_crba(m, d, q, qd, tau, f).map(|x| x.to_vec())
+                    }
+                }
+            };
+        match (s.batch, f) {
+            (None, f) => {
+                let forces = f.map(|f| to_forces(&self.model, f.slice()));
+                let qdd = self
+                    .with_data(|m, d| one(m, d, q, qd, tau, forces.as_deref()))
+                    .map_err(|e| dynamics_error(py, &e, None))?;
+                rows_out(py, None, n, qdd)
+            }
+            (Some(samples), None) => {
+                let model: &SpModel = &self.model;
+                let (qdd, r) = detached_fill(py, &[samples, n], |qdd| {
+                    batch::forward_dynamics(model, method, q, qd, tau, qdd)
+                });
+                r.map_err(|e| dynamics_error(py, &e.error, Some(e.sample)))?;
+                Ok(qdd)
+            }
+            (Some(samples), Some(f)) => {
+                let model: &SpModel = &self.model;
+                let fs = f.slice();
+                let (qdd, r) = detached_fill(py, &[samples, n], |qdd| {
+                    for_each_sample(model, samples, n, qdd, |d, k, out| {
+                        let r = k * n..(k + 1) * n;
+                        let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
+                        let x = one(
+                            model,
+                            d,
+                            &q[r.clone()],
+                            &qd[r.clone()],
+                            &tau[r],
+                            Some(&forces),
+                        )?;
+                        out.copy_from_slice(&x);
+                        Ok(())
+                    })
+                });
+                r.map_err(|(k, e)| dynamics_error(py, &e, Some(k)))?;
+                Ok(qdd)
+            }
+        }
+    }
+}
+
+/// Per-body spatial forces from a flat `[angular; linear]` row of `nbodies × 6` values given in
+/// each link's own frame, re-expressed in the engine's body (joint) frames. The two differ only
+/// on the reversed joints of a re-rooted model (`Body::link_offset = L_X_B`, so
+/// `f_B = (L_X_B)ᵀ f_L`).
+fn to_forces(model: &SpModel, x: &[f64]) -> Vec<Force> {
+    x.chunks_exact(6)
+        .zip(model.bodies())
+        .map(|(c, b)| {
+            let f = Force::new(
+                Vector3::new(c[0], c[1], c[2]),
+                Vector3::new(c[3], c[4], c[5]),
+            );
+            if b.link_offset == Transform::IDENTITY {
+                f
+            } else {
+                b.link_offset.transpose_apply_force(&f)
+            }
+        })
+        .collect()
+}
+
+/// A pose as a row-major 4 × 4 homogeneous matrix.
+fn pose16(p: &Pose, out: &mut [f64]) {
+    for r in 0..3 {
+        for c in 0..3 {
+            out[r * 4 + c] = p.rotation[(r, c)];
+        }
+        out[r * 4 + 3] = p.translation[r];
+    }
+    out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+}
+
+fn limit_or(v: Option<f64>, default: f64) -> f64 {
+    v.unwrap_or(default)
+}
+
+fn load_urdf(py: Python<'_>, path: &PathBuf) -> PyResult<(SpModel, String)> {
+    let imported = spatial::model::urdf::from_file_with(path, &Default::default())
+        .map_err(|e| model_error(e.to_string()))?;
+    for w in &imported.warnings {
+        let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        let msg = std::ffi::CString::new(format!("{}: {w}", path.display()))
+            .unwrap_or_else(|_| c"URDF import warning".to_owned());
+        PyErr::warn(py, &category, &msg, 2)?;
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| model_error(format!("{}: cannot read: {e}", path.display())))?;
+    Ok((imported.model, text))
+}
+
+/// Extracts `{joint name: value}` (any mapping, or an iterable of pairs) with finite values.
+fn lock_values(obj: &Bound<'_, PyAny>) -> PyResult<Vec<(String, f64)>> {
+    let items: Vec<(String, f64)> = if let Ok(d) = obj.cast::<PyDict>() {
+        d.iter()
+            .map(|(k, v)| -> PyResult<(String, f64)> {
+                let k: String = k
+                    .extract()
+                    .map_err(|_| PyValueError::new_err("lock: keys must be joint names (str)"))?;
+                let v: f64 = v.extract().map_err(|_| {
+                    PyValueError::new_err(format!("lock: value of {k:?} must be a number"))
+                })?;
+                Ok((k, v))
+            })
+            .collect::<PyResult<_>>()?
+    } else if obj.hasattr("items")? {
+        let items = obj.call_method0("items")?;
+        let mut out = Vec::new();
+        for item in items.try_iter()? {
+            out.push(item?.extract::<(String, f64)>().map_err(|_| {
+                PyValueError::new_err("lock: expected a mapping of joint name to number")
+            })?);
+        }
+        out
+    } else {
+        return Err(PyValueError::new_err(
+            "lock: expected a dict of joint name to position",
+        ));
+    };
+    for (k, v) in &items {
+        if !v.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "lock: value of {k:?} is NaN or infinite"
+            )));
+        }
+    }
+    Ok(items)
+}
+
+fn apply_step(model: &SpModel, step: &Step) -> PyResult<SpModel> {
+    match step {
+        Step::Reroot(link) => crate::transform::reroot(model, link),
+        Step::Lock(values) => crate::transform::lock(model, values),
+        Step::Gravity(g) => Ok(model.with_gravity(Vector3::new(g[0], g[1], g[2]))),
+    }
+}
+
+/// Rebuilds a pickled model (see `Model.__reduce__`).
+#[pyfunction]
+#[pyo3(name = "_model_from_recipe")]
+pub fn model_from_recipe(
+    kind: &str,
+    payload: &str,
+    steps: &Bound<'_, PyList>,
+) -> PyResult<PyModel> {
+    let (mut model, source) = match kind {
+        "urdf" => (
+            spatial::model::urdf::from_str(payload).map_err(|e| model_error(e.to_string()))?,
+            Source::Urdf(payload.to_string()),
+        ),
+        "builtin" => (
+            crate::transform::builtin(payload)?,
+            Source::Builtin(payload.to_string()),
+        ),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "unknown model source {other:?}"
+            )))
+        }
+    };
+    let mut done = Vec::new();
+    for item in steps.iter() {
+        let (op, arg): (String, Bound<'_, PyAny>) = item.extract()?;
+        let step = match op.as_str() {
+            "reroot" => Step::Reroot(arg.extract()?),
+            "lock" => Step::Lock(arg.extract()?),
+            "gravity" => Step::Gravity(arg.extract()?),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "unknown model step {other:?}"
+                )))
+            }
+        };
+        model = apply_step(&model, &step)?;
+        done.push(step);
+    }
+    Ok(PyModel::new(model, Some(source), done))
+}
+
+#[pymethods]
+impl PyModel {
+    /// Loads a URDF file.
+    ///
+    /// Args:
+    ///     path: the URDF file (``str`` or ``os.PathLike``).
+    ///     root: if given, the link or frame to fix to the world instead of the URDF's root
+    ///         (see ``reroot``).
+    ///     lock: if given, ``{joint name: position}`` of joints to weld at that position (see
+    ///         ``lock``), applied before ``root``; positions in the URDF's joint convention.
+    ///     gravity: if given, gravity in m/s² in the final root frame; default ``(0, 0, -9.81)``.
+    ///
+    /// Raises:
+    ///     ModelError: the file cannot be read, or the URDF is malformed or not supported
+    ///         (floating or planar joints, several roots, non-positive inertia, ...), or a
+    ///         ``root``/``lock`` name is unknown. The message is the engine's, naming the
+    ///         element at fault.
+    ///
+    /// Warnings about the file (``<mimic>`` joints, inertias breaking the triangle
+    /// inequality) are issued as ``UserWarning``.
+    #[staticmethod]
+    #[pyo3(signature = (path, root=None, lock=None, gravity=None))]
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        root: Option<String>,
+        lock: Option<&Bound<'_, PyAny>>,
+        gravity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyModel> {
+        let (mut model, text) = load_urdf(py, &path)?;
+        let mut steps = Vec::new();
+        if let Some(lock) = lock.filter(|l| !l.is_none()) {
+            steps.push(Step::Lock(lock_values(lock)?));
+        }
+        if let Some(root) = root {
+            steps.push(Step::Reroot(root));
+        }
+        if let Some(g) = gravity.filter(|g| !g.is_none()) {
+            steps.push(Step::Gravity(convert::gravity(g)?));
+        }
+        for step in &steps {
+            model = apply_step(&model, step)?;
+        }
+        Ok(PyModel::new(model, Some(Source::Urdf(text)), steps))
+    }
+
+    /// A built-in HOAP-3 model: ``"hoap3"`` (whole body, fixed at the waist),
+    /// ``"hoap3-upper"``, ``"hoap3-right"`` or ``"hoap3-left"``.
+    ///
+    /// Raises:
+    ///     ModelError: unknown name.
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<PyModel> {
+        let model = crate::transform::builtin(name)?;
+        Ok(PyModel::new(
+            model,
+            Some(Source::Builtin(name.to_string())),
+            Vec::new(),
+        ))
+    }
+
+    /// The names accepted by ``Model.builtin``.
+    #[staticmethod]
+    fn builtin_names() -> Vec<String> {
+        crate::transform::builtin_names()
+    }
+
+    /// A new model fixed to the world at ``link`` (a link or frame name) instead of the
+    /// current root. Joints between the old and new root are reversed.
+    ///
+    /// Raises:
+    ///     ModelError: no such link or frame.
+    fn reroot(&self, link: &str) -> PyResult<PyModel> {
+        let step = Step::Reroot(link.to_string());
+        Ok(self.derived(apply_step(&self.model, &step)?, step))
+    }
+
+    /// A new model with the given joints welded: ``{joint name: position}``. The locked
+    /// joints disappear from ``joint_names`` (``dof`` drops by ``len(positions)``); their
+    /// child links become frames of the parent body.
+    ///
+    /// Raises:
+    ///     ModelError: unknown joint name.
+    ///     ValueError: a position is not a finite number.
+    fn lock(&self, positions: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let step = Step::Lock(lock_values(positions)?);
+        Ok(self.derived(apply_step(&self.model, &step)?, step))
+    }
+
+    /// A new model with another gravity vector (m/s², root coordinates).
+    fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let g = convert::gravity(gravity)?;
+        let step = Step::Gravity(g);
+        Ok(self.derived(apply_step(&self.model, &step)?, step))
+    }
+
+    /// The model as URDF text that other tools (e.g. Pinocchio's ``buildModelFromXML``) load
+    /// with the same dynamics: one link per body at its joint frame, fixed frames as massless
+    /// links, and, when gravity is not along -z of the root, a massless root link ``world``
+    /// (z up) welded to the root.
+    #[pyo3(signature = (robot_name="rigidtree"))]
+    fn to_urdf(&self, robot_name: &str) -> String {
+        spatial::model::export::to_urdf(&self.model, robot_name)
+    }
+
+    /// Number of degrees of freedom (= number of moving bodies, ``nbodies``).
+    #[getter]
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// Number of moving bodies (= ``dof``); the first axis of ``f_ext``.
+    #[getter]
+    fn nbodies(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// Joint names in model order: the column order of ``q``, ``qd``, ``qdd`` and ``tau``.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model.joint_names().map(str::to_string).collect()
+    }
+
+    /// Moving link (body) names in model order: body ``i`` is moved by joint ``i``; the row
+    /// order of ``f_ext``.
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.model.bodies().iter().map(|b| b.name.clone()).collect()
+    }
+
+    /// Every name ``forward_kinematics`` reports, in its order: the root link, the moving
+    /// links, then the fixed frames (welded links such as soles and hands).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.all_frame_names()
+    }
+
+    /// The root link's name (the link fixed to the world; its frame is the world frame).
+    #[getter]
+    fn root(&self) -> String {
+        self.model.root_name().to_string()
+    }
+
+    /// Total mass in kg of all links, the root link included.
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.model.total_mass()
+    }
+
+    /// Gravity in m/s², root coordinates, shape ``(3,)``.
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let g = self.model.gravity();
+        PyArray1::from_slice(py, &[g.x, g.y, g.z])
+    }
+
+    /// Position limits as ``{joint name: (lower, upper)}`` in model order (rad or m);
+    /// ``(-inf, inf)`` for a joint without limits (e.g. a URDF ``continuous`` joint).
+    #[getter]
+    fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for b in self.model.bodies() {
+            let [lo, hi] = b
+                .limits
+                .position
+                .unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+            d.set_item(&b.joint_name, (lo, hi))?;
+        }
+        Ok(d)
+    }
+
+    /// Position limits as an array of shape ``(dof, 2)``: ``[:, 0]`` lower, ``[:, 1]`` upper;
+    /// ``-inf``/``inf`` where not given.
+    #[getter]
+    fn position_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let mut v = Vec::with_capacity(2 * self.n());
+        for b in self.model.bodies() {
+            let [lo, hi] = b
+                .limits
+                .position
+                .unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+            v.push(lo);
+            v.push(hi);
+        }
+        let a = Array2::from_shape_vec((self.n(), 2), v)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py).into_any())
+    }
+
+    /// Largest joint speeds |qd| (rad/s or m/s), shape ``(dof,)``; ``inf`` where not given.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = self
+            .model
+            .bodies()
+            .iter()
+            .map(|b| limit_or(b.limits.velocity, f64::INFINITY))
+            .collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// Largest joint efforts |tau| (N·m or N), shape ``(dof,)``; ``inf`` where not given.
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = self
+            .model
+            .bodies()
+            .iter()
+            .map(|b| limit_or(b.limits.effort, f64::INFINITY))
+            .collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// Index of a joint in model order.
+    ///
+    /// Raises:
+    ///     ValueError: no joint of that name.
+    fn joint_index(&self, name: &str) -> PyResult<usize> {
+        self.model
+            .joint_index(name)
+            .ok_or_else(|| PyValueError::new_err(format!("no joint named {name:?}")))
+    }
+
+    /// Inverse dynamics (RNEA): ``tau = H(q) qdd + C(q, qd) - sum_i J_i(q)^T f_ext_i``.
+    ///
+    /// Args:
+    ///     q, qd, qdd: joint positions, velocities, accelerations; shape ``(dof,)`` or
+    ///         ``(N, dof)`` (all three the same).
+    ///     f_ext: optional external spatial forces acting on the moving bodies, one per body in
+    ///         ``link_names`` order, each ``[moment; force]`` (``[angular; linear]``, N·m and N)
+    ///         expressed in that link's own frame (the frame ``forward_kinematics`` reports for
+    ///         it) with the moment about that frame's origin; shape ``(nbodies, 6)``, or
+    ///         ``(N, nbodies, 6)`` with a batch. A force on the root link has no effect (the
+    ///         root is fixed) and is not part of ``f_ext``.
+    ///
+    /// Returns:
+    ///     Joint torques/forces ``tau``, shape ``(dof,)`` or ``(N, dof)``.
+    #[pyo3(signature = (q, qd, qdd, f_ext=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.rnea_impl(py, q, qd, qdd, f_ext)
+    }
+
+    /// Alias of ``inverse_dynamics`` (Recursive Newton-Euler Algorithm).
+    #[pyo3(signature = (q, qd, qdd, f_ext=None))]
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.rnea_impl(py, q, qd, qdd, f_ext)
+    }
+
+    /// Joint-space inertia matrix ``H(q)`` (CRBA), symmetric positive definite.
+    ///
+    /// Args:
+    ///     q: joint positions, shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Returns:
+    ///     ``H``, shape ``(dof, dof)`` or ``(N, dof, dof)``.
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.crba_impl(py, q)
+    }
+
+    /// Alias of ``mass_matrix`` (Composite Rigid Body Algorithm).
+    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.crba_impl(py, q)
+    }
+
+    /// Coriolis, centrifugal and gravity torques ``C(q, qd) = ID(q, qd, 0)``.
+    ///
+    /// Args:
+    ///     q, qd: shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Returns:
+    ///     shape ``(dof,)`` or ``(N, dof)``.
+    fn nonlinear_effects<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q), ("qd", qd)], n)?;
+        let (q, qd) = (s.slice(0), s.slice(1));
+        match s.batch {
+            None => Ok(self.with_data(|m, d| {
+                PyArray1::from_slice(py, spatial::nonlinear_effects(m, d, q, qd, None)).into_any()
+            })),
+            Some(samples) => {
+                let model: &SpModel = &self.model;
+                let (c, ()) = detached_fill(py, &[samples, n], |c| {
+                    batch::nonlinear_effects_batch(model, q, qd, c)
+                });
+                Ok(c)
+            }
+        }
+    }
+
+    /// Gravity torques ``G(q) = ID(q, 0, 0)``: the torques that hold the model still.
+    ///
+    /// Args:
+    ///     q: shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Returns:
+    ///     shape ``(dof,)`` or ``(N, dof)``.
+    fn gravity_torques<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q)], n)?;
+        let q = s.slice(0);
+        match s.batch {
+            None => Ok(self.with_data(|m, d| {
+                PyArray1::from_slice(py, spatial::gravity_torques(m, d, q)).into_any()
+            })),
+            Some(samples) => {
+                let model: &SpModel = &self.model;
+                let (g, ()) = detached_fill(py, &[samples, n], |g| {
+                    batch::gravity_torques_batch(model, q, g)
+                });
+                Ok(g)
+            }
+        }
+    }
+
+    /// Forward dynamics: ``qdd = H(q)^-1 (tau - C(q, qd) + sum_i J_i^T f_ext_i)``.
+    ///
+    /// Args:
+    ///     q, qd, tau: shape ``(dof,)`` or ``(N, dof)`` (all three the same).
+    ///     method: ``"aba"`` (Articulated Body Algorithm, default) or ``"crba"`` (mass matrix
+    ///         and sparse LTDL solve); they agree to rounding.
+    ///     f_ext: optional external forces, as in ``inverse_dynamics``.
+    ///
+    /// Returns:
+    ///     Joint accelerations ``qdd``, shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Raises:
+    ///     DynamicsError: the joint-space inertia is singular; the message names the joint
+    ///         (attribute ``joint``) and, in a batch, the first failing sample (``sample``).
+    #[pyo3(signature = (q, qd, tau, method="aba", f_ext=None))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        method: &str,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.fd_impl(py, q, qd, tau, method, f_ext)
+    }
+
+    /// Alias of ``forward_dynamics(q, qd, tau, method="aba", f_ext=f_ext)``.
+    #[pyo3(signature = (q, qd, tau, f_ext=None))]
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.fd_impl(py, q, qd, tau, "aba", f_ext)
+    }
+
+    /// World (root-frame) poses as 4 × 4 homogeneous matrices ``[[R, p], [0, 0, 0, 1]]``:
+    /// a point with coordinates ``x`` in the frame is at ``R @ x + p`` in the world.
+    ///
+    /// Args:
+    ///     q: shape ``(dof,)`` or ``(N, dof)``.
+    ///     frame: if given, only this link or frame.
+    ///
+    /// Returns:
+    ///     With ``frame=None``, a dict ``{name: pose}`` over ``frame_names`` (root, moving
+    ///     links, fixed frames); each pose has shape ``(4, 4)``, or ``(N, 4, 4)`` for a batch.
+    ///     With ``frame``, that one pose.
+    ///
+    /// Raises:
+    ///     ValueError: unknown ``frame``.
+    #[pyo3(signature = (q, frame=None))]
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let (names, locs) = match frame {
+            Some(f) => {
+                let loc = self.model.locate(f).ok_or_else(|| {
+                    PyValueError::new_err(format!("frame: no link or frame named {f:?}"))
+                })?;
+                (vec![f.to_string()], vec![loc])
+            }
+            None => (self.all_frame_names(), self.all_locations()),
+        };
+        let s = convert::states(&[("q", q)], n)?;
+        let q = s.slice(0);
+        let k = locs.len();
+        let samples = s.samples();
+        let fill = |m: &SpModel, d: &mut Data, q: &[f64], out: &mut [f64]| {
+            spatial::forward_kinematics(m, d, q);
+            for (j, loc) in locs.iter().enumerate() {
+                pose16(
+                    &spatial::pose_of(m, d, *loc),
+                    &mut out[j * 16..(j + 1) * 16],
+                );
+            }
+        };
+        let d = PyDict::new(py);
+        match s.batch {
+            None => {
+                let mut poses = vec![0.0; k * 16];
+                self.with_data(|m, data| fill(m, data, q, &mut poses));
+                if frame.is_some() {
+                    return matrices_out(py, None, 4, 4, poses);
+                }
+                for (j, name) in names.iter().enumerate() {
+                    let pose = poses[j * 16..(j + 1) * 16].to_vec();
+                    d.set_item(name, matrices_out(py, None, 4, 4, pose)?)?;
+                }
+            }
+            Some(_) => {
+                let model: &SpModel = &self.model;
+                // Pose j of sample i at (i * k + j) * 16; with one frame, directly (N, 4, 4).
+                let shape: &[usize] = if frame.is_some() {
+                    &[samples, 4, 4]
+                } else {
+                    &[samples, k, 4, 4]
+                };
+                let (all, r) = detached_fill(py, shape, |poses| {
+                    for_each_sample(model, samples, k * 16, poses, |data, i, out| {
+                        fill(model, data, &q[i * n..(i + 1) * n], out);
+                        Ok(())
+                    })
+                });
+                r.expect("kinematics cannot fail");
+                if frame.is_some() {
+                    return Ok(all);
+                }
+                let all = convert::to_f64(&all, "poses")?;
+                let src = all.slice();
+                for (j, name) in names.iter().enumerate() {
+                    let (pose, ()) = detached_fill(py, &[samples, 4, 4], |dst| {
+                        for (i, row) in dst.chunks_exact_mut(16).enumerate() {
+                            row.copy_from_slice(&src[(i * k + j) * 16..(i * k + j + 1) * 16]);
+                        }
+                    });
+                    d.set_item(name, pose)?;
+                }
+            }
+        }
+        Ok(d.into_any())
+    }
+
+    /// Centre of mass of the whole model (root link included), world coordinates, m.
+    ///
+    /// Args:
+    ///     q: shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Returns:
+    ///     shape ``(3,)`` or ``(N, 3)``.
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q)], n)?;
+        let q = s.slice(0);
+        let samples = s.samples();
+        let mut c = vec![0.0; samples * 3];
+        match s.batch {
+            None => self.with_data(|m, d| {
+                let com = spatial::center_of_mass(m, d, q);
+                c.copy_from_slice(com.as_slice());
+            }),
+            Some(_) => {
+                let model: &SpModel = &self.model;
+                py.detach(|| {
+                    for_each_sample(model, samples, 3, &mut c, |d, i, out| {
+                        let com = spatial::center_of_mass(model, d, &q[i * n..(i + 1) * n]);
+                        out.copy_from_slice(com.as_slice());
+                        Ok(())
+                    })
+                })
+                .expect("centre of mass cannot fail");
+            }
+        }
+        rows_out(py, s.batch, 3, c)
+    }
+
+    /// Zero-moment point (centre of pressure) of the support for the motion ``(q, qd, qdd)``:
+    /// the point of the ground plane where the moment of the support wrench on the root has no
+    /// component in the plane (multibody ZMP from inverse dynamics). Meant for a model fixed at
+    /// its support sole (e.g. ``Model.builtin("hoap3-right")``).
+    ///
+    /// Args:
+    ///     q, qd, qdd: shape ``(dof,)`` or ``(N, dof)`` (all three the same).
+    ///     origin: a point of the ground plane, root coordinates, shape ``(3,)``; default the
+    ///         root origin ``(0, 0, 0)`` (the sole centre for the built-in support models).
+    ///     normal: the plane's upward normal, shape ``(3,)`` (need not be unit); default
+    ///         ``-gravity / |gravity|``.
+    ///
+    /// Returns:
+    ///     The ZMP in root coordinates (m), shape ``(3,)`` or ``(N, 3)``.
+    ///
+    /// Raises:
+    ///     DynamicsError: the support does not push on the plane (normal force ≤ 0), so there
+    ///         is no ZMP; ``sample`` names the first such state of a batch, ``joint`` is None.
+    ///     ValueError: bad shapes or values; ``normal`` omitted with zero gravity.
+    #[pyo3(signature = (q, qd, qdd, origin=None, normal=None))]
+    fn zmp<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        origin: Option<&Bound<'py, PyAny>>,
+        normal: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let origin = match origin.filter(|o| !o.is_none()) {
+            Some(o) => Vector3::from(convert::vector3(o, "origin")?),
+            None => Vector3::zeros(),
+        };
+        let normal = match normal.filter(|o| !o.is_none()) {
+            Some(v) => {
+                let v = Vector3::from(convert::vector3(v, "normal")?);
+                if v.norm() == 0.0 {
+                    return Err(PyValueError::new_err("normal: must not be the zero vector"));
+                }
+                v
+            }
+            None => {
+                let g = self.model.gravity();
+                if g.norm() == 0.0 {
+                    return Err(PyValueError::new_err(
+                        "normal: required when the model's gravity is zero",
+                    ));
+                }
+                -g / g.norm()
+            }
+        };
+        let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
+        let samples = s.samples();
+        let mut out = vec![0.0; samples * 3];
+        let model: &SpModel = &self.model;
+        let one = |d: &mut Data, k: usize, row: &mut [f64]| -> Result<(), f64> {
+            let r = k * n..(k + 1) * n;
+            let p = spatial::algorithms::zmp::zmp(
+                model,
+                d,
+                &q[r.clone()],
+                &qd[r.clone()],
+                &qdd[r],
+                &origin,
+                &normal,
+            )
+            .map_err(|e| e.normal_force)?;
+            row.copy_from_slice(p.as_slice());
+            Ok(())
+        };
+        let result = match s.batch {
+            None => self
+                .with_data(|_, d| one(d, 0, &mut out))
+                .map_err(|f| (None, f)),
+            Some(_) => {
+                // The first failing sample, if any, is found after the parallel loop.
+                let failed = std::sync::Mutex::new(None::<(usize, f64)>);
+                py.detach(|| {
+                    for_each_sample(model, samples, 3, &mut out, |d, k, row| {
+                        if let Err(f) = one(d, k, row) {
+                            let mut g = failed.lock().unwrap_or_else(|e| e.into_inner());
+                            if g.is_none_or(|(j, _)| k < j) {
+                                *g = Some((k, f));
+                            }
+                        }
+                        Ok(())
+                    })
+                })
+                .expect("errors are collected separately");
+                match failed.into_inner().unwrap_or_else(|e| e.into_inner()) {
+                    Some((k, f)) => Err((Some(k), f)),
+                    None => Ok(()),
+                }
+            }
+        };
+        if let Err((sample, force)) = result {
+            let message = format!(
+                "{}no ZMP: the normal support force is {force} N (<= 0)",
+                sample.map(|k| format!("sample {k}: ")).unwrap_or_default()
+            );
+            return Err(crate::errors::no_zmp_error(py, message, sample));
+        }
+        rows_out(py, s.batch, 3, out)
+    }
+
+    /// The wrench the support exerts on the root link for the motion ``(q, qd, qdd)``:
+    /// ``[moment; force]`` (``[angular; linear]``) in root coordinates, moment about the root
+    /// origin (N·m, N). ``zmp`` is computed from it.
+    ///
+    /// Args:
+    ///     q, qd, qdd: shape ``(dof,)`` or ``(N, dof)``.
+    ///
+    /// Returns:
+    ///     shape ``(6,)`` or ``(N, 6)``.
+    fn support_wrench<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.n();
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
+        let samples = s.samples();
+        let mut out = vec![0.0; samples * 6];
+        let model: &SpModel = &self.model;
+        let one = |d: &mut Data, k: usize, row: &mut [f64]| {
+            let r = k * n..(k + 1) * n;
+            let w = spatial::algorithms::zmp::support_wrench(
+                model,
+                d,
+                &q[r.clone()],
+                &qd[r.clone()],
+                &qdd[r],
+            );
+            row.copy_from_slice(w.to_vector().as_slice());
+        };
+        match s.batch {
+            None => self.with_data(|_, d| one(d, 0, &mut out)),
+            Some(_) => py
+                .detach(|| {
+                    for_each_sample(model, samples, 6, &mut out, |d, k, row| {
+                        one(d, k, row);
+                        Ok(())
+                    })
+                })
+                .expect("cannot fail"),
+        }
+        rows_out(py, s.batch, 6, out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model(root={:?}, dof={}, total_mass={:.6} kg)",
+            self.model.root_name(),
+            self.model.dof(),
+            self.model.total_mass()
+        )
+    }
+
+    /// Models are immutable: a copy is the model itself.
+    fn __copy__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    /// Models are immutable: a deep copy is the model itself.
+    fn __deepcopy__(slf: Py<Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf
+    }
+
+    /// Pickling: a model is rebuilt from its source (URDF text or built-in name) and the
+    /// transformations applied to it.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let (kind, payload) = match &self.source {
+            Some(Source::Urdf(t)) => ("urdf", t.clone()),
+            Some(Source::Builtin(n)) => ("builtin", n.clone()),
+            None => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "this model cannot be pickled (unknown source)",
+                ))
+            }
+        };
+        let steps = PyList::empty(py);
+        for s in &self.steps {
+            let item = match s {
+                Step::Reroot(l) => ("reroot", l.into_pyobject(py)?.into_any()),
+                Step::Lock(v) => ("lock", v.clone().into_pyobject(py)?.into_any()),
+                Step::Gravity(g) => ("gravity", g.into_pyobject(py)?.into_any()),
+            };
+            steps.append(item)?;
+        }
+        let f = py
+            .import("rigidtree._rigidtree")?
+            .getattr("_model_from_recipe")?;
+        PyTuple::new(
+            py,
+            [
+                f,
+                PyTuple::new(
+                    py,
+                    [
+                        kind.into_pyobject(py)?.into_any(),
+                        payload.into_pyobject(py)?.into_any(),
+                        steps.into_any(),
+                    ],
+                )?
+                .into_any(),
+            ],
+        )
+    }
+}
