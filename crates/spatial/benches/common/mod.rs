@@ -190,7 +190,7 @@ pub fn bench_algorithm(
     batch: impl Fn(&Model, &States, &mut [f64]),
     out_width: impl Fn(usize) -> usize,
 ) {
-    use criterion::{BenchmarkId, Throughput};
+    use criterion::{BenchmarkId, SamplingMode, Throughput};
     use std::hint::black_box;
     let models = models();
     {
@@ -212,7 +212,8 @@ pub fn bench_algorithm(
     }
     {
         let mut g = c.benchmark_group(format!("{group}/batch"));
-        g.sample_size(10);
+        // One batch takes 10–100 ms: flat sampling keeps 10 samples within the 2 s.
+        g.sample_size(10).sampling_mode(SamplingMode::Flat);
         for (name, model) in &models {
             let states = States::new(model.dof(), BATCH, 2);
             let mut out = vec![0.0; BATCH * out_width(model.dof())];
