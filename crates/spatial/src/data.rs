@@ -43,6 +43,8 @@ pub struct Data {
     pub d: Vec<f64>,
     /// `u_i = τ_i − S_iᵀ p^A_i` (ABA).
     pub u: Vec<f64>,
+    /// `(sin qᵢ, cos qᵢ)` of the last configuration (revolute joints).
+    pub(crate) sin_cos: Vec<(f64, f64)>,
     /// World (root-frame) pose of every body (forward kinematics).
     pub body_pose: Vec<Pose>,
     /// World (root-frame) pose of every named frame (forward kinematics).
@@ -69,6 +71,7 @@ impl Data {
             u_force: vec![Force::ZERO; n],
             d: vec![0.0; n],
             u: vec![0.0; n],
+            sin_cos: vec![(0.0, 1.0); n],
             body_pose: vec![Pose::IDENTITY; n],
             frame_pose: vec![Pose::IDENTITY; model.frames().len()],
         }

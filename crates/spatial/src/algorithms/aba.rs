@@ -57,9 +57,11 @@ fn aba_impl(
     f_ext: Option<&[Force]>,
 ) -> Result<(), DynamicsError> {
     let n = model.dof();
+    super::update_sin_cos(data, q);
     for (i, body) in model.bodies.iter().enumerate() {
         let joint = &body.joint;
-        let x = joint.transform(q[i], &body.placement);
+        let (s, c) = data.sin_cos[i];
+        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
         data.x_up[i] = x;
         let vj = joint.motion(qd[i]);
         let (v, c) = match model.parent(i) {

@@ -95,8 +95,18 @@ multiversion!(
 
 #[inline(always)]
 fn update_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
+    update_sin_cos(data, q);
     for (i, b) in model.bodies.iter().enumerate() {
-        data.x_up[i] = b.joint.transform(q[i], &b.placement);
+        let (s, c) = data.sin_cos[i];
+        data.x_up[i] = b.joint.transform_sin_cos(q[i], s, c, &b.placement);
+    }
+}
+
+/// `data.sin_cos[i] = (sin qᵢ, cos qᵢ)` for every joint, in one independent pass.
+#[inline(always)]
+pub(crate) fn update_sin_cos(data: &mut Data, q: &[f64]) {
+    for (sc, &qi) in data.sin_cos.iter_mut().zip(q) {
+        *sc = qi.sin_cos();
     }
 }
 

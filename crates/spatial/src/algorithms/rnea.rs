@@ -100,9 +100,11 @@ fn rnea_general_impl(
             && data.tau.len() == n
     );
     assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
+    super::update_sin_cos(data, q);
     for (i, body) in model.bodies.iter().enumerate() {
         let joint = &body.joint;
-        let x = joint.transform(q[i], &body.placement);
+        let (s, c) = unsafe { *data.sin_cos.get_unchecked(i) };
+        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
         // SAFETY (all unchecked accesses below): every per-body buffer has length n (asserted
         // above) and parents satisfy p < i < n (a model invariant).
         unsafe { *data.x_up.get_unchecked_mut(i) = x };

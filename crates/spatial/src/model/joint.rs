@@ -90,9 +90,21 @@ impl Joint {
     /// the joint placement `X_tree` (parent body frame → joint frame at q = 0).
     #[inline(always)]
     pub fn transform(&self, q: f64, tree: &Transform) -> Transform {
+        let (s, c) = match self.kind {
+            JointKind::Revolute => q.sin_cos(),
+            JointKind::Prismatic => (0.0, 1.0),
+        };
+        self.transform_sin_cos(q, s, c, tree)
+    }
+
+    /// [`Joint::transform`] with `(s, c) = (sin q, cos q)` already computed (the algorithms
+    /// evaluate all of them in one pass first, which pipelines much better than one call per
+    /// body in the dependent chain). Prismatic joints use only `q`.
+    #[inline(always)]
+    pub fn transform_sin_cos(&self, q: f64, s: f64, c: f64, tree: &Transform) -> Transform {
         match self.kind {
             JointKind::Revolute => {
-                let (s, c) = (self.sign * q).sin_cos();
+                let s = self.sign * s;
                 let t = &tree.rotation;
                 // E = E_J E_tree with E_J = Rot(axis, q)ᵀ; only two rows of E_tree mix.
                 let rotation = match self.axis_kind {
@@ -129,7 +141,7 @@ impl Joint {
                         t.m32,
                         t.m33,
                     ),
-                    AxisKind::General => rotation_about(&self.axis, q).tr_mul(t),
+                    AxisKind::General => rotation_about_sin_cos(&self.axis, s, c).tr_mul(t),
                 };
                 Transform::new(rotation, tree.translation)
             }
@@ -179,6 +191,11 @@ impl Joint {
 /// The rotation matrix of a rotation by `angle` about the unit `axis` (Rodrigues' formula).
 pub fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
+    rotation_about_sin_cos(axis, s, c)
+}
+
+#[inline(always)]
+fn rotation_about_sin_cos(axis: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
     let k = 1.0 - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(
