@@ -3,16 +3,26 @@
 //! A batch of N samples is stored row-major: sample k of an n-DoF quantity occupies
 //! `[k·n, (k+1)·n)` of a flat slice (the layout of a C-contiguous `(N, n)` numpy array and of the
 //! CLI's CSV chunks). With the `parallel` feature (default) samples are split into blocks that run
-//! on the rayon thread pool, each block with its own [`Data`]; results are identical to a loop of
-//! single calls, whatever the number of threads.
+//! on the rayon thread pool, each block with its own [`Data`]; results do not depend on the number
+//! of threads.
+//!
+//! On x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes
+//! ([`crate::simd`]); the results then agree with a loop of single calls to within 1e−14
+//! (relative, per sample) rather than bit for bit. Elsewhere, or with the scalar backend forced,
+//! a block is a loop of single calls and the results are identical to it.
 use crate::algorithms::DynamicsError;
 use crate::data::Data;
 use crate::model::Model;
+use crate::simd::{self, Kernel, Workspace};
 use crate::{aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea};
 use std::fmt;
 
-/// Samples per parallel task: large enough to amortise a `Data`, small enough to balance.
+/// Samples per parallel task: large enough to amortise a `Data`, small enough to balance; a
+/// multiple of both lane widths (4 and 8).
 const BLOCK: usize = 64;
+
+/// The workspaces of one task: scalar (single calls, tails) and lanes.
+type Work = (Data, Workspace);
 
 /// A failure of one sample in a batch.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,10 +41,13 @@ impl fmt::Display for BatchError {
 
 impl std::error::Error for BatchError {}
 
-/// Runs `f(data, k, inputs_k, out_k)` for every sample; inputs are `n_in`-wide rows, outputs
-/// `n_out`-wide rows. Returns the first error by sample index.
+/// Runs `f(data, inputs_k, out_k)` for every sample k; inputs are `n`-wide rows, outputs
+/// `n_out`-wide rows. With a lane backend ([`simd::active_backend`]) the whole groups of every
+/// block go through `kernel` in SIMD lanes and only the rest through `f`. Returns the first error
+/// by sample index.
 fn run<F>(
     model: &Model,
+    kernel: Kernel,
     inputs: &[&[f64]],
     out: &mut [f64],
     n_out: usize,
@@ -44,7 +57,7 @@ where
     F: Fn(&mut Data, &[&[f64]], &mut [f64]) -> Result<(), DynamicsError> + Sync,
 {
     let n = model.dof();
-    let samples = if n_out == 0 { 0 } else { out.len() / n_out };
+    let samples = out.len().checked_div(n_out).unwrap_or(0);
     assert_eq!(
         out.len(),
         samples * n_out,
@@ -58,19 +71,26 @@ where
             x.len()
         );
     }
-    let block = |data: &mut Data, b: usize, out_block: &mut [f64]| -> Result<(), BatchError> {
-        let first = b * BLOCK;
+    let backend = simd::active_backend();
+    let one = |data: &mut Data, s: usize, out_row: &mut [f64]| -> Result<(), BatchError> {
         let mut rows: [&[f64]; 4] = [&[]; 4];
-        for (k, out_row) in out_block.chunks_exact_mut(n_out).enumerate() {
-            let s = first + k;
-            for (i, x) in inputs.iter().enumerate() {
-                rows[i] = &x[s * n..(s + 1) * n];
-            }
-            f(data, &rows[..inputs.len()], out_row)
-                .map_err(|error| BatchError { sample: s, error })?;
+        for (i, x) in inputs.iter().enumerate() {
+            rows[i] = &x[s * n..(s + 1) * n];
+        }
+        f(data, &rows[..inputs.len()], out_row).map_err(|error| BatchError { sample: s, error })
+    };
+    let block = |work: &mut Work, b: usize, out_block: &mut [f64]| -> Result<(), BatchError> {
+        let first = b * BLOCK;
+        let (data, lanes) = work;
+        let done = lanes.run(kernel, inputs, first, out_block, n_out, &mut |s, row| {
+            one(data, s, row)
+        })?;
+        for (k, out_row) in out_block.chunks_exact_mut(n_out).enumerate().skip(done) {
+            one(data, first + k, out_row)?;
         }
         Ok(())
     };
+    let work = || (Data::new(model), Workspace::new(model, backend));
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
@@ -78,52 +98,73 @@ where
             let results: Vec<Result<(), BatchError>> = out
                 .par_chunks_mut(BLOCK * n_out)
                 .enumerate()
-                .map_init(
-                    || Data::new(model),
-                    |data, (b, chunk)| block(data, b, chunk),
-                )
+                .map_init(work, |w, (b, chunk)| block(w, b, chunk))
                 .collect();
             return results.into_iter().collect();
         }
     }
-    let mut data = Data::new(model);
-    for (b, chunk) in out.chunks_mut(BLOCK * n_out.max(1)).enumerate() {
-        block(&mut data, b, chunk)?;
+    if samples == 0 {
+        return Ok(());
+    }
+    let mut w = work();
+    for (b, chunk) in out.chunks_mut(BLOCK * n_out).enumerate() {
+        block(&mut w, b, chunk)?;
     }
     Ok(())
 }
 
 /// Batched [`rnea`]: `tau[k] = ID(q[k], qd[k], qdd[k])`.
 pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-    run(model, &[q, qd, qdd], tau, model.dof(), |data, x, out| {
-        out.copy_from_slice(rnea(model, data, x[0], x[1], x[2], None));
-        Ok(())
-    })
+    run(
+        model,
+        Kernel::Rnea,
+        &[q, qd, qdd],
+        tau,
+        model.dof(),
+        |data, x, out| {
+            out.copy_from_slice(rnea(model, data, x[0], x[1], x[2], None));
+            Ok(())
+        },
+    )
     .expect("inverse dynamics cannot fail");
 }
 
 /// Batched [`nonlinear_effects`]: `c[k] = C(q[k], qd[k])`.
 pub fn nonlinear_effects_batch(model: &Model, q: &[f64], qd: &[f64], c: &mut [f64]) {
-    run(model, &[q, qd], c, model.dof(), |data, x, out| {
-        out.copy_from_slice(nonlinear_effects(model, data, x[0], x[1], None));
-        Ok(())
-    })
+    run(
+        model,
+        Kernel::NonlinearEffects,
+        &[q, qd],
+        c,
+        model.dof(),
+        |data, x, out| {
+            out.copy_from_slice(nonlinear_effects(model, data, x[0], x[1], None));
+            Ok(())
+        },
+    )
     .expect("cannot fail");
 }
 
 /// Batched [`gravity_torques`]: `g[k] = G(q[k])`.
 pub fn gravity_torques_batch(model: &Model, q: &[f64], g: &mut [f64]) {
-    run(model, &[q], g, model.dof(), |data, x, out| {
-        out.copy_from_slice(gravity_torques(model, data, x[0]));
-        Ok(())
-    })
+    run(
+        model,
+        Kernel::Gravity,
+        &[q],
+        g,
+        model.dof(),
+        |data, x, out| {
+            out.copy_from_slice(gravity_torques(model, data, x[0]));
+            Ok(())
+        },
+    )
     .expect("cannot fail");
 }
 
-/// Batched [`crba`]: `h[k]` = H(q[k]) as an n × n row-major block (H is symmetric).
+/// Batched [`crba`]: `h[k] = H(q[k])` as an n × n row-major block (H is symmetric).
 pub fn mass_matrix(model: &Model, q: &[f64], h: &mut [f64]) {
     let n = model.dof();
-    run(model, &[q], h, n * n, |data, x, out| {
+    run(model, Kernel::MassMatrix, &[q], h, n * n, |data, x, out| {
         out.copy_from_slice(crba(model, data, x[0]).as_slice());
         Ok(())
     })
@@ -148,12 +189,23 @@ pub fn forward_dynamics(
     tau: &[f64],
     qdd: &mut [f64],
 ) -> Result<(), BatchError> {
-    run(model, &[q, qd, tau], qdd, model.dof(), |data, x, out| {
-        let r = match method {
-            ForwardMethod::Aba => aba(model, data, x[0], x[1], x[2], None)?,
-            ForwardMethod::Crba => forward_dynamics_crba(model, data, x[0], x[1], x[2], None)?,
-        };
-        out.copy_from_slice(r);
-        Ok(())
-    })
+    let kernel = match method {
+        ForwardMethod::Aba => Kernel::ForwardAba,
+        ForwardMethod::Crba => Kernel::ForwardCrba,
+    };
+    run(
+        model,
+        kernel,
+        &[q, qd, tau],
+        qdd,
+        model.dof(),
+        |data, x, out| {
+            let r = match method {
+                ForwardMethod::Aba => aba(model, data, x[0], x[1], x[2], None)?,
+                ForwardMethod::Crba => forward_dynamics_crba(model, data, x[0], x[1], x[2], None)?,
+            };
+            out.copy_from_slice(r);
+            Ok(())
+        },
+    )
 }

@@ -24,6 +24,8 @@ pub mod batch;
 mod data;
 pub mod model;
 pub mod random;
+#[cfg(feature = "std")]
+pub mod simd;
 
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
 pub use algorithms::aba::{aba, forward_dynamics_aba};

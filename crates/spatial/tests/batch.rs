@@ -1,51 +1,98 @@
-//! The batch path equals a loop of single calls, bit for bit; singular models fail by name.
+//! The batch path equals a loop of single calls (bit for bit on the scalar backend, to rounding
+//! on the SIMD lane backend); singular models fail by name.
+mod common;
+
+use common::rel_err;
 use spatial::batch::{self, ForwardMethod};
 use spatial::model::urdf;
 use spatial::random::{humanoid_tree, Rng};
-use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, DynamicsError};
+use spatial::simd::{active_backend, force_backend, Backend};
+use spatial::{
+    aba, crba, forward_dynamics_crba, nonlinear_effects, rnea, Data, DynamicsError, Model,
+};
+
+/// The batch outputs `(τ, H, q̈ by ABA, q̈ by CRBA)` for the inputs, with τ as the input of FD.
+fn batch_outputs(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = model.dof();
+    let samples = q.len() / n;
+    let mut tau = vec![0.0; samples * n];
+    batch::inverse_dynamics(model, q, qd, qdd, &mut tau);
+    let mut h = vec![0.0; samples * n * n];
+    batch::mass_matrix(model, q, &mut h);
+    let mut fd_aba = vec![0.0; samples * n];
+    batch::forward_dynamics(model, ForwardMethod::Aba, q, qd, &tau, &mut fd_aba).unwrap();
+    let mut fd_crba = vec![0.0; samples * n];
+    batch::forward_dynamics(model, ForwardMethod::Crba, q, qd, &tau, &mut fd_crba).unwrap();
+    (tau, h, fd_aba, fd_crba)
+}
 
 #[test]
 fn batch_equals_loop_of_single_calls() {
     let model = humanoid_tree(3);
     let n = model.dof();
-    let samples = 1000; // several parallel blocks
+    let samples = 1000; // several parallel blocks, and a tail of 1000 mod 8 = 0, mod 64 = 40
     let mut rng = Rng::new(5);
     let q = rng.vec(samples * n, 1.0);
     let qd = rng.vec(samples * n, 1.0);
     let qdd = rng.vec(samples * n, 1.0);
-    let mut tau = vec![0.0; samples * n];
-    batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut tau);
-    let mut h = vec![0.0; samples * n * n];
-    batch::mass_matrix(&model, &q, &mut h);
-    let mut fd_aba = vec![0.0; samples * n];
-    batch::forward_dynamics(&model, ForwardMethod::Aba, &q, &qd, &tau, &mut fd_aba).unwrap();
-    let mut fd_crba = vec![0.0; samples * n];
-    batch::forward_dynamics(&model, ForwardMethod::Crba, &q, &qd, &tau, &mut fd_crba).unwrap();
+
+    // The scalar backend: bit for bit. (The other test of this file does not depend on the
+    // backend, so switching it process-wide here is harmless.)
+    force_backend(Backend::Scalar);
+    let (tau, h, fd_aba, fd_crba) = batch_outputs(&model, &q, &qd, &qdd);
+    // The default backend: SIMD lanes on CPUs with AVX2 + FMA, else the scalar loop again.
+    force_backend(Backend::Auto);
+    let lanes = active_backend() != Backend::Scalar;
+    let (l_tau, l_h, l_aba, l_crba) = batch_outputs(&model, &q, &qd, &qdd);
+
     let mut data = Data::new(&model);
     for k in 0..samples {
         let r = k * n..(k + 1) * n;
-        let t = rnea(
-            &model,
-            &mut data,
-            &q[r.clone()],
-            &qd[r.clone()],
-            &qdd[r.clone()],
-            None,
-        )
-        .to_vec();
+        let rh = k * n * n..(k + 1) * n * n;
+        let (qk, qdk) = (&q[r.clone()], &qd[r.clone()]);
+        let t = rnea(&model, &mut data, qk, qdk, &qdd[r.clone()], None).to_vec();
         assert_eq!(t, &tau[r.clone()], "sample {k}");
-        assert_eq!(
-            crba(&model, &mut data, &q[r.clone()]).as_slice(),
-            &h[k * n * n..(k + 1) * n * n]
-        );
-        let a = aba(&model, &mut data, &q[r.clone()], &qd[r.clone()], &t, None)
-            .unwrap()
-            .to_vec();
+        let hk = crba(&model, &mut data, qk).as_slice().to_vec();
+        assert_eq!(hk, &h[rh.clone()]);
+        let a = aba(&model, &mut data, qk, qdk, &t, None).unwrap().to_vec();
         assert_eq!(a, &fd_aba[r.clone()]);
-        let c = forward_dynamics_crba(&model, &mut data, &q[r.clone()], &qd[r.clone()], &t, None)
+        let c = forward_dynamics_crba(&model, &mut data, qk, qdk, &t, None)
             .unwrap()
             .to_vec();
-        assert_eq!(c, &fd_crba[r]);
+        assert_eq!(c, &fd_crba[r.clone()]);
+        if !lanes {
+            continue;
+        }
+        // The lanes fuse multiply-adds and evaluate sin/cos with their own polynomial, so they
+        // agree with the loop to rounding, not bit for bit (see `tests/simd.rs` for the
+        // measures): τ and H within 1e-14 relative (absolute below 1); q̈, whose forward error is
+        // the rounding amplified by the conditioning of H (the two *scalar* methods differ by
+        // up to ~1e-13 here), within 1e-14 as the residual ‖H Δq̈‖ / (‖H‖‖q̈‖ + ‖τ‖ + ‖C‖).
+        assert!(rel_err(&l_tau[r.clone()], &t) <= 1e-14, "sample {k}");
+        assert!(rel_err(&l_h[rh], &hk) <= 1e-14, "sample {k}");
+        let nle = nonlinear_effects(&model, &mut data, qk, qdk, None).to_vec();
+        let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (lane, scalar) in [(&l_aba[r.clone()], &a), (&l_crba[r.clone()], &c)] {
+            let mut res = 0.0f64;
+            let mut norm_h = 0.0f64;
+            for i in 0..n {
+                let row = &hk[i * n..(i + 1) * n];
+                let d: f64 = (0..n).map(|j| row[j] * (lane[j] - scalar[j])).sum();
+                res = res.max(d.abs());
+                norm_h = norm_h.max(row.iter().map(|x| x.abs()).sum());
+            }
+            let scale = norm_h * max(scalar) + max(&t) + max(&nle);
+            assert!(
+                res <= 1e-14 * scale,
+                "sample {k}: residual {:e}",
+                res / scale
+            );
+        }
     }
 }
 

@@ -2,8 +2,8 @@
 //! ABA — over one group of `L::WIDTH` samples, and the `#[target_feature]` entry points that
 //! run whole blocks of groups.
 //!
-//! They are line-by-line the scalar algorithms of [`crate::algorithms`] (Featherstone's Tables
-//! 5.1, 6.2, 6.3/6.4 and 7.1) with `f64` replaced by a lane type; the model's topology and
+//! They are the scalar algorithms of [`crate::algorithms`] (Featherstone's Tables 5.1, 6.2,
+//! 6.3/6.4 and 7.1) with `f64` replaced by a lane type; the model's topology and
 //! constants are read from [`ModelK`], a flat copy of what they need from the [`Model`], and are
 //! the same for every lane, so every branch (joint kind, axis, parent) is uniform.
 //!
@@ -12,8 +12,9 @@
 //! factorisation works in place on it (row `k` from the position of ancestor `ii` on lines up
 //! with row `ii` from its start, so Table 6.3's inner loop is a contiguous update).
 use super::lane::Lane;
-use super::spatial::{cmul, AbL, InL, Shape, M3, S3, S6, V3, XL};
+use super::spatial::{cmul, AbL, Form, InL, Shape, M3, S3, S6, V3, XL};
 use super::trig::sin_cos;
+use super::Scalar;
 use crate::batch::BatchError;
 use crate::model::{JointKind, Model};
 use alloc::vec;
@@ -38,6 +39,8 @@ pub(crate) struct BodyK {
     /// `u_i u_j` (revolute about a general axis: Rodrigues' formula).
     uu: [[f64; 3]; 3],
     shape: Shape,
+    /// The shape with "zero translation" (revolute joints placed at the parent's origin).
+    form: Form,
     /// The placement `X_tree`: rotation rows and translation.
     tree_e: [[f64; 3]; 3],
     tree_r: [f64; 3],
@@ -50,6 +53,11 @@ pub(crate) struct BodyK {
     /// Offset of row i in the compact H / LᵀDL storage, and its length `depth(i)`.
     row: usize,
     depth: usize,
+    /// One past the last body of the subtree.
+    end: usize,
+    /// For an aligned axis, the component of a spatial vector that `Sᵀ` picks (0–2 angular,
+    /// 3–5 linear); [`GENERAL`] otherwise.
+    k6: usize,
 }
 
 /// What the lane algorithms read from a [`Model`].
@@ -92,6 +100,7 @@ impl ModelK {
                 _ => Shape::Full,
             };
             let w = b.placement.rotation.tr_mul(&u);
+            let t = &b.placement.translation;
             let row = col.len();
             let mut j = i;
             loop {
@@ -101,7 +110,6 @@ impl ModelK {
                     None => break,
                 }
             }
-            let t = &b.placement.translation;
             let h = &b.inertia.first_moment;
             bodies.push(BodyK {
                 parent: model.parents[i],
@@ -115,6 +123,10 @@ impl ModelK {
                     [u.z * u.x, u.z * u.y, u.z * u.z],
                 ],
                 shape,
+                form: Form {
+                    rot: shape,
+                    r0: revolute && *t == nalgebra::Vector3::zeros(),
+                },
                 tree_e: rows(&b.placement.rotation),
                 tree_r: [t.x, t.y, t.z],
                 w: [w.x, w.y, w.z],
@@ -124,6 +136,12 @@ impl ModelK {
                 tol: model.pivot_tolerance(i),
                 row,
                 depth: col.len() - row,
+                end: model.subtree_end(i),
+                k6: match (axis, revolute) {
+                    (GENERAL, _) => GENERAL,
+                    (a, true) => a,
+                    (a, false) => a + 3,
+                },
             });
         }
         let g = model.gravity;
@@ -169,6 +187,8 @@ pub(crate) struct Lanes<L> {
     f: Vec<S6<L>>,
     tau: Vec<L>,
     h: Vec<L>,
+    /// The dense n × n H of the mass-matrix output (zero outside the pattern, which is fixed).
+    dense: Vec<L>,
     comp: Vec<InL<L>>,
     art: Vec<AbL<L>>,
     pa: Vec<S6<L>>,
@@ -201,6 +221,7 @@ impl<L: Lane> Lanes<L> {
             f: vec![zeroed(); n],
             tau: vec![zeroed(); n],
             h: vec![zeroed(); nh],
+            dense: Vec::new(),
             comp: vec![zeroed(); n],
             art: vec![zeroed(); n],
             pa: vec![zeroed(); n],
@@ -219,11 +240,13 @@ impl<L: Lane> Lanes<L> {
 fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
     let c = L::splat;
     if !b.revolute {
-        let (t, w) = match b.shape {
-            Shape::Identity => (&b.tree_r, &b.u),
-            _ => (&b.tree_r, &b.w),
+        // r = r_tree + E_treeᵀ u q (E_treeᵀ u = u when the placement does not rotate).
+        let w = if b.shape == Shape::Identity {
+            &b.u
+        } else {
+            &b.w
         };
-        x.r = V3::splat(t).add_scaled(&V3::splat(w), q);
+        x.r = V3::splat(&b.tree_r).add_scaled(&V3::splat(w), q);
         if b.shape == Shape::Full {
             for (i, row) in b.tree_e.iter().enumerate() {
                 for (j, e) in row.iter().enumerate() {
@@ -238,29 +261,29 @@ fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
         let (s, co) = sin_cos(q);
         let k = c(1.0) - co;
         let (ux, uy, uz) = (c(b.u[0]), c(b.u[1]), c(b.u[2]));
-        let uu = |i: usize, j: usize| c(b.uu[i][j]);
+        let uu = &b.uu;
         let r = [
             [
-                k.mul_add(uu(0, 0), co),
-                k.mul_sub(uu(0, 1), s * uz),
-                k.mul_add(uu(0, 2), s * uy),
+                k.mul_add(c(uu[0][0]), co),
+                k.mul_sub(c(uu[0][1]), s * uz),
+                k.mul_add(c(uu[0][2]), s * uy),
             ],
             [
-                k.mul_add(uu(0, 1), s * uz),
-                k.mul_add(uu(1, 1), co),
-                k.mul_sub(uu(1, 2), s * ux),
+                k.mul_add(c(uu[0][1]), s * uz),
+                k.mul_add(c(uu[1][1]), co),
+                k.mul_sub(c(uu[1][2]), s * ux),
             ],
             [
-                k.mul_sub(uu(0, 2), s * uy),
-                k.mul_add(uu(1, 2), s * ux),
-                k.mul_add(uu(2, 2), co),
+                k.mul_sub(c(uu[0][2]), s * uy),
+                k.mul_add(c(uu[1][2]), s * ux),
+                k.mul_add(c(uu[2][2]), co),
             ],
         ];
         // E = Rᵀ E_tree: E_ij = Σ_k R_ki t_kj.
         let t = &b.tree_e;
-        for i in 0..3 {
-            for j in 0..3 {
-                x.e.m[i][j] = r[2][i].mul_add(
+        for (i, row) in x.e.m.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = r[2][i].mul_add(
                     c(t[2][j]),
                     r[1][i].mul_add(c(t[1][j]), r[0][i] * c(t[0][j])),
                 );
@@ -276,27 +299,55 @@ fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
     }
     // E = E_J E_tree: only two rows of E_tree mix.
     let t = &b.tree_e;
-    let mix = |p: &[f64; 3], q: &[f64; 3], plus: bool| {
-        let f = |j: usize| {
-            if plus {
-                co.mul_add(c(p[j]), s * c(q[j]))
-            } else {
-                co.mul_sub(c(p[j]), s * c(q[j]))
-            }
-        };
-        [f(0), f(1), f(2)]
-    };
-    let keep = |p: &[f64; 3]| [c(p[0]), c(p[1]), c(p[2])];
+    let (cs, sn) = (co, s);
     x.e.m = match b.axis {
-        0 => [keep(&t[0]), mix(&t[1], &t[2], true), mix(&t[2], &t[1], false)],
-        1 => [mix(&t[0], &t[2], false), keep(&t[1]), mix(&t[2], &t[0], true)],
-        _ => [mix(&t[0], &t[1], true), mix(&t[1], &t[0], false), keep(&t[2])],
+        0 => [
+            keep(&t[0]),
+            mix(cs, sn, &t[1], &t[2], true),
+            mix(cs, sn, &t[2], &t[1], false),
+        ],
+        1 => [
+            mix(cs, sn, &t[0], &t[2], false),
+            keep(&t[1]),
+            mix(cs, sn, &t[2], &t[0], true),
+        ],
+        _ => [
+            mix(cs, sn, &t[0], &t[1], true),
+            mix(cs, sn, &t[1], &t[0], false),
+            keep(&t[2]),
+        ],
     };
+}
+
+/// The row `c p ± s q` of constant rows p, q.
+#[inline(always)]
+fn mix<L: Lane>(c: L, s: L, p: &[f64; 3], q: &[f64; 3], plus: bool) -> [L; 3] {
+    let (p0, p1, p2) = (L::splat(p[0]), L::splat(p[1]), L::splat(p[2]));
+    let (q0, q1, q2) = (L::splat(q[0]), L::splat(q[1]), L::splat(q[2]));
+    if plus {
+        [
+            c.mul_add(p0, s * q0),
+            c.mul_add(p1, s * q1),
+            c.mul_add(p2, s * q2),
+        ]
+    } else {
+        [
+            c.mul_sub(p0, s * q0),
+            c.mul_sub(p1, s * q1),
+            c.mul_sub(p2, s * q2),
+        ]
+    }
+}
+
+/// A constant row.
+#[inline(always)]
+fn keep<L: Lane>(p: &[f64; 3]) -> [L; 3] {
+    [L::splat(p[0]), L::splat(p[1]), L::splat(p[2])]
 }
 
 /// The part of a spatial vector a joint acts on: angular (revolute) or linear (prismatic).
 #[inline(always)]
-fn part<L>(b: &BodyK, m: &S6<L>) -> &V3<L> {
+fn part<'a, L>(b: &BodyK, m: &'a S6<L>) -> &'a V3<L> {
     if b.revolute {
         &m.ang
     } else {
@@ -305,7 +356,7 @@ fn part<L>(b: &BodyK, m: &S6<L>) -> &V3<L> {
 }
 
 #[inline(always)]
-fn part_mut<L>(b: &BodyK, m: &mut S6<L>) -> &mut V3<L> {
+fn part_mut<'a, L>(b: &BodyK, m: &'a mut S6<L>) -> &'a mut V3<L> {
     if b.revolute {
         &mut m.ang
     } else {
@@ -406,8 +457,16 @@ fn composite_s<L: Lane>(b: &BodyK, c: &InL<L>) -> S6<L> {
         let h = &c.h;
         let z = L::zero();
         let ekh = match k {
-            0 => V3 { x: z, y: -h.z, z: h.y },
-            1 => V3 { x: h.z, y: z, z: -h.x },
+            0 => V3 {
+                x: z,
+                y: -h.z,
+                z: h.y,
+            },
+            1 => V3 {
+                x: h.z,
+                y: z,
+                z: -h.x,
+            },
             _ => V3 { x: -h.y, y: h.x, z },
         };
         let f = S6 {
@@ -461,7 +520,7 @@ fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
         let b = &k.bodies[i];
         joint_transform(b, ws.q[i], &mut ws.x[i]);
         let x = ws.x[i];
-        let sh = b.shape;
+        let sh = b.form;
         let (v, a) = if b.parent != NONE {
             let p = b.parent;
             let mut a = x.apply_motion(sh, &ws.a[p]);
@@ -504,7 +563,7 @@ fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
         let f = ws.f[i];
         ws.tau[i] = project(b, &f);
         if b.parent != NONE {
-            let fp = ws.x[i].transpose_apply_force(b.shape, &f);
+            let fp = ws.x[i].transpose_apply_force(b.form, &f);
             ws.f[b.parent] += fp;
         }
     }
@@ -519,6 +578,13 @@ fn transforms<L: Lane>(ws: &mut Lanes<L>) {
 }
 
 /// CRBA (Table 6.2) on `ws.x`, into the compact `ws.h`.
+///
+/// Table 6.2 carries `F = I^c_i S_i` of body i up its chain of ancestors, one transform per
+/// step, for each i in turn. Here the same transforms are applied in another order: when body
+/// c is reached (descending), `F_i ← X_cᵀ F_i` for every i of its subtree (a contiguous range)
+/// and `H_{i,λ(c)} = S_λ(c)ᵀ F_i`. Each `F_i` still sees its ancestors' transforms in the
+/// same order, so the arithmetic is the same, but the inner loop runs with one transform,
+/// one shape and one projection, which compiles to a tight loop per shape.
 #[inline(always)]
 fn crba<L: Lane>(ws: &mut Lanes<L>) {
     let k = &ws.k;
@@ -530,78 +596,111 @@ fn crba<L: Lane>(ws: &mut Lanes<L>) {
             i: S3::splat(&b.rot),
         };
     }
-    for i in (0..n).rev() {
-        let b = &k.bodies[i];
-        let ci = ws.comp[i];
-        let mut f = composite_s(b, &ci);
-        let row = b.row;
-        ws.h[row] = project(b, &f);
-        let mut j = i;
-        for t in 1..b.depth {
-            let bj = &k.bodies[j];
-            f = ws.x[j].transpose_apply_force(bj.shape, &f);
-            j = bj.parent;
-            ws.h[row + t] = project(&k.bodies[j], &f);
+    for c in (0..n).rev() {
+        let b = &k.bodies[c];
+        let ci = ws.comp[c];
+        let f = composite_s(b, &ci);
+        ws.h[b.row] = project(b, &f);
+        ws.f[c] = f;
+        if b.parent == NONE {
+            continue;
         }
-        if b.parent != NONE {
-            let c = ci.transform_to_parent(b.shape, &ws.x[i]);
-            ws.comp[b.parent].add_assign(&c);
+        let x = ws.x[c];
+        let bj = &k.bodies[b.parent];
+        let (fs, h) = (&mut ws.f[c..b.end], &mut ws.h[..]);
+        let bodies = &k.bodies[c..b.end];
+        // One specialised loop per form.
+        macro_rules! lift_as {
+            ($($rot:ident),*) => {
+                match b.form {
+                    $(
+                        Form { rot: Shape::$rot, r0: true } => {
+                            lift(Form { rot: Shape::$rot, r0: true }, &x, bj, bodies, fs, h)
+                        }
+                        Form { rot: Shape::$rot, r0: false } => {
+                            lift(Form { rot: Shape::$rot, r0: false }, &x, bj, bodies, fs, h)
+                        }
+                    )*
+                }
+            };
+        }
+        lift_as!(Identity, X, Y, Z, Full);
+        let cp = ci.transform_to_parent(b.form, &x);
+        ws.comp[b.parent].add_assign(&cp);
+    }
+}
+
+/// `F_i ← Xᵀ F_i` and `H_ij = S_jᵀ F_i` for the bodies i of a subtree (`bodies`, `fs`), with
+/// `j = bj` the subtree root's parent.
+#[inline(always)]
+fn lift<L: Lane>(sh: Form, x: &XL<L>, bj: &BodyK, bodies: &[BodyK], fs: &mut [S6<L>], h: &mut [L]) {
+    if bj.k6 == GENERAL {
+        for (f, bi) in fs.iter_mut().zip(bodies) {
+            let g = x.transpose_apply_force(sh, f);
+            *f = g;
+            h[bi.row + bi.depth - bj.depth] = project(bj, &g);
+        }
+    } else {
+        // Sᵀ F = ±F[k]: read back from the stored F (a load at a fixed offset rather than a
+        // selection among six registers).
+        let sign = L::splat(bj.sign);
+        let k6 = bj.k6;
+        for (f, bi) in fs.iter_mut().zip(bodies) {
+            *f = x.transpose_apply_force(sh, f);
+            h[bi.row + bi.depth - bj.depth] = f.component_in_memory(k6) * sign;
         }
     }
 }
 
-/// LᵀDL (Table 6.3) of the compact `ws.h` in place; false at a pivot not above the joint's
-/// tolerance in some lane.
+/// LᵀDL (Table 6.3) of the compact `ws.h` in place, fused with the first half of the solve
+/// (Table 6.4) of `H x = b` for `x = ws.tau` (b on entry): `Lᵀ y = b` runs over k in the same
+/// descending order as the factorisation, so it is done row by row as soon as row k of L is
+/// known (the same operations in the same order as a separate pass). Then `x = D⁻¹ y` and
+/// `L x = …` finish the solve. False at a pivot not above the joint's tolerance in some lane.
+///
+/// Row k from the position of its ancestor ii on is the list of `L_kj` for `j = ii, λ(ii), …`,
+/// which lines up with row ii from its start, so `L_ii,j −= a L_kj` is a zip of two slices.
 #[inline(always)]
-fn ltdl<L: Lane>(ws: &mut Lanes<L>) -> bool {
+fn ltdl_solve<L: Lane>(ws: &mut Lanes<L>) -> bool {
     let k = &ws.k;
-    let h = &mut ws.h;
-    for kk in (0..k.dof()).rev() {
-        let b = &k.bodies[kk];
-        let rk = b.row;
-        let d = h[rk];
+    let h = &mut ws.h[..];
+    let x = &mut ws.tau[..k.dof()];
+    for (kk, b) in k.bodies.iter().enumerate().rev() {
+        // Ancestors have smaller indices, so their rows come before row k.
+        let (lo, hi) = h.split_at_mut(b.row);
+        let row_k = &mut hi[..b.depth];
+        let d = row_k[0];
         if !d.all_gt(b.tol) {
             return false;
         }
         let inv_d = L::splat(1.0) / d;
-        for t in 1..b.depth {
-            let ii = k.col[rk + t];
-            let bi = &k.bodies[ii];
-            let ri = bi.row;
-            let a = h[rk + t] * inv_d;
-            for tt in 0..bi.depth {
-                h[ri + tt] = a.neg_mul_add(h[rk + t + tt], h[ri + tt]);
-            }
-            h[rk + t] = a;
-        }
-    }
-    true
-}
-
-/// Solves `H x = b` with the factors in `ws.h` (Table 6.4), `x` holding b on entry.
-#[inline(always)]
-fn ltdl_solve<L: Lane>(k: &ModelK, h: &[L], x: &mut [L]) {
-    let n = k.dof();
-    for kk in (0..n).rev() {
-        let b = &k.bodies[kk];
         let xk = x[kk];
-        for t in 1..b.depth {
-            let ii = k.col[b.row + t];
-            x[ii] = h[b.row + t].neg_mul_add(xk, x[ii]);
+        let ancestors = &k.col[b.row + 1..b.row + b.depth];
+        for (t, &ii) in (1..b.depth).zip(ancestors) {
+            let bi = &k.bodies[ii];
+            let a = row_k[t] * inv_d;
+            let row_i = &mut lo[bi.row..bi.row + bi.depth];
+            for (x, y) in row_i.iter_mut().zip(&row_k[t..]) {
+                *x = a.neg_mul_add(*y, *x);
+            }
+            row_k[t] = a;
+            // Lᵀ y = b: y_ii −= L_k,ii y_k.
+            x[ii] = a.neg_mul_add(xk, x[ii]);
         }
     }
+    let h = &ws.h[..];
     for (xk, b) in x.iter_mut().zip(&k.bodies) {
         *xk = *xk / h[b.row];
     }
-    for kk in 0..n {
-        let b = &k.bodies[kk];
+    for (kk, b) in k.bodies.iter().enumerate() {
         let mut acc = x[kk];
-        for t in 1..b.depth {
-            let ii = k.col[b.row + t];
-            acc = h[b.row + t].neg_mul_add(x[ii], acc);
+        let row = &h[b.row + 1..b.row + b.depth];
+        for (l, &ii) in row.iter().zip(&k.col[b.row + 1..b.row + b.depth]) {
+            acc = l.neg_mul_add(x[ii], acc);
         }
         x[kk] = acc;
     }
+    true
 }
 
 /// ABA (Table 7.1) on q, q̇, τ = `ws.q3`; q̈ into `ws.tau`. False at a singular pivot in some
@@ -615,7 +714,7 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
         joint_transform(b, ws.q[i], &mut ws.x[i]);
         let qd = ws.qd[i];
         let (v, c) = if b.parent != NONE {
-            let mut v = ws.x[i].apply_motion(b.shape, &ws.v[b.parent]);
+            let mut v = ws.x[i].apply_motion(b.form, &ws.v[b.parent]);
             add_motion(b, &mut v, qd);
             let mut c = S6::zero();
             add_joint_cross(b, &mut c, &v, qd);
@@ -626,7 +725,7 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
         ws.v[i] = v;
         ws.c[i] = c;
         ws.pa[i] = v.add_cross_force(&body_mul(b, &v), &S6::zero());
-        let hz = V3::splat(&b.h);
+        let hz: V3<L> = V3::splat(&b.h);
         let z = L::zero();
         ws.art[i] = AbL {
             a: S3::splat(&b.rot),
@@ -654,9 +753,9 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
             ia.sub_outer(&uf, inv_d);
             let pa = (ws.pa[i] + ia.mul_motion(&ws.c[i])).add_scaled(&uf, u * inv_d);
             let x = &ws.x[i];
-            let ip = ia.transform_to_parent(b.shape, x);
+            let ip = ia.transform_to_parent(b.form, x);
             ws.art[b.parent].add_assign(&ip);
-            let pp = x.transpose_apply_force(b.shape, &pa);
+            let pp = x.transpose_apply_force(b.form, &pa);
             ws.pa[b.parent] += pp;
         }
     }
@@ -668,7 +767,7 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
     for i in 0..n {
         let b = &k.bodies[i];
         let ap = if b.parent != NONE { ws.a[b.parent] } else { a0 };
-        let a = ws.x[i].apply_motion(b.shape, &ap) + ws.c[i];
+        let a = ws.x[i].apply_motion(b.form, &ap) + ws.c[i];
         let qdd = (ws.u[i] - ws.uf[i].dot(&a)) / ws.d[i];
         ws.tau[i] = qdd;
         let mut a = a;
@@ -684,15 +783,26 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
 #[inline(always)]
 fn gather<L: Lane>(dst: &mut [L], src: &[f64], s0: usize, n: usize) {
     let rows = &src[s0 * n..(s0 + L::WIDTH) * n];
-    for (i, d) in dst.iter_mut().enumerate() {
-        *d = L::from_fn(|l| rows[l * n + i]);
+    let blocks = dst.len() / 4;
+    for c in 0..blocks {
+        let v = L::load_transposed4(&rows[4 * c..], n);
+        dst[4 * c..4 * c + 4].copy_from_slice(&v);
+    }
+    for (i, d) in dst.iter_mut().enumerate().skip(4 * blocks) {
+        *d = L::strided(&rows[i..], n);
     }
 }
 
-/// The inverse of [`gather`] into `W` consecutive rows of `dst`.
+/// The inverse of [`gather`]: `src[i]`'s lane `l` to `dst[l · n + i]`, for `W` rows of `n`.
 #[inline(always)]
 fn scatter<L: Lane>(src: &[L], dst: &mut [f64], n: usize) {
-    for (i, v) in src.iter().enumerate() {
+    let dst = &mut dst[..L::WIDTH * n];
+    let blocks = src.len() / 4;
+    for c in 0..blocks {
+        let v = [src[4 * c], src[4 * c + 1], src[4 * c + 2], src[4 * c + 3]];
+        L::store_transposed4(&v, &mut dst[4 * c..], n);
+    }
+    for (i, v) in src.iter().enumerate().skip(4 * blocks) {
         for l in 0..L::WIDTH {
             dst[l * n + i] = v.lane(l);
         }
@@ -725,20 +835,18 @@ fn group<L: Lane>(
             transforms(ws);
             crba(ws);
             let nn = n * n;
-            for l in 0..L::WIDTH {
-                out[l * nn..(l + 1) * nn].fill(0.0);
+            if ws.dense.len() != nn {
+                ws.dense = vec![L::zero(); nn];
             }
             for (i, b) in ws.k.bodies.iter().enumerate() {
                 for t in 0..b.depth {
                     let j = ws.k.col[b.row + t];
                     let v = ws.h[b.row + t];
-                    for l in 0..L::WIDTH {
-                        let x = v.lane(l);
-                        out[l * nn + i * n + j] = x;
-                        out[l * nn + j * n + i] = x;
-                    }
+                    ws.dense[i * n + j] = v;
+                    ws.dense[j * n + i] = v;
                 }
             }
+            scatter(&ws.dense, out, nn);
             return true;
         }
         Kernel::ForwardAba => {
@@ -752,18 +860,14 @@ fn group<L: Lane>(
                 *c = *t - *c;
             }
             crba(ws);
-            if !ltdl(ws) {
+            if !ltdl_solve(ws) {
                 return false;
             }
-            ltdl_solve(&ws.k, &ws.h, &mut ws.tau);
         }
     }
     scatter(&ws.tau, out, n);
     true
 }
-
-/// The scalar path for one sample: `(sample index, its output row)`.
-pub(crate) type Scalar<'a> = dyn FnMut(usize, &mut [f64]) -> Result<(), BatchError> + 'a;
 
 /// Every whole group of a block (`out` = the block's rows, `first` = the index of its first
 /// sample in `inputs`); a group with a singular pivot in some lane is redone sample by sample

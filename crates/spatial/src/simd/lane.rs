@@ -33,8 +33,16 @@ pub(crate) trait Lane:
     fn zero() -> Self;
     /// Lane `l` is `f(l)`.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lane `l` is `src[l · stride]`.
+    fn strided(src: &[f64], stride: usize) -> Self;
     /// Lane `l`.
     fn lane(self, l: usize) -> f64;
+    /// Writes `v[c]`'s lane `l` to `dst[l · stride + c]` for `c < 4`, `l < WIDTH` (a transpose
+    /// of four consecutive values of every sample into the samples' rows).
+    fn store_transposed4(v: &[Self; 4], dst: &mut [f64], stride: usize);
+    /// The inverse of [`Lane::store_transposed4`]: lane `l` of value `c` is
+    /// `src[l · stride + c]`.
+    fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4];
     /// `self · b + c` with one rounding.
     fn mul_add(self, b: Self, c: Self) -> Self;
     /// `c − self · b` with one rounding.
@@ -81,11 +89,70 @@ macro_rules! binop {
     };
 }
 
+/// The 4×4 transpose of `(a, b, c, d)` (rows) into `dst[l · stride ..][..4]` for `l < 4`.
+///
+/// # Safety
+/// AVX (see the module documentation); `dst` must hold `3 · stride + 4` values.
+#[inline(always)]
+unsafe fn transpose4(
+    a: __m256d,
+    b: __m256d,
+    c: __m256d,
+    d: __m256d,
+    dst: &mut [f64],
+    stride: usize,
+) {
+    let dst = &mut dst[..3 * stride + 4];
+    let ab_lo = _mm256_unpacklo_pd(a, b); // a0 b0 a2 b2
+    let ab_hi = _mm256_unpackhi_pd(a, b); // a1 b1 a3 b3
+    let cd_lo = _mm256_unpacklo_pd(c, d); // c0 d0 c2 d2
+    let cd_hi = _mm256_unpackhi_pd(c, d); // c1 d1 c3 d3
+    let r0 = _mm256_permute2f128_pd::<0x20>(ab_lo, cd_lo); // a0 b0 c0 d0
+    let r1 = _mm256_permute2f128_pd::<0x20>(ab_hi, cd_hi); // a1 b1 c1 d1
+    let r2 = _mm256_permute2f128_pd::<0x31>(ab_lo, cd_lo); // a2 b2 c2 d2
+    let r3 = _mm256_permute2f128_pd::<0x31>(ab_hi, cd_hi); // a3 b3 c3 d3
+    let p = dst.as_mut_ptr();
+    _mm256_storeu_pd(p, r0);
+    _mm256_storeu_pd(p.add(stride), r1);
+    _mm256_storeu_pd(p.add(2 * stride), r2);
+    _mm256_storeu_pd(p.add(3 * stride), r3);
+}
+
+/// Four rows `src[l · stride ..][..4]`, `l < 4`, transposed: value `c` holds column `c`.
+///
+/// # Safety
+/// AVX (see the module documentation).
+#[inline(always)]
+unsafe fn load4(src: &[f64], stride: usize) -> [__m256d; 4] {
+    let src = &src[..3 * stride + 4];
+    let p = src.as_ptr();
+    let a = _mm256_loadu_pd(p);
+    let b = _mm256_loadu_pd(p.add(stride));
+    let c = _mm256_loadu_pd(p.add(2 * stride));
+    let d = _mm256_loadu_pd(p.add(3 * stride));
+    let ab_lo = _mm256_unpacklo_pd(a, b);
+    let ab_hi = _mm256_unpackhi_pd(a, b);
+    let cd_lo = _mm256_unpacklo_pd(c, d);
+    let cd_hi = _mm256_unpackhi_pd(c, d);
+    [
+        _mm256_permute2f128_pd::<0x20>(ab_lo, cd_lo),
+        _mm256_permute2f128_pd::<0x20>(ab_hi, cd_hi),
+        _mm256_permute2f128_pd::<0x31>(ab_lo, cd_lo),
+        _mm256_permute2f128_pd::<0x31>(ab_hi, cd_hi),
+    ]
+}
+
 // ---------------------------------------------------------------- F64x4
 
-binop!(F64x4, Add, add, AddAssign, add_assign, |a, b| F64x4(_mm256_add_pd(a.0, b.0)));
-binop!(F64x4, Sub, sub, SubAssign, sub_assign, |a, b| F64x4(_mm256_sub_pd(a.0, b.0)));
-binop!(F64x4, Mul, mul, MulAssign, mul_assign, |a, b| F64x4(_mm256_mul_pd(a.0, b.0)));
+binop!(F64x4, Add, add, AddAssign, add_assign, |a, b| F64x4(
+    _mm256_add_pd(a.0, b.0)
+));
+binop!(F64x4, Sub, sub, SubAssign, sub_assign, |a, b| F64x4(
+    _mm256_sub_pd(a.0, b.0)
+));
+binop!(F64x4, Mul, mul, MulAssign, mul_assign, |a, b| F64x4(
+    _mm256_mul_pd(a.0, b.0)
+));
 
 impl Div for F64x4 {
     type Output = F64x4;
@@ -124,10 +191,34 @@ impl Lane for F64x4 {
         unsafe { F64x4(_mm256_setr_pd(a, b, c, d)) }
     }
     #[inline(always)]
+    fn strided(src: &[f64], stride: usize) -> Self {
+        let s = &src[..3 * stride + 1];
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x4(_mm256_setr_pd(
+                s[0],
+                s[stride],
+                s[2 * stride],
+                s[3 * stride],
+            ))
+        }
+    }
+    #[inline(always)]
     fn lane(self, l: usize) -> f64 {
         // SAFETY: `__m256d` and `[f64; 4]` have the same size and every bit pattern is valid.
         let a: [f64; 4] = unsafe { core::mem::transmute(self.0) };
         a[l]
+    }
+    #[inline(always)]
+    fn store_transposed4(v: &[Self; 4], dst: &mut [f64], stride: usize) {
+        // SAFETY: see the module documentation; `transpose4` checks the length of `dst`.
+        unsafe { transpose4(v[0].0, v[1].0, v[2].0, v[3].0, dst, stride) }
+    }
+    #[inline(always)]
+    fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4] {
+        // SAFETY: see the module documentation; `load4` checks the length of `src`.
+        let [a, b, c, d] = unsafe { load4(src, stride) };
+        [F64x4(a), F64x4(b), F64x4(c), F64x4(d)]
     }
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
@@ -148,9 +239,9 @@ impl Lane for F64x4 {
     fn round(self) -> Self {
         // SAFETY: see the module documentation.
         unsafe {
-            F64x4(_mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
-                self.0,
-            ))
+            F64x4(_mm256_round_pd::<
+                { _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC },
+            >(self.0))
         }
     }
     #[inline(always)]
@@ -179,9 +270,18 @@ impl Lane for F64x4 {
 
 // ---------------------------------------------------------------- F64x8
 
-binop!(F64x8, Add, add, AddAssign, add_assign, |a, b| F64x8(_mm256_add_pd(a.0, b.0), _mm256_add_pd(a.1, b.1)));
-binop!(F64x8, Sub, sub, SubAssign, sub_assign, |a, b| F64x8(_mm256_sub_pd(a.0, b.0), _mm256_sub_pd(a.1, b.1)));
-binop!(F64x8, Mul, mul, MulAssign, mul_assign, |a, b| F64x8(_mm256_mul_pd(a.0, b.0), _mm256_mul_pd(a.1, b.1)));
+binop!(F64x8, Add, add, AddAssign, add_assign, |a, b| F64x8(
+    _mm256_add_pd(a.0, b.0),
+    _mm256_add_pd(a.1, b.1)
+));
+binop!(F64x8, Sub, sub, SubAssign, sub_assign, |a, b| F64x8(
+    _mm256_sub_pd(a.0, b.0),
+    _mm256_sub_pd(a.1, b.1)
+));
+binop!(F64x8, Mul, mul, MulAssign, mul_assign, |a, b| F64x8(
+    _mm256_mul_pd(a.0, b.0),
+    _mm256_mul_pd(a.1, b.1)
+));
 
 impl Div for F64x8 {
     type Output = F64x8;
@@ -227,10 +327,44 @@ impl Lane for F64x8 {
         unsafe { F64x8(_mm256_setr_pd(a, b, c, d), _mm256_setr_pd(e, g, h, i)) }
     }
     #[inline(always)]
+    fn strided(src: &[f64], stride: usize) -> Self {
+        let s = &src[..7 * stride + 1];
+        let t = stride;
+        // SAFETY: see the module documentation.
+        unsafe {
+            F64x8(
+                _mm256_setr_pd(s[0], s[t], s[2 * t], s[3 * t]),
+                _mm256_setr_pd(s[4 * t], s[5 * t], s[6 * t], s[7 * t]),
+            )
+        }
+    }
+    #[inline(always)]
     fn lane(self, l: usize) -> f64 {
         // SAFETY: two `__m256d` (repr(C), no padding) have the layout of `[f64; 8]`.
         let a: [f64; 8] = unsafe { core::mem::transmute(self) };
         a[l]
+    }
+    #[inline(always)]
+    fn store_transposed4(v: &[Self; 4], dst: &mut [f64], stride: usize) {
+        // SAFETY: see the module documentation; `transpose4` checks the length of `dst`.
+        unsafe {
+            transpose4(v[0].0, v[1].0, v[2].0, v[3].0, dst, stride);
+            transpose4(
+                v[0].1,
+                v[1].1,
+                v[2].1,
+                v[3].1,
+                &mut dst[4 * stride..],
+                stride,
+            );
+        }
+    }
+    #[inline(always)]
+    fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4] {
+        // SAFETY: see the module documentation; `load4` checks the length of `src`.
+        let ([a, b, c, d], [e, f, g, h]) =
+            unsafe { (load4(src, stride), load4(&src[4 * stride..], stride)) };
+        [F64x8(a, e), F64x8(b, f), F64x8(c, g), F64x8(d, h)]
     }
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {

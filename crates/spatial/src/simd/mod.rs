@@ -10,9 +10,18 @@
 //!   solve, FD through CRBA + LᵀDL, and ABA — Featherstone's Tables 5.1, 6.2, 6.3/6.4 and 7.1).
 //!   Every lane shares the model, so the topology, joint kinds and axes are read once per body
 //!   for all `W` samples and every branch is uniform across lanes.
+//! - **Structure-aware inner loops.** Per body, the transform's rotation is stored and applied
+//!   as a plane rotation (cos, sin) when the joint is revolute about ±x/±y/±z and its placement
+//!   does not rotate, and the cross products with the placement's offset are skipped when it
+//!   is zero; H is kept in a compact ancestor-row layout that the LᵀDL factorises in place
+//!   (fused with the first triangular solve); the CRBA applies its force transforms subtree by
+//!   subtree so that each inner loop has one transform of one known shape (see `kernels.rs`).
 //! - **Same formulas, not the same roundings.** The lane code fuses products into FMAs and
-//!   evaluates `sin`/`cos` with its own polynomial (`trig.rs`), so its results are within a few
-//!   ulps of a loop of scalar calls (≤ 1e−14 relative, tested), not bit-identical.
+//!   evaluates `sin`/`cos` with its own polynomial (`trig.rs`, ≤ 1 ulp from libm), so its
+//!   results agree with a loop of scalar calls to rounding, not bit for bit: τ and H within
+//!   1e−14 relative, q̈ within 1e−14 as a residual of `H q̈ = τ − C` (its forward difference is
+//!   that amplified by the conditioning of H, as between the two scalar FD methods); see
+//!   `tests/simd.rs`.
 //! - **Runtime dispatch.** [`active_backend`] checks AVX2 and FMA once per batch call; the
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
@@ -22,9 +31,17 @@
 //!   the batch go through the scalar path.
 //! - **Singular pivots.** When a pivot `D_i` of the ABA or the LᵀDL is not above the joint's
 //!   tolerance in some lane, the whole group is redone sample by sample by the scalar path,
-//!   which returns the first failing sample and names the joint exactly as the loop would.
+//!   which returns the first failing sample and names the joint exactly as the loop would. (A
+//!   pivot within rounding of its tolerance may be judged differently by the two paths.)
 //!
 //! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
+//! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4
+//! (RNEA ≈ 3.5k, CRBA ≈ 5.8k with the n² output, FD-CRBA ≈ 8.3k, ABA ≈ 7.1k, against
+//! 15k / 23k / 47k / 34k for the scalar calls) and more independent work per instruction.
+//!
+//! AVX-512 (one register per 8 lanes, 32 registers) would remove most of the register spills of
+//! the 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the
+//! workspace's `rust-version` (1.80).
 use crate::batch::BatchError;
 use crate::model::Model;
 use core::sync::atomic::{AtomicU8, Ordering};
@@ -134,7 +151,7 @@ impl Workspace {
     /// The workspace of `backend` (as returned by [`active_backend`]) for `model`.
     pub(crate) fn new(model: &Model, backend: Backend) -> Workspace {
         #[cfg(target_arch = "x86_64")]
-        {
+        if lanes_supported() {
             match backend {
                 Backend::Lanes4 => {
                     return Workspace::X4(alloc::boxed::Box::new(kernels::Lanes::new(model)))

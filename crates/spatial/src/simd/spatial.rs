@@ -13,6 +13,7 @@ use core::ops::{Add, AddAssign, Sub};
 
 /// A 3-vector of lanes.
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct V3<L> {
     pub x: L,
     pub y: L,
@@ -148,13 +149,10 @@ impl<L: Lane> AddAssign for V3<L> {
 /// `m v` for a constant matrix `m` (rows).
 #[inline(always)]
 pub(crate) fn cmul<L: Lane>(m: &[[f64; 3]; 3], v: &V3<L>) -> V3<L> {
-    let row = |r: &[f64; 3]| {
-        L::splat(r[2]).mul_add(v.z, L::splat(r[1]).mul_add(v.y, L::splat(r[0]) * v.x))
-    };
     V3 {
-        x: row(&m[0]),
-        y: row(&m[1]),
-        z: row(&m[2]),
+        x: V3::splat(&m[0]).dot(v),
+        y: V3::splat(&m[1]).dot(v),
+        z: V3::splat(&m[2]).dot(v),
     }
 }
 
@@ -285,19 +283,6 @@ impl<L: Lane> S3<L> {
         }
     }
 
-    /// From a matrix that is symmetric up to rounding (its upper triangle).
-    #[inline(always)]
-    pub fn from_upper(m: &M3<L>) -> Self {
-        S3 {
-            xx: m.m[0][0],
-            xy: m.m[0][1],
-            xz: m.m[0][2],
-            yy: m.m[1][1],
-            yz: m.m[1][2],
-            zz: m.m[2][2],
-        }
-    }
-
     #[inline(always)]
     pub fn mul_vec(&self, v: &V3<L>) -> V3<L> {
         V3 {
@@ -320,6 +305,7 @@ impl<L: Lane> S3<L> {
 
 /// A spatial vector `[angular; linear]` of lanes (a motion `[ω; v]` or a force `[n; f]`).
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct S6<L> {
     pub ang: V3<L>,
     pub lin: V3<L>,
@@ -331,15 +317,6 @@ impl<L: Lane> S6<L> {
         S6 {
             ang: V3::zero(),
             lin: V3::zero(),
-        }
-    }
-
-    /// Motion cross product `self × m` (eq. 2.31).
-    #[inline(always)]
-    pub fn cross_motion(&self, m: &S6<L>) -> S6<L> {
-        S6 {
-            ang: self.ang.cross(&m.ang),
-            lin: self.ang.cross(&m.lin).add_cross(&self.lin, &m.ang),
         }
     }
 
@@ -355,12 +332,23 @@ impl<L: Lane> S6<L> {
         }
     }
 
+    /// Component `k` of `[angular; linear]` (k < 6), read from memory (a volatile read, so
+    /// that the compiler does not turn it into a selection among registers).
+    #[inline(always)]
+    pub fn component_in_memory(&self, k: usize) -> L {
+        assert!(k < 6);
+        // SAFETY: `S6` is `repr(C)` of two `repr(C)` `V3`, i.e. six `L` without padding, and
+        // `self` is a valid reference.
+        unsafe { core::ptr::read_volatile((self as *const S6<L> as *const L).add(k)) }
+    }
+
     #[inline(always)]
     pub fn dot(&self, o: &S6<L>) -> L {
         let a = self.ang.dot(&o.ang);
-        self.lin
-            .z
-            .mul_add(o.lin.z, self.lin.y.mul_add(o.lin.y, self.lin.x.mul_add(o.lin.x, a)))
+        self.lin.z.mul_add(
+            o.lin.z,
+            self.lin.y.mul_add(o.lin.y, self.lin.x.mul_add(o.lin.x, a)),
+        )
     }
 
     #[inline(always)]
@@ -413,6 +401,15 @@ pub(crate) enum Shape {
     Z,
     /// A general rotation, all nine entries.
     Full,
+}
+
+/// The structure of a transform, the same in every lane: the rotation's [`Shape`] and whether
+/// the translation is zero (a revolute joint whose placement does not move the origin, common
+/// in URDFs for 2- and 3-DoF hips, shoulders and wrists), which skips the cross products.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Form {
+    pub rot: Shape,
+    pub r0: bool,
 }
 
 /// A Plücker transform `B_X_A = rot(E) xlt(r)` of lanes (see [`crate::Transform`]). For the
@@ -477,19 +474,31 @@ impl<L: Lane> XL<L> {
 
     /// `X m = [E ω; E (v − r × ω)]`.
     #[inline(always)]
-    pub fn apply_motion(&self, sh: Shape, m: &S6<L>) -> S6<L> {
+    pub fn apply_motion(&self, fo: Form, m: &S6<L>) -> S6<L> {
+        let sh = fo.rot;
+        let lin = if fo.r0 {
+            m.lin
+        } else {
+            m.lin.sub_cross(&self.r, &m.ang)
+        };
         S6 {
             ang: self.rot(sh, &m.ang),
-            lin: self.rot(sh, &m.lin.sub_cross(&self.r, &m.ang)),
+            lin: self.rot(sh, &lin),
         }
     }
 
     /// `Xᵀ f = [Eᵀ n + r × Eᵀ f; Eᵀ f]` (a force from the child frame to the parent's).
     #[inline(always)]
-    pub fn transpose_apply_force(&self, sh: Shape, f: &S6<L>) -> S6<L> {
+    pub fn transpose_apply_force(&self, fo: Form, f: &S6<L>) -> S6<L> {
+        let sh = fo.rot;
         let lin = self.rot_t(sh, &f.lin);
+        let ang = self.rot_t(sh, &f.ang);
         S6 {
-            ang: self.rot_t(sh, &f.ang).add_cross(&self.r, &lin),
+            ang: if fo.r0 {
+                ang
+            } else {
+                ang.add_cross(&self.r, &lin)
+            },
             lin,
         }
     }
@@ -552,24 +561,32 @@ impl<L: Lane> InL<L> {
     /// `h_A = h' + m r`, `Ī_A = Ī' − [r]×[h']× − [h_A]×[r]×`, which with
     /// `[a]×[b]× = b aᵀ − (a·b) 1` is the symmetric `Ī' − h' rᵀ − r h_Aᵀ + (r·h' + r·h_A) 1`.
     #[inline(always)]
-    pub fn transform_to_parent(&self, sh: Shape, x: &XL<L>) -> InL<L> {
+    pub fn transform_to_parent(&self, fo: Form, x: &XL<L>) -> InL<L> {
+        let sh = fo.rot;
         let hp = x.rot_t(sh, &self.h);
         let ib = x.congruence_sym(sh, &self.i);
+        if fo.r0 {
+            return InL {
+                m: self.m,
+                h: hp,
+                i: ib,
+            };
+        }
         let r = &x.r;
         let ha = r.scale(self.m) + hp;
         let d = r.dot(&hp) + r.dot(&ha);
         // t_ij = h'_i r_j + r_i h_A,j (symmetric).
-        let t = |i: usize, j: usize| hp.get(i).mul_add(r.get(j), r.get(i) * ha.get(j));
+        let (p, a) = (&hp, &ha);
         InL {
             m: self.m,
             h: ha,
             i: S3 {
-                xx: ib.xx - t(0, 0) + d,
-                xy: ib.xy - t(0, 1),
-                xz: ib.xz - t(0, 2),
-                yy: ib.yy - t(1, 1) + d,
-                yz: ib.yz - t(1, 2),
-                zz: ib.zz - t(2, 2) + d,
+                xx: ib.xx - p.x.mul_add(r.x, r.x * a.x) + d,
+                xy: ib.xy - p.x.mul_add(r.y, r.x * a.y),
+                xz: ib.xz - p.x.mul_add(r.z, r.x * a.z),
+                yy: ib.yy - p.y.mul_add(r.y, r.y * a.y) + d,
+                yz: ib.yz - p.y.mul_add(r.z, r.y * a.z),
+                zz: ib.zz - p.z.mul_add(r.z, r.z * a.z) + d,
             },
         }
     }
@@ -589,6 +606,12 @@ impl<L: Lane> InL<L> {
             lin: mo.lin.scale(self.m).sub_cross(&self.h, &mo.ang),
         }
     }
+}
+
+/// `a − (h_ij + h_ji) − rmr`: one entry of `A' − H'R − (H'R)ᵀ − RM'R`.
+#[inline(always)]
+fn a_entry<L: Lane>(a: L, hij: L, hji: L, rmr: L) -> L {
+    a - (hij + hji) - rmr
 }
 
 /// An articulated-body inertia `[A H; Hᵀ M]` of lanes (see [`crate::ArticulatedInertia`]).
@@ -642,10 +665,14 @@ impl<L: Lane> AbL<L> {
     /// `Xᵀ I X` for `x = B_X_A`: with the blocks rotated (`A' = EᵀAE`, …) and `R = [r]×`,
     /// `M_A = M'`, `H_A = H' + R M'`, `A_A = A' − H'R − (H'R)ᵀ − R M' R`.
     #[inline(always)]
-    pub fn transform_to_parent(&self, sh: Shape, x: &XL<L>) -> AbL<L> {
+    pub fn transform_to_parent(&self, fo: Form, x: &XL<L>) -> AbL<L> {
+        let sh = fo.rot;
         let a = x.congruence_sym(sh, &self.a);
         let h = x.congruence(sh, &self.h);
         let m = x.congruence_sym(sh, &self.m);
+        if fo.r0 {
+            return AbL { a, h, m };
+        }
         let r = &x.r;
         // Rows of H'R: row_i(H') × r. Columns of RM': r × row_j(M').
         let hr = [h.row(0).cross(r), h.row(1).cross(r), h.row(2).cross(r)];
@@ -657,15 +684,14 @@ impl<L: Lane> AbL<L> {
             let w = rm.row(2);
             w.x.mul_sub(r.y, w.y * r.x)
         };
-        let s = |a: L, hij: L, hji: L, rmr: L| a - (hij + hji) - rmr;
         AbL {
             a: S3 {
-                xx: s(a.xx, hr[0].x, hr[0].x, rmr0.x),
-                xy: s(a.xy, hr[0].y, hr[1].x, rmr0.y),
-                xz: s(a.xz, hr[0].z, hr[2].x, rmr0.z),
-                yy: s(a.yy, hr[1].y, hr[1].y, rmr1.y),
-                yz: s(a.yz, hr[1].z, hr[2].y, rmr1.z),
-                zz: s(a.zz, hr[2].z, hr[2].z, rmr2z),
+                xx: a_entry(a.xx, hr[0].x, hr[0].x, rmr0.x),
+                xy: a_entry(a.xy, hr[0].y, hr[1].x, rmr0.y),
+                xz: a_entry(a.xz, hr[0].z, hr[2].x, rmr0.z),
+                yy: a_entry(a.yy, hr[1].y, hr[1].y, rmr1.y),
+                yz: a_entry(a.yz, hr[1].z, hr[2].y, rmr1.z),
+                zz: a_entry(a.zz, hr[2].z, hr[2].z, rmr2z),
             },
             h: M3 {
                 m: [

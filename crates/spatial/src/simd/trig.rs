@@ -95,3 +95,95 @@ fn sin_cos_scalar<L: Lane>(x: L) -> (L, L) {
         L::from_fn(|l| x.lane(l).cos()),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+    use crate::simd::lane::{F64x4, Lane};
+
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn four(x: [f64; 4]) -> [(f64, f64); 4] {
+        let (s, c) = sin_cos(F64x4::from_fn(|l| x[l]));
+        [0, 1, 2, 3].map(|l| (s.lane(l), c.lane(l)))
+    }
+
+    /// One unit in the last place of `y`.
+    fn ulp(y: f64) -> f64 {
+        let y = y.abs().max(f64::MIN_POSITIVE);
+        f64::from_bits(y.to_bits() + 1) - y
+    }
+
+    /// Arguments: dense on [−4π, 4π], sparse up to the vector range's limit, and next to
+    /// multiples of π/2, where the reduced argument is smallest.
+    fn arguments() -> Vec<f64> {
+        let mut xs = Vec::new();
+        let mut rng = crate::random::Rng::new(11);
+        for _ in 0..200_000 {
+            xs.push(rng.range(-12.6, 12.6));
+        }
+        for _ in 0..50_000 {
+            xs.push(rng.range(-1e5, 1e5));
+        }
+        for k in 1..2000 {
+            let x = k as f64 * core::f64::consts::FRAC_PI_2;
+            let (up, down) = (
+                f64::from_bits(x.to_bits() + 1),
+                f64::from_bits(x.to_bits() - 1),
+            );
+            xs.extend([x, up, down, -x, -up, -down]);
+        }
+        xs.extend([0.0, -0.0, 1e-300, -1e-300, 5e-324, 1e5, -1e5]);
+        while xs.len() % 4 != 0 {
+            xs.push(0.5);
+        }
+        xs
+    }
+
+    #[test]
+    fn sin_cos_agree_with_libm_to_an_ulp() {
+        if !crate::simd::lanes_supported() {
+            return;
+        }
+        let (mut worst, mut worst_abs) = (0.0f64, 0.0f64);
+        for x in arguments().chunks_exact(4) {
+            let x = [x[0], x[1], x[2], x[3]];
+            // SAFETY: AVX2 and FMA were detected.
+            let got = unsafe { four(x) };
+            for (xi, (s, c)) in x.iter().zip(got) {
+                for (a, b) in [(s, xi.sin()), (c, xi.cos())] {
+                    let err = (a - b).abs();
+                    if b.abs() >= 1e-3 {
+                        // Relative to the result: at most one ulp.
+                        worst = worst.max(err / ulp(b));
+                    } else {
+                        // Near a zero of sin or cos the result is the reduced argument, exact
+                        // to about an ulp of the argument's reduction.
+                        worst_abs = worst_abs.max(err / ulp(1.0));
+                    }
+                }
+            }
+        }
+        eprintln!("worst error {worst} ulp, near zeros {worst_abs} ulp(1)");
+        assert!(worst <= 1.0, "worst error {worst} ulp");
+        assert!(
+            worst_abs <= 0.01,
+            "worst error near zeros {worst_abs} ulp(1)"
+        );
+    }
+
+    #[test]
+    fn large_and_special_arguments_use_libm() {
+        if !crate::simd::lanes_supported() {
+            return;
+        }
+        // SAFETY: AVX2 and FMA were detected.
+        let got = unsafe { four([2e5, f64::INFINITY, f64::NAN, 1.0]) };
+        assert_eq!(got[0], (2e5f64.sin(), 2e5f64.cos()));
+        assert!(got[1].0.is_nan() && got[1].1.is_nan());
+        assert!(got[2].0.is_nan() && got[2].1.is_nan());
+        assert_eq!(got[3], (1.0f64.sin(), 1.0f64.cos()));
+        // NaN alone stays on the vector path and still gives NaN.
+        let got = unsafe { four([f64::NAN, 0.5, -0.5, 3.0]) };
+        assert!(got[0].0.is_nan() && got[0].1.is_nan());
+    }
+}

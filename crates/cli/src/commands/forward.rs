@@ -1,0 +1,68 @@
+//! `rigidtree forward`: q̈ = FD(q, q̇, τ) per row, by ABA or CRBA + LᵀDL.
+use super::{Global, StreamArgs};
+use crate::error::CliResult;
+use crate::model_args::{require_dof, ModelArgs};
+use crate::pipeline::{self, Job, Op};
+use clap::{Args, ValueEnum};
+use spatial::batch::ForwardMethod;
+use std::path::PathBuf;
+
+/// The forward-dynamics algorithm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Algo {
+    /// Articulated Body Algorithm, O(n).
+    Aba,
+    /// Composite Rigid Body Algorithm (mass matrix) + sparse LᵀDL solve.
+    Crba,
+}
+
+impl Algo {
+    /// The batch method.
+    pub fn method(self) -> ForwardMethod {
+        match self {
+            Algo::Aba => ForwardMethod::Aba,
+            Algo::Crba => ForwardMethod::Crba,
+        }
+    }
+}
+
+/// Forward dynamics of every row.
+///
+/// Reads `q:<joint>`, `qd:<joint>`, `tau:<joint>` for every joint of the model (any column
+/// order; `time` is passed through; a `root` column fixes the tree per row at that link or
+/// frame) and writes `time` then `qdd:<joint>` in model joint order. A singular joint-space
+/// inertia is an error naming the joint and the row.
+#[derive(Args, Debug)]
+pub struct ForwardArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Algorithm.
+    #[arg(long, value_enum, default_value_t = Algo::Aba)]
+    pub algo: Algo,
+    #[command(flatten)]
+    pub stream: StreamArgs,
+    /// Output CSV (`-`: standard output).
+    #[arg(long, short = 'o', value_name = "FILE", default_value = "-")]
+    pub output: PathBuf,
+    /// Also write the input state after the accelerations (`root`, `q:`, `qd:`, `tau:`).
+    #[arg(long)]
+    pub with_state: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &ForwardArgs, global: &Global) -> CliResult {
+    let loaded = args.model.load(global.quiet)?;
+    require_dof(&loaded)?;
+    pipeline::run(&Job {
+        model: &loaded.model,
+        model_name: &loaded.name,
+        input: &args.stream.input,
+        output: Some(&args.output),
+        op: Op::Forward(args.algo.method()),
+        strict: args.stream.strict,
+        with_state: args.with_state,
+        quiet: global.quiet,
+        chunk_rows: args.stream.chunk_rows,
+    })?;
+    Ok(0)
+}

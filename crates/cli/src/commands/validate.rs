@@ -1,0 +1,202 @@
+//! `rigidtree validate`: the paper's Fig. 9 check. τ = RNEA(q, q̇, q̈), then q̈ again by CRBA +
+//! LᵀDL and by ABA from that τ; per joint, the largest and RMS difference to the input q̈.
+use super::{Global, StreamArgs};
+use crate::error::{CliError, CliResult, EXIT_FAILED};
+use crate::model_args::{require_dof, ModelArgs};
+use crate::pipeline::{self, Job, Op, Report};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A table.
+    Text,
+    /// One JSON object.
+    Json,
+}
+
+/// Checks that forward and inverse dynamics agree on a trajectory.
+///
+/// Runs RNEA on every row, then CRBA + LᵀDL and ABA on the torques, and prints per joint the
+/// maximum and RMS of |q̈_algorithm − q̈_input| (rad/s² or m/s²). Exits with code 1 if any
+/// difference is above the tolerance.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub stream: StreamArgs,
+    /// Largest accepted absolute difference (rad/s² or m/s²).
+    #[arg(long, default_value_t = 1e-8)]
+    pub tolerance: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Runs the command.
+pub fn run(args: &ValidateArgs, global: &Global) -> CliResult {
+    if args.tolerance.is_nan() || args.tolerance < 0.0 {
+        return Err(CliError::new("--tolerance must be a number >= 0"));
+    }
+    let loaded = args.model.load(global.quiet)?;
+    require_dof(&loaded)?;
+    let report = pipeline::run(&Job {
+        model: &loaded.model,
+        model_name: &loaded.name,
+        input: &args.stream.input,
+        output: None,
+        op: Op::Validate,
+        strict: args.stream.strict,
+        with_state: false,
+        quiet: global.quiet,
+        chunk_rows: args.stream.chunk_rows,
+    })?;
+    let input = rigidtree_cli::trajectory_csv::input_display_name(&args.stream.input);
+    let pass = passes(&report, args.tolerance);
+    match args.format {
+        Format::Text => {
+            print!(
+                "{}",
+                table(&input, &loaded.name, loaded.model.dof(), &report)
+            );
+            println!("{}", verdict(&report, args.tolerance));
+        }
+        Format::Json => {
+            let mut v = to_json(&report);
+            v["input"] = json!(input);
+            v["model"] = json!(loaded.name);
+            v["dof"] = json!(loaded.model.dof());
+            v["tolerance"] = json!(args.tolerance);
+            v["pass"] = json!(pass);
+            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        }
+    }
+    Ok(if pass { 0 } else { EXIT_FAILED })
+}
+
+/// Whether both algorithms are within `tolerance` everywhere (NaN fails).
+pub fn passes(report: &Report, tolerance: f64) -> bool {
+    let worst = report.crba.overall_max().max(report.aba.overall_max());
+    let any_nan = report.crba.overall_max().is_nan() || report.aba.overall_max().is_nan();
+    !any_nan && worst <= tolerance
+}
+
+/// The verdict line.
+pub fn verdict(report: &Report, tolerance: f64) -> String {
+    let crba = report.crba.overall_max();
+    let aba = report.aba.overall_max();
+    if passes(report, tolerance) {
+        format!(
+            "PASS: largest difference {:.3e} (CRBA) and {:.3e} (ABA) <= tolerance {tolerance:e}",
+            crba, aba
+        )
+    } else {
+        format!(
+            "FAIL: largest difference {:.3e} (CRBA) and {:.3e} (ABA), tolerance {tolerance:e}",
+            crba, aba
+        )
+    }
+}
+
+/// The per-joint table.
+pub fn table(input: &str, model: &str, dof: usize, report: &Report) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let roots = if report.roots.len() > 1 {
+        let parts: Vec<String> = report
+            .roots
+            .iter()
+            .map(|(r, n)| format!("{r} ({n} rows)"))
+            .collect();
+        format!(", roots: {}", parts.join(", "))
+    } else {
+        String::new()
+    };
+    let _ = writeln!(
+        s,
+        "{input} on {model} ({dof} DoF), {} rows{roots}",
+        report.rows
+    );
+    let _ = writeln!(s, "|q̈_algorithm − q̈_input| after RNEA (rad/s² or m/s²):");
+    let width = report
+        .joints
+        .iter()
+        .map(|j| j.chars().count())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    let _ = writeln!(
+        s,
+        "{:<width$}  {:>11}  {:>11}  {:>11}  {:>11}",
+        "joint", "CRBA max", "CRBA RMS", "ABA max", "ABA RMS"
+    );
+    let crba_rms = report.crba.rms(report.rows);
+    let aba_rms = report.aba.rms(report.rows);
+    for (j, name) in report.joints.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{name:<width$}  {:>11.3e}  {:>11.3e}  {:>11.3e}  {:>11.3e}",
+            report.crba.max[j], crba_rms[j], report.aba.max[j], aba_rms[j]
+        );
+    }
+    let all_rms = |v: &[f64]| {
+        if v.is_empty() {
+            0.0
+        } else {
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        }
+    };
+    let _ = writeln!(
+        s,
+        "{:<width$}  {:>11.3e}  {:>11.3e}  {:>11.3e}  {:>11.3e}",
+        "all",
+        report.crba.overall_max(),
+        all_rms(&crba_rms),
+        report.aba.overall_max(),
+        all_rms(&aba_rms)
+    );
+    s
+}
+
+/// The report as JSON: rows, roots and per-joint statistics.
+pub fn to_json(report: &Report) -> serde_json::Value {
+    let crba_rms = report.crba.rms(report.rows);
+    let aba_rms = report.aba.rms(report.rows);
+    let joints: Vec<serde_json::Value> = report
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(j, name)| {
+            json!({
+                "joint": name,
+                "crba_max": num(report.crba.max[j]),
+                "crba_rms": num(crba_rms[j]),
+                "aba_max": num(report.aba.max[j]),
+                "aba_rms": num(aba_rms[j]),
+            })
+        })
+        .collect();
+    let roots: Vec<serde_json::Value> = report
+        .roots
+        .iter()
+        .map(|(r, n)| json!({"root": r, "rows": n}))
+        .collect();
+    json!({
+        "rows": report.rows,
+        "roots": roots,
+        "crba_max": num(report.crba.overall_max()),
+        "aba_max": num(report.aba.overall_max()),
+        "joints": joints,
+    })
+}
+
+/// A number for JSON (NaN as null).
+pub fn num(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        serde_json::Value::Null
+    }
+}

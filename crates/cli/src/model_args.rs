@@ -1,0 +1,205 @@
+//! `--model`, `--root`, `--lock`, `--gravity`: which tree a command works on.
+use crate::error::CliError;
+use clap::Args;
+use hoap3::models::BUILTIN_NAMES;
+use nalgebra::Vector3;
+use spatial::model::urdf::{self, UrdfOptions};
+use spatial::model::{lock::lock, reroot::reroot};
+use spatial::Model;
+use std::path::Path;
+
+/// The model options shared by every command that takes a model.
+#[derive(Args, Clone, Debug)]
+pub struct ModelArgs {
+    /// A URDF file, or a built-in model: hoap3-upper (8 DoF, chest-fixed arms), hoap3-right
+    /// (23 DoF, right sole fixed), hoap3-left (23 DoF, left sole fixed), hoap3 (26 DoF, pelvis
+    /// fixed).
+    #[arg(long, short = 'm', value_name = "URDF|NAME")]
+    pub model: String,
+    /// Fix the tree to the world at this link or frame instead (re-rooting; joints keep their
+    /// names, coordinates and torques).
+    #[arg(long, value_name = "LINK")]
+    pub root: Option<String>,
+    /// Lock joints at fixed positions (rad or m), merging their bodies: JOINT=VALUE,...
+    /// (repeatable). Applied before --root.
+    #[arg(long, value_name = "JOINT=VALUE,...")]
+    pub lock: Vec<String>,
+    /// Gravity in root coordinates (m/s²), e.g. 0,0,-9.81 (default: the model's).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+    /// Refuse URDF inertias that break the triangle inequality (otherwise a warning).
+    #[arg(long)]
+    pub strict_urdf: bool,
+}
+
+/// A model ready for use, with the name to show in messages.
+#[derive(Clone, Debug)]
+pub struct LoadedModel {
+    /// The model after --lock, --root and --gravity.
+    pub model: Model,
+    /// The `--model` argument (built-in name or path).
+    pub name: String,
+    /// The robot name for URDF export (built-in name, or the file stem).
+    pub robot_name: String,
+    /// URDF import warnings.
+    pub warnings: Vec<String>,
+}
+
+impl ModelArgs {
+    /// Loads the model and applies the options. Warnings go to stderr unless `quiet`.
+    pub fn load(&self, quiet: bool) -> Result<LoadedModel, CliError> {
+        let loaded = self.load_quiet()?;
+        if !quiet {
+            for w in &loaded.warnings {
+                eprintln!("warning: {w}");
+            }
+        }
+        Ok(loaded)
+    }
+
+    fn load_quiet(&self) -> Result<LoadedModel, CliError> {
+        let name = self.model.clone();
+        let (mut model, robot_name, warnings) = load_base(&name, self.strict_urdf)?;
+        let locks = parse_locks(&self.lock)?;
+        if !locks.is_empty() {
+            for (joint, _) in &locks {
+                if model.joint_index(joint).is_none() {
+                    return Err(CliError::new(format!(
+                        "--lock: model \"{name}\" has no joint \"{joint}\" (joints: {})",
+                        list(model.joint_names())
+                    )));
+                }
+            }
+            model = lock(&model, &locks).map_err(|e| CliError::new(format!("--lock: {e}")))?;
+        }
+        if let Some(root) = &self.root {
+            let root = root.trim();
+            if model.locate(root).is_none() {
+                return Err(CliError::new(format!(
+                    "--root: model \"{name}\" has no link or frame \"{root}\""
+                )));
+            }
+            model = reroot(&model, root).map_err(|e| CliError::new(format!("--root: {e}")))?;
+        }
+        if let Some(g) = &self.gravity {
+            let v = parse_vector3(g).map_err(|e| CliError::new(format!("--gravity: {e}")))?;
+            model = model.with_gravity(Vector3::from(v));
+        }
+        Ok(LoadedModel {
+            model,
+            name,
+            robot_name,
+            warnings,
+        })
+    }
+}
+
+/// `"a", "b", "c"`, shortened after 30 names.
+fn list<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let names: Vec<&str> = names.collect();
+    let mut s: Vec<String> = names.iter().take(30).map(|n| format!("\"{n}\"")).collect();
+    if names.len() > 30 {
+        s.push(format!("… ({} in all)", names.len()));
+    }
+    if s.is_empty() {
+        "none".into()
+    } else {
+        s.join(", ")
+    }
+}
+
+/// Loads a built-in model or a URDF file.
+fn load_base(name: &str, strict: bool) -> Result<(Model, String, Vec<String>), CliError> {
+    if BUILTIN_NAMES.contains(&name) {
+        let model = hoap3::models::builtin(name).map_err(|e| CliError::new(e.to_string()))?;
+        return Ok((model, name.to_string(), Vec::new()));
+    }
+    let path = Path::new(name);
+    let looks_like_path = path.exists()
+        || name.contains(std::path::MAIN_SEPARATOR)
+        || name.contains('/')
+        || matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("urdf" | "xml" | "URDF" | "XML")
+        );
+    if !looks_like_path {
+        return Err(CliError::new(
+            hoap3::models::BuiltinError::Unknown(name.to_string()).to_string(),
+        ));
+    }
+    if path.is_dir() {
+        return Err(CliError::new(format!(
+            "{name}: is a directory, not a URDF file"
+        )));
+    }
+    let options = UrdfOptions { strict };
+    let imported =
+        urdf::from_file_with(path, &options).map_err(|e| CliError::new(e.to_string()))?;
+    let robot = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "robot".into());
+    Ok((imported.model, robot, imported.warnings))
+}
+
+/// Parses `JOINT=VALUE,JOINT=VALUE` items (each `--lock` may hold a comma list).
+pub fn parse_locks(items: &[String]) -> Result<Vec<(String, f64)>, CliError> {
+    let mut out = Vec::new();
+    for item in items {
+        for part in item.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let Some((joint, value)) = part.split_once('=') else {
+                return Err(CliError::new(format!(
+                    "--lock: \"{part}\": expected JOINT=VALUE"
+                )));
+            };
+            let joint = joint.trim();
+            let value: f64 = value.trim().parse().map_err(|_| {
+                CliError::new(format!(
+                    "--lock: \"{part}\": \"{}\" is not a number",
+                    value.trim()
+                ))
+            })?;
+            if !value.is_finite() {
+                return Err(CliError::new(format!(
+                    "--lock: \"{part}\": the value must be finite"
+                )));
+            }
+            if out.iter().any(|(j, _)| j == joint) {
+                return Err(CliError::new(format!(
+                    "--lock: joint \"{joint}\" given twice"
+                )));
+            }
+            out.push((joint.to_string(), value));
+        }
+    }
+    Ok(out)
+}
+
+/// Parses `X,Y,Z` as three finite numbers.
+pub fn parse_vector3(text: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("\"{text}\": expected three numbers X,Y,Z"));
+    }
+    let mut v = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        v[k] = p
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("\"{text}\": \"{p}\" is not a finite number"))?;
+    }
+    Ok(v)
+}
+
+/// A model with no moving joint cannot be used by the dynamics commands.
+pub fn require_dof(loaded: &LoadedModel) -> Result<(), CliError> {
+    if loaded.model.dof() == 0 {
+        Err(CliError::new(format!(
+            "model \"{}\" has no moving joints",
+            loaded.name
+        )))
+    } else {
+        Ok(())
+    }
+}

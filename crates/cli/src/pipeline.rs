@@ -1,0 +1,972 @@
+//! The streaming driver of `inverse`, `forward` and `validate`.
+//!
+//! A reader thread splits the input into raw chunks of rows (the CSV tokenizer of
+//! [`trajectory_csv`](rigidtree_cli::trajectory_csv), sequential and cheap). Worker threads
+//! (one per rayon thread, so `--threads` applies) each take a chunk, convert its numbers, run
+//! the dynamics row by row with their own [`Data`] per model, and format the output rows of the
+//! chunk into bytes. This thread writes the chunks in input order and returns them to a fixed
+//! pool of packets that the reader fills again: memory is bounded by the pool and does not grow
+//! with the length of the file, and reading, computing and writing overlap.
+//!
+//! A `root` column names per row the link or frame the tree is fixed at: one re-rooted model
+//! is built per distinct name, once, and its joints are mapped to the base model's by name
+//! (outputs are always in the base model's joint order).
+use crate::error::{CliError, CliResult};
+use crate::output::Output;
+use crate::signal;
+use rigidtree_cli::trajectory_csv::{
+    self as tc, input_display_name, Chunk, Layout, OutputLayout, RawChunk, Request,
+    TrajectoryReader, TrajectoryWriter, Q, QD, QDD, TAU,
+};
+use spatial::batch::{self, ForwardMethod};
+use spatial::model::reroot::reroot;
+use spatial::{aba, forward_dynamics_crba, rnea, Data, DynamicsError, Model};
+use std::collections::{BTreeMap, HashMap};
+use std::io::{IsTerminal, Read, Write};
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// What to compute per row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    /// RNEA: τ from (q, q̇, q̈).
+    Inverse,
+    /// Forward dynamics: q̈ from (q, q̇, τ).
+    Forward(ForwardMethod),
+    /// RNEA, then CRBA and ABA forward dynamics on its τ, compared with the input q̈.
+    Validate,
+}
+
+impl Op {
+    /// The input quantities, in the order of the chunk's value buffers.
+    fn inputs(self) -> [&'static str; 3] {
+        match self {
+            Op::Inverse | Op::Validate => [Q, QD, QDD],
+            Op::Forward(_) => [Q, QD, TAU],
+        }
+    }
+
+    /// The output quantity.
+    fn output(self) -> &'static str {
+        match self {
+            Op::Inverse => TAU,
+            Op::Forward(_) | Op::Validate => QDD,
+        }
+    }
+}
+
+/// A streaming job.
+pub struct Job<'a> {
+    /// The model (after --lock/--root/--gravity).
+    pub model: &'a Model,
+    /// Its name in messages.
+    pub model_name: &'a str,
+    /// Input path (`-` is standard input).
+    pub input: &'a Path,
+    /// Output path (`-` is standard output); `None` for validation.
+    pub output: Option<&'a Path>,
+    /// What to compute.
+    pub op: Op,
+    /// Unknown input columns are an error.
+    pub strict: bool,
+    /// Also write the input state (and the `root` column) after the results.
+    pub with_state: bool,
+    /// No progress bar.
+    pub quiet: bool,
+    /// Rows per chunk (0: chosen from the row width).
+    pub chunk_rows: usize,
+}
+
+/// Per-joint statistics of |q̈_algorithm − q̈_input|.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DiffStats {
+    /// Largest difference per joint (NaN if one was NaN).
+    pub max: Vec<f64>,
+    /// Sum of squared differences per joint.
+    pub sum_sq: Vec<f64>,
+    /// The input line of the largest difference per joint.
+    pub max_line: Vec<u64>,
+}
+
+impl DiffStats {
+    fn new(n: usize) -> DiffStats {
+        DiffStats {
+            max: vec![0.0; n],
+            sum_sq: vec![0.0; n],
+            max_line: vec![0; n],
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, j: usize, d: f64, line: u64) {
+        let d = d.abs();
+        if d > self.max[j] || (d.is_nan() && !self.max[j].is_nan()) {
+            self.max[j] = d;
+            self.max_line[j] = line;
+        }
+        self.sum_sq[j] += d * d;
+    }
+
+    fn merge(&mut self, other: &DiffStats) {
+        for j in 0..self.max.len() {
+            let d = other.max[j];
+            if d > self.max[j] || (d.is_nan() && !self.max[j].is_nan()) {
+                self.max[j] = d;
+                self.max_line[j] = other.max_line[j];
+            }
+            self.sum_sq[j] += other.sum_sq[j];
+        }
+    }
+
+    fn reset(&mut self) {
+        self.max.iter_mut().for_each(|x| *x = 0.0);
+        self.sum_sq.iter_mut().for_each(|x| *x = 0.0);
+        self.max_line.iter_mut().for_each(|x| *x = 0);
+    }
+
+    /// RMS per joint over `rows` rows.
+    pub fn rms(&self, rows: u64) -> Vec<f64> {
+        self.sum_sq
+            .iter()
+            .map(|s| {
+                if rows > 0 {
+                    (s / rows as f64).sqrt()
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// The largest difference over all joints (NaN if any was NaN).
+    pub fn overall_max(&self) -> f64 {
+        self.max.iter().fold(0.0, |m: f64, &x| {
+            if x.is_nan() || m.is_nan() {
+                f64::NAN
+            } else {
+                m.max(x)
+            }
+        })
+    }
+}
+
+/// What a job did.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    /// Rows processed.
+    pub rows: u64,
+    /// The base model's joint names (the column order).
+    pub joints: Vec<String>,
+    /// `validate`: CRBA forward dynamics vs the input q̈.
+    pub crba: DiffStats,
+    /// `validate`: ABA vs the input q̈.
+    pub aba: DiffStats,
+    /// Distinct `root` values seen, with their row counts.
+    pub roots: Vec<(String, u64)>,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+/// One model the rows may use: the base model or a re-rooted copy.
+struct Variant {
+    model: Model,
+    /// `to_base[k]`: the base model's index of this model's joint `k`.
+    to_base: Vec<usize>,
+    identity: bool,
+}
+
+/// The base model and its re-rooted copies, built on demand (shared by the workers).
+struct RootSet {
+    base: Model,
+    model_name: String,
+    variants: Vec<Arc<Variant>>,
+    by_name: HashMap<String, usize>,
+}
+
+impl RootSet {
+    fn new(base: &Model, model_name: &str) -> RootSet {
+        let n = base.dof();
+        RootSet {
+            base: base.clone(),
+            model_name: model_name.to_string(),
+            variants: vec![Arc::new(Variant {
+                model: base.clone(),
+                to_base: (0..n).collect(),
+                identity: true,
+            })],
+            by_name: HashMap::new(),
+        }
+    }
+
+    /// The variant for a `root` value; `""` and the base model's own root are the base model.
+    fn resolve(&mut self, name: &str) -> Result<usize, String> {
+        let name = name.trim();
+        if name.is_empty() || name == self.base.root_name() {
+            return Ok(0);
+        }
+        if let Some(&i) = self.by_name.get(name) {
+            return Ok(i);
+        }
+        if self.base.locate(name).is_none() {
+            return Err(format!(
+                "column \"root\": model \"{}\" has no link or frame \"{name}\"",
+                self.model_name
+            ));
+        }
+        let model = reroot(&self.base, name)
+            .map_err(|e| format!("column \"root\": re-rooting at \"{name}\": {e}"))?;
+        let mut to_base = Vec::with_capacity(model.dof());
+        for joint in model.joint_names() {
+            match self.base.joint_index(joint) {
+                Some(i) => to_base.push(i),
+                None => {
+                    return Err(format!(
+                        "column \"root\": re-rooting at \"{name}\" changed the joints (\"{joint}\")"
+                    ))
+                }
+            }
+        }
+        if to_base.len() != self.base.dof() {
+            return Err(format!(
+                "column \"root\": re-rooting at \"{name}\" changed the number of joints"
+            ));
+        }
+        let identity = to_base.iter().enumerate().all(|(k, &i)| k == i);
+        self.variants.push(Arc::new(Variant {
+            model,
+            to_base,
+            identity,
+        }));
+        let i = self.variants.len() - 1;
+        self.by_name.insert(name.to_string(), i);
+        Ok(i)
+    }
+
+    /// The roots used, with their row counts (`rows[v]` for variant `v`).
+    fn names(&self, rows: &[u64]) -> Vec<(String, u64)> {
+        let count = |v: usize| rows.get(v).copied().unwrap_or(0);
+        let mut out = vec![(self.base.root_name().to_string(), count(0))];
+        let mut named: Vec<(&String, &usize)> = self.by_name.iter().collect();
+        named.sort_by_key(|(_, &i)| i);
+        for (name, &i) in named {
+            out.push((name.clone(), count(i)));
+        }
+        out.retain(|(_, rows)| *rows > 0);
+        out
+    }
+}
+
+/// A chunk on its way through the pipeline: reader → worker → writer → back to the pool.
+struct Packet {
+    seq: u64,
+    raw: RawChunk,
+    /// The formatted output rows.
+    text: Vec<u8>,
+    /// Rows computed (before the first bad row).
+    rows: usize,
+    /// The error at row `rows` (a parse error, an unknown root, a dynamics failure).
+    error: Option<CliError>,
+    crba: DiffStats,
+    aba: DiffStats,
+    /// Rows per variant id.
+    variant_rows: Vec<u64>,
+}
+
+impl Packet {
+    fn new(n: usize) -> Packet {
+        Packet {
+            seq: 0,
+            raw: RawChunk::default(),
+            text: Vec::new(),
+            rows: 0,
+            error: None,
+            crba: DiffStats::new(n),
+            aba: DiffStats::new(n),
+            variant_rows: Vec::new(),
+        }
+    }
+}
+
+/// A worker thread's reusable state.
+struct Worker {
+    chunk: Chunk,
+    /// Per distinct root of the chunk: its variant id and model.
+    variant_of: Vec<(usize, Arc<Variant>)>,
+    out: Vec<f64>,
+    datas: Vec<Option<Data>>,
+    gather: [Vec<f64>; 3],
+    /// Whole-chunk buffers of a re-rooted model (joint order of that model).
+    gather_rows: [Vec<f64>; 3],
+    result_rows: Vec<f64>,
+    /// The models of a chunk: variant id, model, its rows.
+    groups: Vec<(usize, Arc<Variant>, Vec<usize>)>,
+    tau: Vec<f64>,
+    number: ryu::Buffer,
+}
+
+/// Everything a worker needs, shared read-only.
+struct Shared {
+    op: Op,
+    n: usize,
+    file: String,
+    layout: Layout,
+    /// Output columns after the results: the input state (and the root column).
+    with_state: bool,
+    writing: bool,
+    columns: Vec<String>,
+    base: Arc<Variant>,
+}
+
+impl Worker {
+    fn new(layout: &Layout, n: usize) -> Worker {
+        Worker {
+            chunk: Chunk::new(layout, 0),
+            variant_of: Vec::new(),
+            out: Vec::new(),
+            datas: Vec::new(),
+            gather: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            gather_rows: [Vec::new(), Vec::new(), Vec::new()],
+            result_rows: Vec::new(),
+            groups: Vec::new(),
+            tau: vec![0.0; n],
+            number: ryu::Buffer::new(),
+        }
+    }
+
+    /// Parses, resolves the roots, computes and formats one packet.
+    fn process(&mut self, p: &mut Packet, sh: &Shared, roots: &Mutex<RootSet>) {
+        p.error = None;
+        p.text.clear();
+        p.variant_rows.clear();
+        p.rows = match p.raw.parse(&sh.layout, &mut self.chunk) {
+            Ok(rows) => rows,
+            Err(e) => {
+                p.error = Some(e.into());
+                self.chunk.rows()
+            }
+        };
+        self.resolve(p, sh, roots);
+        self.compute(p, sh);
+        if sh.writing {
+            self.format(p, sh);
+        }
+    }
+
+    /// Maps the chunk's roots to models (building new ones); an unknown root cuts `rows`.
+    fn resolve(&mut self, p: &mut Packet, sh: &Shared, roots: &Mutex<RootSet>) {
+        self.variant_of.clear();
+        let names = self.chunk.root_names();
+        if names.is_empty() {
+            p.variant_rows.push(p.rows as u64);
+            return;
+        }
+        let index = self.chunk.root_indices();
+        {
+            let mut set = match roots.lock() {
+                Ok(set) => set,
+                Err(poisoned) => poisoned.into_inner(),
+            };
+            for (k, name) in names.iter().enumerate() {
+                match set.resolve(name) {
+                    Ok(v) => self.variant_of.push((v, Arc::clone(&set.variants[v]))),
+                    Err(message) => {
+                        self.variant_of.push((0, Arc::clone(&sh.base)));
+                        if let Some(row) = index.iter().position(|&i| i as usize == k) {
+                            if row < p.rows {
+                                p.rows = row;
+                                p.error = Some(CliError::new(format!(
+                                    "{}:{}: {message}",
+                                    sh.file,
+                                    self.chunk.line(row)
+                                )));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for &i in &index[..p.rows] {
+            let v = self.variant_of[i as usize].0;
+            if p.variant_rows.len() <= v {
+                p.variant_rows.resize(v + 1, 0);
+            }
+            p.variant_rows[v] += 1;
+        }
+    }
+
+    fn compute(&mut self, p: &mut Packet, sh: &Shared) {
+        p.crba.reset();
+        p.aba.reset();
+        if sh.op == Op::Validate {
+            self.validate_rows(p, sh);
+        } else {
+            self.out.clear();
+            self.out.resize(p.rows * sh.n, 0.0);
+            if p.rows > 0 {
+                self.compute_batch(p, sh);
+            }
+        }
+    }
+
+    /// `validate`, row by row with single calls: τ = RNEA(q, q̇, q̈), then q̈ by CRBA + LᵀDL
+    /// and by ABA from that τ, compared with the input q̈.
+    #[allow(clippy::needless_range_loop)] // rows index several buffers at once
+    fn validate_rows(&mut self, p: &mut Packet, sh: &Shared) {
+        let n = sh.n;
+        let rows = p.rows;
+        let roots = self.chunk.root_indices();
+        for r in 0..rows {
+            let (vi, var) = if self.variant_of.is_empty() {
+                (0, &sh.base)
+            } else {
+                let (vi, var) = &self.variant_of[roots[r] as usize];
+                (*vi, var)
+            };
+            if self.datas.len() <= vi {
+                self.datas.resize_with(vi + 1, || None);
+            }
+            let data = self.datas[vi].get_or_insert_with(|| Data::new(&var.model));
+            let x = [
+                &self.chunk.values(0)[r * n..(r + 1) * n],
+                &self.chunk.values(1)[r * n..(r + 1) * n],
+                &self.chunk.values(2)[r * n..(r + 1) * n],
+            ];
+            let x: [&[f64]; 3] = if var.identity {
+                x
+            } else {
+                for (g, xi) in self.gather.iter_mut().zip(x) {
+                    for (k, &b) in var.to_base.iter().enumerate() {
+                        g[k] = xi[b];
+                    }
+                }
+                [&self.gather[0], &self.gather[1], &self.gather[2]]
+            };
+            let m = &var.model;
+            let line = self.chunk.line(r);
+            self.tau
+                .copy_from_slice(rnea(m, data, x[0], x[1], x[2], None));
+            let (crba_stats, aba_stats) = (&mut p.crba, &mut p.aba);
+            let result: Result<(), DynamicsError> =
+                forward_dynamics_crba(m, data, x[0], x[1], &self.tau, None)
+                    .map(|qdd| {
+                        for (k, &b) in var.to_base.iter().enumerate() {
+                            crba_stats.add(b, qdd[k] - x[2][k], line);
+                        }
+                    })
+                    .and_then(|()| {
+                        aba(m, data, x[0], x[1], &self.tau, None).map(|qdd| {
+                            for (k, &b) in var.to_base.iter().enumerate() {
+                                aba_stats.add(b, qdd[k] - x[2][k], line);
+                            }
+                        })
+                    });
+            if let Err(e) = result {
+                p.rows = r;
+                p.error = Some(CliError::new(format!(
+                    "{}:{}: {e}",
+                    sh.file,
+                    self.chunk.line(r)
+                )));
+                break;
+            }
+        }
+    }
+
+    /// `inverse` and `forward`: the rows of the chunk go through `spatial::batch` (its
+    /// parallel, SIMD-lane path), one call per model used in the chunk (rows gathered into that
+    /// model's joint order and scattered back).
+    fn compute_batch(&mut self, p: &mut Packet, sh: &Shared) {
+        let n = sh.n;
+        let rows = p.rows;
+        // The models used, with their rows.
+        self.groups.clear();
+        if self.variant_of.is_empty() {
+            self.groups.push((0, Arc::clone(&sh.base), Vec::new()));
+        } else {
+            let index = self.chunk.root_indices();
+            for (r, &i) in index[..rows].iter().enumerate() {
+                let (vi, var) = &self.variant_of[i as usize];
+                match self.groups.iter_mut().find(|g| g.0 == *vi) {
+                    Some(g) => g.2.push(r),
+                    None => self.groups.push((*vi, Arc::clone(var), vec![r])),
+                }
+            }
+        }
+        let mut cut: Option<(usize, String)> = None;
+        for (_, var, members) in &self.groups {
+            // All rows in order in the base model's joint order: no copies.
+            let direct = var.identity && (self.variant_of.is_empty() || members.len() == rows);
+            let count = if direct { rows } else { members.len() };
+            let len = count * n;
+            if !direct {
+                for (g, k) in self.gather_rows.iter_mut().zip(0..3) {
+                    let x = self.chunk.values(k);
+                    g.clear();
+                    g.resize(len, 0.0);
+                    for (j, &r) in members.iter().enumerate() {
+                        let (src, dst) = (&x[r * n..(r + 1) * n], &mut g[j * n..(j + 1) * n]);
+                        for (d, &b) in dst.iter_mut().zip(&var.to_base) {
+                            *d = src[b];
+                        }
+                    }
+                }
+                self.result_rows.clear();
+                self.result_rows.resize(len, 0.0);
+            }
+            let inputs: [&[f64]; 3] = if direct {
+                [
+                    &self.chunk.values(0)[..len],
+                    &self.chunk.values(1)[..len],
+                    &self.chunk.values(2)[..len],
+                ]
+            } else {
+                [
+                    &self.gather_rows[0],
+                    &self.gather_rows[1],
+                    &self.gather_rows[2],
+                ]
+            };
+            let result = if direct {
+                &mut self.out[..len]
+            } else {
+                &mut self.result_rows[..]
+            };
+            let m = &var.model;
+            let outcome = match sh.op {
+                Op::Inverse => {
+                    batch::inverse_dynamics(m, inputs[0], inputs[1], inputs[2], result);
+                    Ok(())
+                }
+                Op::Forward(method) => {
+                    batch::forward_dynamics(m, method, inputs[0], inputs[1], inputs[2], result)
+                }
+                Op::Validate => Ok(()),
+            };
+            let good = match &outcome {
+                Ok(()) => count,
+                Err(e) => e.sample,
+            };
+            if !direct {
+                for (j, &r) in members[..good].iter().enumerate() {
+                    let (src, dst) = (
+                        &self.result_rows[j * n..(j + 1) * n],
+                        &mut self.out[r * n..(r + 1) * n],
+                    );
+                    for (&v, &b) in src.iter().zip(&var.to_base) {
+                        dst[b] = v;
+                    }
+                }
+            }
+            if let Err(e) = outcome {
+                let row = if direct { e.sample } else { members[e.sample] };
+                let earlier = match &cut {
+                    Some((r, _)) => row < *r,
+                    None => true,
+                };
+                if earlier {
+                    cut = Some((row, e.error.to_string()));
+                }
+            }
+        }
+        if let Some((row, message)) = cut {
+            if row < p.rows {
+                p.rows = row;
+                p.error = Some(CliError::new(format!(
+                    "{}:{}: {message}",
+                    sh.file,
+                    self.chunk.line(row)
+                )));
+            }
+        }
+    }
+
+    /// Formats rows `0..rows` into the packet's text; a non-finite result cuts `rows`.
+    fn format(&mut self, p: &mut Packet, sh: &Shared) {
+        let n = sh.n;
+        let time = self.chunk.time();
+        let text = &mut p.text;
+        for r in 0..p.rows {
+            let start = text.len();
+            let mut first = true;
+            if let Some(t) = time {
+                push_number(text, &mut self.number, t[r], &mut first);
+            }
+            if sh.with_state {
+                if let Some(root) = self.chunk.root(r) {
+                    if !first {
+                        text.push(b',');
+                    }
+                    first = false;
+                    push_text(text, root);
+                }
+            }
+            let result = &self.out[r * n..(r + 1) * n];
+            if let Some(j) = result.iter().position(|v| !v.is_finite()) {
+                text.truncate(start);
+                p.rows = r;
+                p.error = Some(CliError::new(format!(
+                    "{}:{}: the result {:?} is not finite ({})",
+                    sh.file,
+                    self.chunk.line(r),
+                    sh.columns[j],
+                    result[j]
+                )));
+                return;
+            }
+            for &v in result {
+                push_number(text, &mut self.number, v, &mut first);
+            }
+            if sh.with_state {
+                for k in 0..3 {
+                    for &v in &self.chunk.values(k)[r * n..(r + 1) * n] {
+                        push_number(text, &mut self.number, v, &mut first);
+                    }
+                }
+            }
+            text.push(b'\n');
+        }
+    }
+}
+
+#[inline]
+fn push_number(buf: &mut Vec<u8>, number: &mut ryu::Buffer, v: f64, first: &mut bool) {
+    if !*first {
+        buf.push(b',');
+    }
+    *first = false;
+    buf.extend_from_slice(number.format_finite(v).as_bytes());
+}
+
+/// A text field, quoted when needed (as the trajectory writer does).
+fn push_text(buf: &mut Vec<u8>, text: &str) {
+    let quote = text.is_empty()
+        || text
+            .bytes()
+            .any(|b| matches!(b, b',' | b'"' | b'\n' | b'\r'))
+        || text.trim() != text;
+    if quote {
+        buf.push(b'"');
+        for b in text.bytes() {
+            if b == b'"' {
+                buf.push(b'"');
+            }
+            buf.push(b);
+        }
+        buf.push(b'"');
+    } else {
+        buf.extend_from_slice(text.as_bytes());
+    }
+}
+
+/// Counts the bytes read, for the progress bar.
+struct Counting<R> {
+    inner: R,
+    count: Arc<AtomicU64>,
+}
+
+impl<R: Read> Read for Counting<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.count.fetch_add(n as u64, Ordering::Relaxed);
+        Ok(n)
+    }
+}
+
+/// A progress bar on stderr, shown only on a terminal and once the job has run for a while.
+pub struct Progress {
+    enabled: bool,
+    started: Instant,
+    total: Option<u64>,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    /// A progress bar over `total` bytes (unknown for standard input).
+    pub fn new(quiet: bool, total: Option<u64>) -> Progress {
+        Progress {
+            enabled: !quiet && std::io::stderr().is_terminal(),
+            started: Instant::now(),
+            total,
+            bar: None,
+        }
+    }
+
+    /// Updates the position; creates the bar after one second.
+    pub fn update(&mut self, position: u64, message: impl FnOnce() -> String) {
+        if !self.enabled {
+            return;
+        }
+        if self.bar.is_none() && self.started.elapsed() > Duration::from_secs(1) {
+            let bar = match self.total {
+                Some(t) => {
+                    let bar = indicatif::ProgressBar::new(t);
+                    if let Ok(style) = indicatif::ProgressStyle::with_template(
+                        "{spinner} [{elapsed_precise}] {wide_bar} {bytes}/{total_bytes} ({eta}) {msg}",
+                    ) {
+                        bar.set_style(style);
+                    }
+                    bar
+                }
+                None => {
+                    let bar = indicatif::ProgressBar::new_spinner();
+                    if let Ok(style) = indicatif::ProgressStyle::with_template(
+                        "{spinner} [{elapsed_precise}] {bytes} {msg}",
+                    ) {
+                        bar.set_style(style);
+                    }
+                    bar
+                }
+            };
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar {
+            bar.set_position(position);
+            bar.set_message(message());
+        }
+    }
+
+    /// Removes the bar.
+    pub fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// What reaches the writer.
+enum Msg {
+    /// A processed packet.
+    Done(Box<Packet>),
+    /// The input ended after `seq` packets.
+    End { seq: u64 },
+    /// Reading failed after `seq` packets.
+    Failed { seq: u64, error: CliError },
+}
+
+/// Runs a job: a reader thread, worker threads, and this thread writing in order.
+pub fn run(job: &Job) -> CliResult<Report> {
+    let started = Instant::now();
+    let model = job.model;
+    let n = model.dof();
+    let joints: Vec<String> = model.joint_names().map(String::from).collect();
+    let request = Request::new(&joints, &job.op.inputs()).strict(job.strict);
+
+    let count = Arc::new(AtomicU64::new(0));
+    let (input, total): (Box<dyn Read + Send>, Option<u64>) = if job.input == Path::new("-") {
+        (Box::new(std::io::stdin()), None)
+    } else {
+        let name = input_display_name(job.input);
+        let file = std::fs::File::open(job.input).map_err(|e| {
+            CliError::from(tc::Error::Io {
+                file: name.clone(),
+                action: "cannot open",
+                source: e,
+            })
+        })?;
+        let total = file.metadata().ok().map(|m| m.len());
+        (Box::new(file), total)
+    };
+    let input = Counting {
+        inner: input,
+        count: Arc::clone(&count),
+    };
+    let name = input_display_name(job.input);
+    let mut reader = TrajectoryReader::from_reader(input, &name, &request)?;
+    let layout = reader.layout().clone();
+
+    // The output: the header now, the rows packet by packet.
+    let result_columns: Vec<String> = joints
+        .iter()
+        .map(|j| tc::column_name(job.op.output(), j))
+        .collect();
+    let mut output = match job.output {
+        Some(path) => {
+            let mut quantities = vec![job.op.output()];
+            if job.with_state {
+                quantities.extend(job.op.inputs());
+            }
+            let out_layout = OutputLayout::new(&joints, &quantities)
+                .with_time(layout.has_time())
+                .with_root(job.with_state && layout.has_root());
+            let out = Output::create(path)?;
+            let out_name = out.name();
+            let writer = TrajectoryWriter::new(out, &out_name, out_layout)?;
+            Some((writer.finish()?, out_name))
+        }
+        None => None,
+    };
+
+    let fields = layout.field_count().max(1);
+    let rows_per_chunk = if job.chunk_rows > 0 {
+        job.chunk_rows
+    } else {
+        (65_536 / fields).clamp(16, 4096)
+    };
+    let workers = rayon::current_num_threads().max(1);
+    let in_flight = 4 * workers + 2;
+
+    let roots = Arc::new(Mutex::new(RootSet::new(model, job.model_name)));
+    let base = Arc::clone(
+        &roots
+            .lock()
+            .map_err(|_| CliError::new("internal: lock"))?
+            .variants[0],
+    );
+    let shared = Arc::new(Shared {
+        op: job.op,
+        n,
+        file: layout.file().to_string(),
+        layout: layout.clone(),
+        with_state: job.with_state,
+        writing: output.is_some(),
+        columns: result_columns,
+        base,
+    });
+
+    let (pool_tx, pool_rx) = mpsc::channel::<Box<Packet>>();
+    for _ in 0..in_flight {
+        let _ = pool_tx.send(Box::new(Packet::new(n)));
+    }
+    let (work_tx, work_rx) = mpsc::channel::<Box<Packet>>();
+    let work_rx = Arc::new(Mutex::new(work_rx));
+    let (done_tx, done_rx) = mpsc::channel::<Msg>();
+
+    let spawn_error = |e: std::io::Error| CliError::new(format!("cannot start a thread: {e}"));
+    let mut threads = Vec::new();
+    {
+        let done_tx = done_tx.clone();
+        threads.push(
+            std::thread::Builder::new()
+                .name("csv-reader".into())
+                .spawn(move || {
+                    let mut seq = 0u64;
+                    loop {
+                        let Ok(mut packet) = pool_rx.recv() else {
+                            return;
+                        };
+                        match reader.read_raw_chunk(rows_per_chunk, &mut packet.raw) {
+                            Ok(0) => {
+                                let _ = done_tx.send(Msg::End { seq });
+                                return;
+                            }
+                            Ok(_) => {
+                                packet.seq = seq;
+                                seq += 1;
+                                if work_tx.send(packet).is_err() {
+                                    return;
+                                }
+                            }
+                            Err(e) => {
+                                let _ = done_tx.send(Msg::Failed {
+                                    seq,
+                                    error: e.into(),
+                                });
+                                return;
+                            }
+                        }
+                    }
+                })
+                .map_err(spawn_error)?,
+        );
+    }
+    for k in 0..workers {
+        let (work_rx, done_tx) = (Arc::clone(&work_rx), done_tx.clone());
+        let (shared, roots) = (Arc::clone(&shared), Arc::clone(&roots));
+        threads.push(
+            std::thread::Builder::new()
+                .name(format!("worker-{k}"))
+                .spawn(move || {
+                    let mut worker = Worker::new(&shared.layout, shared.n);
+                    loop {
+                        let next = match work_rx.lock() {
+                            Ok(rx) => rx.recv(),
+                            Err(_) => return,
+                        };
+                        let Ok(mut packet) = next else {
+                            return;
+                        };
+                        worker.process(&mut packet, &shared, &roots);
+                        if done_tx.send(Msg::Done(packet)).is_err() {
+                            return;
+                        }
+                    }
+                })
+                .map_err(spawn_error)?,
+        );
+    }
+    drop(done_tx);
+
+    let mut report = Report {
+        joints: joints.clone(),
+        crba: DiffStats::new(n),
+        aba: DiffStats::new(n),
+        ..Report::default()
+    };
+    let mut variant_rows: Vec<u64> = Vec::new();
+    let mut progress = Progress::new(job.quiet, total);
+    let mut pending: BTreeMap<u64, Box<Packet>> = BTreeMap::new();
+    let mut next = 0u64;
+    let mut end: Option<(u64, Option<CliError>)> = None;
+    loop {
+        // Write every packet that is next in order.
+        while let Some(mut p) = pending.remove(&next) {
+            report.rows += p.rows as u64;
+            for (v, &c) in p.variant_rows.iter().enumerate() {
+                if variant_rows.len() <= v {
+                    variant_rows.resize(v + 1, 0);
+                }
+                variant_rows[v] += c;
+            }
+            if job.op == Op::Validate {
+                report.crba.merge(&p.crba);
+                report.aba.merge(&p.aba);
+            }
+            if let Some((out, out_name)) = &mut output {
+                out.write_all(&p.text)
+                    .map_err(|e| crate::error::io_error(out_name, "write error", e))?;
+            }
+            if let Some(e) = p.error.take() {
+                return Err(e);
+            }
+            next += 1;
+            let _ = pool_tx.send(p);
+            let rows = report.rows;
+            progress.update(count.load(Ordering::Relaxed), || format!("{rows} rows"));
+        }
+        if let Some((seq, error)) = &mut end {
+            if next >= *seq {
+                if let Some(e) = error.take() {
+                    return Err(e);
+                }
+                break;
+            }
+        }
+        signal::check()?;
+        match done_rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(Msg::Done(p)) => {
+                pending.insert(p.seq, p);
+            }
+            Ok(Msg::End { seq }) => end = Some((seq, None)),
+            Ok(Msg::Failed { seq, error }) => end = Some((seq, Some(error))),
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(CliError::new("internal: the worker threads stopped"));
+            }
+        }
+    }
+    progress.finish();
+    drop(pool_tx);
+    for t in threads {
+        let _ = t.join();
+    }
+    if let Some((out, _)) = output {
+        out.commit()?;
+    }
+    let set = roots.lock().map_err(|_| CliError::new("internal: lock"))?;
+    report.roots = set.names(&variant_rows);
+    report.seconds = started.elapsed().as_secs_f64();
+    Ok(report)
+}

@@ -1,0 +1,198 @@
+//! Timing of the algorithms on seeded random valid states (`bench` and `reproduce`).
+use crate::error::CliError;
+use spatial::batch::{self, ForwardMethod};
+use spatial::random::Rng;
+use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, JointKind, Model};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// A timed algorithm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algo {
+    /// Inverse dynamics.
+    Rnea,
+    /// The joint-space inertia matrix H(q).
+    Crba,
+    /// Forward dynamics by CRBA + sparse LᵀDL (C by RNEA, H by CRBA, solve).
+    FdCrba,
+    /// Forward dynamics by the ABA.
+    Aba,
+}
+
+impl Algo {
+    /// Every algorithm, in report order.
+    pub const ALL: [Algo; 4] = [Algo::Rnea, Algo::Crba, Algo::FdCrba, Algo::Aba];
+
+    /// The name used on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Rnea => "rnea",
+            Algo::Crba => "crba",
+            Algo::FdCrba => "fd-crba",
+            Algo::Aba => "aba",
+        }
+    }
+
+    /// Parses a name.
+    pub fn parse(name: &str) -> Option<Algo> {
+        Algo::ALL.into_iter().find(|a| a.name() == name.trim())
+    }
+}
+
+/// `samples` random states, row-major: q uniform within the position limits where given
+/// (else ±π rad / ±0.1 m), q̇ and q̈ uniform in ±1 (within the velocity limit), and
+/// τ = RNEA(q, q̇, q̈).
+pub struct States {
+    /// Samples.
+    pub samples: usize,
+    /// DoF.
+    pub n: usize,
+    /// Positions.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    /// Accelerations.
+    pub qdd: Vec<f64>,
+    /// The torques of (q, q̇, q̈).
+    pub tau: Vec<f64>,
+}
+
+impl States {
+    /// Draws the states from `seed`.
+    pub fn random(model: &Model, samples: usize, seed: u64) -> States {
+        let n = model.dof();
+        let mut rng = Rng::new(seed);
+        let mut q = Vec::with_capacity(samples * n);
+        let mut qd = Vec::with_capacity(samples * n);
+        let mut qdd = Vec::with_capacity(samples * n);
+        for _ in 0..samples {
+            for b in model.bodies() {
+                let (lo, hi) = match (b.limits.position, b.joint.kind()) {
+                    (Some([lo, hi]), _) if lo.is_finite() && hi.is_finite() && lo <= hi => (lo, hi),
+                    (_, JointKind::Revolute) => (-std::f64::consts::PI, std::f64::consts::PI),
+                    (_, JointKind::Prismatic) => (-0.1, 0.1),
+                };
+                q.push(rng.range(lo, hi));
+                let v = b
+                    .limits
+                    .velocity
+                    .filter(|v| *v > 0.0)
+                    .unwrap_or(1.0)
+                    .min(1.0);
+                qd.push(rng.range(-v, v));
+                qdd.push(rng.range(-1.0, 1.0));
+            }
+        }
+        let mut tau = vec![0.0; samples * n];
+        batch::inverse_dynamics(model, &q, &qd, &qdd, &mut tau);
+        States {
+            samples,
+            n,
+            q,
+            qd,
+            qdd,
+            tau,
+        }
+    }
+
+    fn row(&self, k: usize) -> std::ops::Range<usize> {
+        k * self.n..(k + 1) * self.n
+    }
+}
+
+/// How long to time.
+#[derive(Clone, Copy, Debug)]
+pub struct Plan {
+    /// Timed rounds (the median is reported).
+    pub rounds: usize,
+    /// Least duration of one single-call round.
+    pub round_time: Duration,
+    /// Batch runs (the median is reported).
+    pub batch_rounds: usize,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
+}
+
+/// One call of `algo` on state `k`.
+#[inline]
+fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Result<f64, CliError> {
+    let r = s.row(k);
+    let (q, qd) = (&s.q[r.clone()], &s.qd[r.clone()]);
+    let out = match algo {
+        Algo::Rnea => rnea(model, data, q, qd, &s.qdd[r], None)[0],
+        Algo::Crba => crba(model, data, q)[(0, 0)],
+        Algo::FdCrba => forward_dynamics_crba(model, data, q, qd, &s.tau[r], None)
+            .map_err(|e| CliError::new(e.to_string()))?[0],
+        Algo::Aba => {
+            aba(model, data, q, qd, &s.tau[r], None).map_err(|e| CliError::new(e.to_string()))?[0]
+        }
+    };
+    Ok(out)
+}
+
+/// Median nanoseconds per single call (one thread, one [`Data`]), cycling over the states.
+pub fn single_call_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f64, CliError> {
+    let mut data = Data::new(model);
+    let samples = s.samples.max(1);
+    // Warm-up and calibration: how many calls fill a round.
+    let start = Instant::now();
+    let mut calls = 0usize;
+    while start.elapsed() < plan.round_time / 2 || calls < 10 {
+        black_box(call(model, &mut data, s, calls % samples, black_box(algo))?);
+        calls += 1;
+    }
+    let per_call = start.elapsed().as_secs_f64() / calls as f64;
+    let per_round = ((plan.round_time.as_secs_f64() / per_call) as usize).max(10);
+    let mut times = Vec::with_capacity(plan.rounds);
+    for _ in 0..plan.rounds.max(1) {
+        crate::signal::check()?;
+        let t = Instant::now();
+        for c in 0..per_round {
+            black_box(call(model, &mut data, s, c % samples, black_box(algo))?);
+        }
+        times.push(t.elapsed().as_secs_f64() * 1e9 / per_round as f64);
+    }
+    Ok(median(times))
+}
+
+/// Median nanoseconds per sample of the batch path (`spatial::batch`, rayon pool) on all states.
+pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f64, CliError> {
+    let n = s.n;
+    let mut out = vec![0.0; s.samples * if algo == Algo::Crba { n * n } else { n }];
+    let run = |out: &mut [f64]| -> Result<(), CliError> {
+        match algo {
+            Algo::Rnea => batch::inverse_dynamics(model, &s.q, &s.qd, &s.qdd, out),
+            Algo::Crba => batch::mass_matrix(model, &s.q, out),
+            Algo::FdCrba => {
+                batch::forward_dynamics(model, ForwardMethod::Crba, &s.q, &s.qd, &s.tau, out)
+                    .map_err(|e| CliError::new(e.to_string()))?
+            }
+            Algo::Aba => {
+                batch::forward_dynamics(model, ForwardMethod::Aba, &s.q, &s.qd, &s.tau, out)
+                    .map_err(|e| CliError::new(e.to_string()))?
+            }
+        }
+        Ok(())
+    };
+    run(&mut out)?; // warm-up
+    let mut times = Vec::with_capacity(plan.batch_rounds);
+    for _ in 0..plan.batch_rounds.max(1) {
+        crate::signal::check()?;
+        let t = Instant::now();
+        run(&mut out)?;
+        times.push(t.elapsed().as_secs_f64() * 1e9 / s.samples.max(1) as f64);
+        black_box(&out);
+    }
+    Ok(median(times))
+}

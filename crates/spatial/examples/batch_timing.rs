@@ -1,0 +1,152 @@
+//! Per-sample time of the batch path on the 23-DoF humanoid, N = 10,000 states: scalar loop vs
+//! SIMD lanes (4 and 8 wide), on 1 and 2 threads, for RNEA, CRBA (mass matrix), FD through
+//! CRBA + LᵀDL and ABA. Rounds are interleaved across backends (the machine may be loaded by
+//! other work); the tables show the median round, as wall-clock time per sample and, on Linux,
+//! as CPU time per sample (the on-CPU time of all the process's threads from
+//! `/proc/self/task/*/schedstat`, which leaves out the time the threads waited for a core on
+//! a loaded machine; for 2 threads it is the sum over both).
+//!
+//! `cargo run --release -p spatial --example batch_timing [-- rounds]`
+use spatial::batch::{self, ForwardMethod};
+use spatial::random::{humanoid_tree, Rng};
+use spatial::simd::{active_backend, force_backend, lanes_supported, Backend};
+use spatial::{rnea, Data};
+use std::hint::black_box;
+use std::time::Instant;
+
+const N: usize = 10_000;
+
+/// Total on-CPU time of the process's threads (ns), if the kernel reports it.
+fn cpu_ns() -> Option<u64> {
+    let mut total = 0;
+    for e in std::fs::read_dir("/proc/self/task").ok()? {
+        let s = std::fs::read_to_string(e.ok()?.path().join("schedstat")).ok()?;
+        total += s.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v[v.len() / 2]
+}
+
+fn main() {
+    let rounds: usize = std::env::args()
+        .nth(1)
+        .map(|s| s.parse().expect("rounds"))
+        .unwrap_or(9);
+    let model = humanoid_tree(1);
+    let n = model.dof();
+    let mut rng = Rng::new(2);
+    let q = rng.vec(N * n, 1.0);
+    let qd = rng.vec(N * n, 1.0);
+    let qdd = rng.vec(N * n, 1.0);
+    let mut tau = vec![0.0; N * n];
+    let mut data = Data::new(&model);
+    for k in 0..N {
+        let r = k * n..(k + 1) * n;
+        let t = rnea(
+            &model,
+            &mut data,
+            &q[r.clone()],
+            &qd[r.clone()],
+            &qdd[r.clone()],
+            None,
+        );
+        tau[r].copy_from_slice(t);
+    }
+    let mut out_v = vec![0.0; N * n];
+    let mut out_h = vec![0.0; N * n * n];
+
+    let mut backends = vec![Backend::Scalar];
+    if lanes_supported() {
+        backends.extend([Backend::Lanes4, Backend::Lanes8]);
+    }
+    force_backend(Backend::Auto);
+    println!(
+        "23-DoF humanoid, N = {N}, {rounds} rounds; lanes supported: {}, default backend: {:?}",
+        lanes_supported(),
+        active_backend()
+    );
+    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+        println!("load average before: {}", load.trim());
+    }
+    let algos = ["rnea", "crba", "fd-crba", "aba"];
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        // times[algo][backend] = per-round ns per sample (wall, cpu)
+        let mut times = vec![vec![Vec::new(); backends.len()]; algos.len()];
+        let mut cpu = vec![vec![Vec::new(); backends.len()]; algos.len()];
+        for round in 0..=rounds {
+            for (bi, &b) in backends.iter().enumerate() {
+                force_backend(b);
+                for (ai, algo) in algos.iter().enumerate() {
+                    let c0 = cpu_ns();
+                    let t = Instant::now();
+                    pool.install(|| match *algo {
+                        "rnea" => batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v),
+                        "crba" => batch::mass_matrix(&model, &q, &mut out_h),
+                        "fd-crba" => batch::forward_dynamics(
+                            &model,
+                            ForwardMethod::Crba,
+                            &q,
+                            &qd,
+                            &tau,
+                            &mut out_v,
+                        )
+                        .unwrap(),
+                        _ => batch::forward_dynamics(
+                            &model,
+                            ForwardMethod::Aba,
+                            &q,
+                            &qd,
+                            &tau,
+                            &mut out_v,
+                        )
+                        .unwrap(),
+                    });
+                    black_box((&out_v, &out_h));
+                    let ns = t.elapsed().as_nanos() as f64 / N as f64;
+                    if round > 0 {
+                        // round 0 warms up
+                        times[ai][bi].push(ns);
+                        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
+                            cpu[ai][bi].push((b - a) as f64 / N as f64);
+                        }
+                    }
+                }
+            }
+        }
+        force_backend(Backend::Auto);
+        for (what, t) in [("wall-clock", &times), ("CPU", &cpu)] {
+            if t[0][0].is_empty() {
+                continue;
+            }
+            println!("\n{threads} thread(s), {what} ns per sample (median of {rounds}):");
+            print!("{:>10}", "");
+            for b in &backends {
+                print!("{:>12}", format!("{b:?}"));
+            }
+            if backends.len() > 1 {
+                print!("{:>16}", "best speed-up");
+            }
+            println!();
+            for (ai, algo) in algos.iter().enumerate() {
+                print!("{algo:>10}");
+                let med: Vec<f64> = t[ai].iter().map(|t| median(t.clone())).collect();
+                for m in &med {
+                    print!("{m:>12.0}");
+                }
+                if med.len() > 1 {
+                    let best = med[1..].iter().cloned().fold(f64::INFINITY, f64::min);
+                    print!("{:>15.2}×", med[0] / best);
+                }
+                println!();
+            }
+        }
+    }
+}

@@ -1,0 +1,459 @@
+//! The SIMD lane path of `spatial::batch` against a loop of single scalar calls: random trees
+//! (1–40 bodies, revolute and prismatic, general and aligned axes) and the humanoid, every
+//! batch function, both lane widths, batch sizes that leave tails, and singular samples in a
+//! lane.
+//!
+//! "Relative difference", per sample (a = lanes, b = the scalar reference):
+//! - τ, C, G and H: `max_i |a_i − b_i| / max(1, max_i |b_i|)` (the `rel_err` of
+//!   `tests/common`: relative, and absolute below unit size, where the cancellation of larger
+//!   terms leaves a small result whose own relative accuracy means nothing);
+//! - q̈: the residual that the difference leaves in the scalar equation `H q̈ = τ − C`,
+//!   `‖H (q̈_a − q̈_b)‖∞ / (‖H‖∞ ‖q̈_b‖∞ + ‖τ‖∞ + ‖C‖∞)` (normwise backward error). The forward
+//!   difference `|q̈_a − q̈_b|` is the backward one amplified by the conditioning of H and by the
+//!   cancellation in τ − C: on the humanoid it reaches ~1e−13 of ‖q̈‖, which is also how far
+//!   apart the two *scalar* methods (ABA and CRBA + LᵀDL) are on the same states; no
+//!   implementation that rounds differently from the scalar one can do better there.
+//!
+//! The backend is a process-wide switch, so every test here holds `LOCK` while it uses it.
+use spatial::batch::{self, BatchError, ForwardMethod};
+use spatial::model::{BodySpec, Joint, JointLimits, ModelBuilder};
+use spatial::random::{humanoid_tree, random_tree, Rng, TreeOptions};
+use spatial::simd::{force_backend, lanes_supported, Backend};
+use spatial::{
+    aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea, Data,
+    DynamicsError, Inertia, Model, Transform,
+};
+use std::sync::{Mutex, MutexGuard};
+
+static LOCK: Mutex<()> = Mutex::new(());
+
+/// Holds the backend switch; restores `Auto` when dropped.
+struct Switch(#[allow(dead_code)] MutexGuard<'static, ()>);
+
+impl Switch {
+    fn take() -> Switch {
+        Switch(LOCK.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+    fn set(&self, b: Backend) {
+        force_backend(b);
+    }
+}
+
+impl Drop for Switch {
+    fn drop(&mut self) {
+        force_backend(Backend::Auto);
+    }
+}
+
+const TOL: f64 = 1e-14;
+const WIDTHS: [(Backend, usize); 2] = [(Backend::Lanes4, 4), (Backend::Lanes8, 8)];
+
+/// Max over samples of `max |a − b| / max(1, max |b|)` (rows `width` wide).
+fn max_rel(a: &[f64], b: &[f64], width: usize) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.chunks(width)
+        .zip(b.chunks(width))
+        .map(|(x, y)| {
+            let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let diff = x
+                .iter()
+                .zip(y)
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            diff / scale
+        })
+        .fold(0.0, f64::max)
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Max over samples of the backward error of the accelerations `a` against the scalar `b`:
+/// `‖H (a − b)‖∞ / (‖H‖∞ ‖b‖∞ + ‖τ‖∞ + ‖C‖∞)` with the scalar H (row-major n × n per sample),
+/// C and the input τ.
+fn max_residual(a: &[f64], b: &[f64], h: &[f64], c: &[f64], tau: &[f64], n: usize) -> f64 {
+    let mut worst = 0.0f64;
+    for k in 0..a.len() / n {
+        let r = k * n..(k + 1) * n;
+        let hk = &h[k * n * n..(k + 1) * n * n];
+        let (ak, bk) = (&a[r.clone()], &b[r.clone()]);
+        let mut res = 0.0f64;
+        let mut norm_h = 0.0f64;
+        for i in 0..n {
+            let row = &hk[i * n..(i + 1) * n];
+            let dot: f64 = row
+                .iter()
+                .zip(ak.iter().zip(bk))
+                .map(|(h, (x, y))| h * (x - y))
+                .sum();
+            res = res.max(dot.abs());
+            norm_h = norm_h.max(row.iter().map(|x| x.abs()).sum());
+        }
+        let scale = norm_h * max_abs(bk) + max_abs(&tau[r.clone()]) + max_abs(&c[r]);
+        if res > 0.0 {
+            worst = worst.max(res / scale);
+        }
+    }
+    worst
+}
+
+/// Every batch output for one set of inputs.
+#[derive(Debug)]
+struct Outputs {
+    tau: Vec<f64>,
+    nle: Vec<f64>,
+    grav: Vec<f64>,
+    h: Vec<f64>,
+    fd_aba: Vec<f64>,
+    fd_crba: Vec<f64>,
+}
+
+fn batch_outputs(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau_in: &[f64]) -> Outputs {
+    let n = model.dof();
+    let s = q.len() / n;
+    let mut o = Outputs {
+        tau: vec![0.0; s * n],
+        nle: vec![0.0; s * n],
+        grav: vec![0.0; s * n],
+        h: vec![0.0; s * n * n],
+        fd_aba: vec![0.0; s * n],
+        fd_crba: vec![0.0; s * n],
+    };
+    batch::inverse_dynamics(model, q, qd, qdd, &mut o.tau);
+    batch::nonlinear_effects_batch(model, q, qd, &mut o.nle);
+    batch::gravity_torques_batch(model, q, &mut o.grav);
+    batch::mass_matrix(model, q, &mut o.h);
+    batch::forward_dynamics(model, ForwardMethod::Aba, q, qd, tau_in, &mut o.fd_aba).unwrap();
+    batch::forward_dynamics(model, ForwardMethod::Crba, q, qd, tau_in, &mut o.fd_crba).unwrap();
+    o
+}
+
+/// The same quantities by single scalar calls.
+fn loop_outputs(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau_in: &[f64]) -> Outputs {
+    let n = model.dof();
+    let mut d = Data::new(model);
+    let mut o = Outputs {
+        tau: vec![],
+        nle: vec![],
+        grav: vec![],
+        h: vec![],
+        fd_aba: vec![],
+        fd_crba: vec![],
+    };
+    for k in 0..q.len() / n {
+        let r = k * n..(k + 1) * n;
+        let (q, qd, qdd, t) = (&q[r.clone()], &qd[r.clone()], &qdd[r.clone()], &tau_in[r]);
+        o.tau
+            .extend_from_slice(rnea(model, &mut d, q, qd, qdd, None));
+        o.nle
+            .extend_from_slice(nonlinear_effects(model, &mut d, q, qd, None));
+        o.grav.extend_from_slice(gravity_torques(model, &mut d, q));
+        o.h.extend_from_slice(crba(model, &mut d, q).as_slice());
+        o.fd_aba
+            .extend_from_slice(aba(model, &mut d, q, qd, t, None).unwrap());
+        o.fd_crba
+            .extend_from_slice(forward_dynamics_crba(model, &mut d, q, qd, t, None).unwrap());
+    }
+    o
+}
+
+/// The worst relative difference of each output of `a` against the scalar `b`, `(name, value)`;
+/// `tau` is the input of the forward dynamics.
+fn differences(a: &Outputs, b: &Outputs, tau: &[f64], n: usize) -> [(&'static str, f64); 6] {
+    [
+        ("rnea", max_rel(&a.tau, &b.tau, n)),
+        ("nonlinear_effects", max_rel(&a.nle, &b.nle, n)),
+        ("gravity_torques", max_rel(&a.grav, &b.grav, n)),
+        ("mass_matrix", max_rel(&a.h, &b.h, n * n)),
+        (
+            "fd_aba",
+            max_residual(&a.fd_aba, &b.fd_aba, &b.h, &b.nle, tau, n),
+        ),
+        (
+            "fd_crba",
+            max_residual(&a.fd_crba, &b.fd_crba, &b.h, &b.nle, tau, n),
+        ),
+    ]
+}
+
+/// Random inputs for `samples` states; τ = RNEA(q, q̇, q̈) so that q̈ stays moderate.
+fn inputs(model: &Model, samples: usize, seed: u64) -> [Vec<f64>; 4] {
+    let n = model.dof();
+    let mut rng = Rng::new(seed);
+    let q = rng.vec(samples * n, 3.0);
+    let qd = rng.vec(samples * n, 1.0);
+    let qdd = rng.vec(samples * n, 1.0);
+    let mut tau = vec![0.0; samples * n];
+    let mut d = Data::new(model);
+    for k in 0..samples {
+        let r = k * n..(k + 1) * n;
+        let t = rnea(
+            model,
+            &mut d,
+            &q[r.clone()],
+            &qd[r.clone()],
+            &qdd[r.clone()],
+            None,
+        );
+        tau[r].copy_from_slice(t);
+    }
+    [q, qd, qdd, tau]
+}
+
+/// Checks every lane width against the scalar loop; returns the worst difference.
+fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
+    let n = model.dof();
+    let [q, qd, qdd, tau] = inputs(model, samples, seed);
+    let reference = loop_outputs(model, &q, &qd, &qdd, &tau);
+    let switch = Switch::take();
+    let mut worst = 0.0f64;
+    for (backend, _) in WIDTHS {
+        switch.set(backend);
+        let lanes = batch_outputs(model, &q, &qd, &qdd, &tau);
+        for (name, d) in differences(&lanes, &reference, &tau, n) {
+            assert!(
+                d <= TOL,
+                "{what}, {backend:?}, {name}: relative difference {d:e} > {TOL:e}"
+            );
+            worst = worst.max(d);
+        }
+    }
+    // The scalar backend is the loop, bit for bit.
+    switch.set(Backend::Scalar);
+    let scalar = batch_outputs(model, &q, &qd, &qdd, &tau);
+    for (name, d) in differences(&scalar, &reference, &tau, n) {
+        assert_eq!(d, 0.0, "{what}, scalar backend, {name}");
+    }
+    worst
+}
+
+#[test]
+fn lanes_match_scalar_on_random_trees() {
+    if !lanes_supported() {
+        eprintln!("no AVX2 + FMA: nothing to compare");
+        return;
+    }
+    let kinds = [
+        ("general axes", 0.0, 0.0),
+        ("aligned axes", 1.0, 0.0),
+        ("mixed axes, prismatic", 0.5, 0.3),
+        ("aligned axes, prismatic", 1.0, 0.5),
+    ];
+    let mut worst = 0.0f64;
+    for bodies in 1..=40 {
+        for (k, &(what, aligned, prismatic)) in kinds.iter().enumerate() {
+            let options = TreeOptions {
+                chain_probability: 0.5,
+                prismatic_probability: prismatic,
+                aligned_axis_probability: aligned,
+            };
+            let seed = 1000 + 10 * bodies as u64 + k as u64;
+            let model = random_tree(seed, bodies, &options);
+            // 37: one block, 4 groups of 8 (9 of 4) and a tail.
+            let d = check(&model, 37, seed, &format!("{bodies} bodies, {what}"));
+            worst = worst.max(d);
+        }
+    }
+    eprintln!("random trees: worst relative difference {worst:e}");
+}
+
+#[test]
+fn lanes_match_scalar_on_the_humanoid() {
+    if !lanes_supported() {
+        return;
+    }
+    let model = humanoid_tree(1);
+    // Several parallel blocks and a tail of 3 (1003 = 15·64 + 43 = 15·64 + 5·8 + 3).
+    let worst = check(&model, 1003, 7, "humanoid");
+    eprintln!("humanoid: worst relative difference {worst:e}");
+}
+
+#[test]
+fn every_batch_size_and_its_tail() {
+    if !lanes_supported() {
+        return;
+    }
+    let model = random_tree(77, 9, &TreeOptions::default());
+    let n = model.dof();
+    for samples in (1..=20).chain([63, 64, 65, 71, 127, 129, 200]) {
+        let [q, qd, qdd, tau] = inputs(&model, samples, samples as u64);
+        let reference = loop_outputs(&model, &q, &qd, &qdd, &tau);
+        let switch = Switch::take();
+        for (backend, width) in WIDTHS {
+            switch.set(backend);
+            let lanes = batch_outputs(&model, &q, &qd, &qdd, &tau);
+            for (name, d) in differences(&lanes, &reference, &tau, n) {
+                assert!(d <= TOL, "{samples} samples, {backend:?}, {name}: {d:e}");
+            }
+            // Within the first block, the samples after the last whole group are the scalar
+            // tail: bit-identical.
+            if samples <= 64 {
+                let tail = samples - samples % width..samples;
+                let r = tail.start * n..tail.end * n;
+                assert_eq!(lanes.tau[r.clone()], reference.tau[r.clone()]);
+                assert_eq!(lanes.fd_aba[r.clone()], reference.fd_aba[r.clone()]);
+                assert_eq!(lanes.fd_crba[r.clone()], reference.fd_crba[r]);
+                let r = tail.start * n * n..tail.end * n * n;
+                assert_eq!(lanes.h[r.clone()], reference.h[r]);
+            }
+        }
+    }
+}
+
+/// Base → "spin" (revolute z, massless body) → "tilt" (revolute x, a rod along its y axis
+/// through the joint). The inertia about the spin axis is `I cos² q_tilt`: singular at
+/// `q_tilt = π/2`, regular at 0.
+fn spin_tilt() -> Model {
+    let mut b = ModelBuilder::new("base").root_inertia(Inertia::from_com(
+        1.0,
+        Default::default(),
+        nalgebra::Matrix3::identity() * 0.1,
+    ));
+    b.push_body(BodySpec {
+        name: "spinner".into(),
+        joint_name: "spin".into(),
+        joint: Joint::revolute(nalgebra::Vector3::z()).unwrap(),
+        parent: "base".into(),
+        placement: Transform::IDENTITY,
+        inertia: Inertia::ZERO,
+        limits: JointLimits::default(),
+    });
+    b.push_body(BodySpec {
+        name: "rod".into(),
+        joint_name: "tilt".into(),
+        joint: Joint::revolute(nalgebra::Vector3::x()).unwrap(),
+        parent: "spinner".into(),
+        placement: Transform::IDENTITY,
+        inertia: Inertia::from_com(
+            1.0,
+            Default::default(),
+            nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(0.1, 0.0, 0.1)),
+        ),
+        limits: JointLimits::default(),
+    });
+    b.build().unwrap()
+}
+
+#[test]
+fn a_singular_sample_in_a_lane_is_named() {
+    let model = spin_tilt();
+    let spin = DynamicsError::SingularInertia {
+        joint: "spin".into(),
+    };
+    // (samples, singular samples, expected first)
+    let cases: [(usize, &[usize], usize); 6] = [
+        (40, &[13, 30], 13),
+        (40, &[31, 8], 8),
+        (40, &[0], 0),
+        (37, &[36], 36), // in the tail
+        (300, &[250, 150], 150),
+        (300, &[299], 299),
+    ];
+    let switch = Switch::take();
+    for backend in [Backend::Lanes4, Backend::Lanes8, Backend::Scalar] {
+        switch.set(backend);
+        for &(samples, singular, first) in &cases {
+            let mut rng = Rng::new(samples as u64);
+            let mut q = rng.vec(samples * 2, 1.0);
+            let qd = rng.vec(samples * 2, 1.0);
+            let tau = rng.vec(samples * 2, 1.0);
+            for &s in singular {
+                q[2 * s + 1] = std::f64::consts::FRAC_PI_2;
+            }
+            let mut out = vec![0.0; samples * 2];
+            for method in [ForwardMethod::Aba, ForwardMethod::Crba] {
+                let err =
+                    batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out).unwrap_err();
+                assert_eq!(
+                    err,
+                    BatchError {
+                        sample: first,
+                        error: spin.clone()
+                    },
+                    "{backend:?}, {method:?}, {samples} samples, singular {singular:?}"
+                );
+                assert!(err.to_string().contains("\"spin\""), "{err}");
+            }
+            // Without the singular samples the batch succeeds and matches the loop.
+            for &s in singular {
+                q[2 * s + 1] = 0.3;
+            }
+            let mut d = Data::new(&model);
+            for method in [ForwardMethod::Aba, ForwardMethod::Crba] {
+                batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out).unwrap();
+                for k in 0..samples {
+                    let r = 2 * k..2 * k + 2;
+                    let (q, qd, t) = (&q[r.clone()], &qd[r.clone()], &tau[r.clone()]);
+                    let single = match method {
+                        ForwardMethod::Aba => aba(&model, &mut d, q, qd, t, None),
+                        ForwardMethod::Crba => {
+                            forward_dynamics_crba(&model, &mut d, q, qd, t, None)
+                        }
+                    }
+                    .unwrap()
+                    .to_vec();
+                    assert!(
+                        max_rel(&out[r], &single, 2) <= TOL,
+                        "{backend:?} sample {k}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn large_angles_and_special_values() {
+    if !lanes_supported() {
+        return;
+    }
+    // Joint angles beyond the vector sin/cos range (|q| > 1e5) take the scalar sin/cos; NaN
+    // propagates like the scalar path's.
+    let model = humanoid_tree(2);
+    let n = model.dof();
+    let samples = 16;
+    let mut rng = Rng::new(3);
+    let mut q = rng.vec(samples * n, 1.0);
+    let qd = rng.vec(samples * n, 1.0);
+    let qdd = rng.vec(samples * n, 1.0);
+    for (k, v) in q.iter_mut().enumerate() {
+        match k % 7 {
+            0 => *v *= 1e6,
+            1 => *v *= 3e4,
+            2 => *v += 100.0 * std::f64::consts::PI,
+            _ => {}
+        }
+    }
+    q[5 * n + 2] = f64::NAN;
+    let mut d = Data::new(&model);
+    let mut reference = vec![];
+    for k in 0..samples {
+        let r = k * n..(k + 1) * n;
+        reference.extend_from_slice(rnea(
+            &model,
+            &mut d,
+            &q[r.clone()],
+            &qd[r.clone()],
+            &qdd[r],
+            None,
+        ));
+    }
+    let switch = Switch::take();
+    for (backend, _) in WIDTHS {
+        switch.set(backend);
+        let mut tau = vec![0.0; samples * n];
+        batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut tau);
+        for k in 0..samples {
+            let r = k * n..(k + 1) * n;
+            if k == 5 {
+                for (a, b) in tau[r.clone()].iter().zip(&reference[r]) {
+                    assert_eq!(a.is_nan(), b.is_nan(), "{backend:?}");
+                }
+            } else {
+                let d = max_rel(&tau[r.clone()], &reference[r], n);
+                // sin/cos of |q| ~ 3e4 differ from libm's by ~1 ulp of the angle's reduction.
+                assert!(d <= TOL, "{backend:?} sample {k}: {d:e}");
+            }
+        }
+    }
+}
