@@ -12,12 +12,21 @@ fn read(path: &str, model: &Model) -> Vec<[Vec<f64>; 3]> {
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     let col = |prefix: &str, joint: &str| {
         let name = format!("{prefix}:{joint}");
-        header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{path}: no column {name}"))
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("{path}: no column {name}"))
     };
-    let idx: Vec<[usize; 3]> = model.joint_names().map(|j| [col("q", j), col("qd", j), col("qdd", j)]).collect();
+    let idx: Vec<[usize; 3]> = model
+        .joint_names()
+        .map(|j| [col("q", j), col("qd", j), col("qdd", j)])
+        .collect();
     lines
         .map(|line| {
-            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+            let f: Vec<f64> = line
+                .split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect();
             let pick = |k: usize| idx.iter().map(|c| f[c[k]]).collect::<Vec<f64>>();
             [pick(0), pick(1), pick(2)]
         })
@@ -45,32 +54,48 @@ fn peaks(model: &Model, rows: &[[Vec<f64>; 3]]) -> (Vec<f64>, f64) {
 
 fn report(name: &str, model: &Model, peak: &[f64]) {
     for (b, p) in model.bodies().iter().zip(peak) {
-        println!("{name:18} {:22} peak |τ| {p:7.3} N·m (limit {})", b.joint_name, b.limits.effort.unwrap());
+        println!(
+            "{name:18} {:22} peak |τ| {p:7.3} N·m (limit {})",
+            b.joint_name,
+            b.limits.effort.unwrap()
+        );
     }
 }
 
 #[test]
 fn seed_circles_torques_are_within_the_effort_limits() {
     let model = builtin("hoap3-upper").unwrap();
-    let rows = read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/seed_circles.csv"), &model);
+    let rows = read(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/seed_circles.csv"),
+        &model,
+    );
     assert_eq!(rows.len(), 50);
     let (peak, worst) = peaks(&model, &rows);
     report("seed_circles", &model, &peak);
     // Slow arm circles: every torque below its limit (factor 1).
     assert!(worst < 1.0, "largest |τ|/limit = {worst}");
-    assert!(peak.iter().all(|p| *p > 1e-3), "every arm joint carries load");
+    assert!(
+        peak.iter().all(|p| *p > 1e-3),
+        "every arm joint carries load"
+    );
 }
 
 #[test]
 fn seed_walk_torques_are_plausible() {
     let right = builtin("hoap3-right").unwrap();
     let left = builtin("hoap3-left").unwrap();
-    let rows = read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/seed_walk_m03.csv"), &right);
+    let rows = read(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/seed_walk_m03.csv"),
+        &right,
+    );
     assert!(rows.len() > 3000);
     // The lower sole supports: compare the soles' heights in the right-support model (z up).
     let mut data = Data::new(&right);
     let left_foot = right.locate("L_FOOT").unwrap();
-    let map: Vec<usize> = right.joint_names().map(|j| left.joint_index(j).unwrap()).collect();
+    let map: Vec<usize> = right
+        .joint_names()
+        .map(|j| left.joint_index(j).unwrap())
+        .collect();
     let to_left = |v: &[f64]| {
         let mut o = vec![0.0; v.len()];
         for (i, &j) in map.iter().enumerate() {
@@ -90,8 +115,15 @@ fn seed_walk_torques_are_plausible() {
             on_right.push([q.clone(), qd.clone(), qdd.clone()]);
         }
     }
-    println!("{} samples on the right sole, {} on the left", on_right.len(), on_left.len());
-    assert!(on_right.len() > 300 && on_left.len() > 300, "both feet support in turn");
+    println!(
+        "{} samples on the right sole, {} on the left",
+        on_right.len(),
+        on_left.len()
+    );
+    assert!(
+        on_right.len() > 300 && on_left.len() > 300,
+        "both feet support in turn"
+    );
     let (peak_r, worst_r) = peaks(&right, &on_right);
     let (peak_l, worst_l) = peaks(&left, &on_left);
     report("walk, right sole", &right, &peak_r);
@@ -102,6 +134,9 @@ fn seed_walk_torques_are_plausible() {
     // should not show, so a left-leg sign in the recording's mapping (data/README.md) is
     // suspect. The bound below records today's figure (factor 3.5) until that is settled.
     println!("largest |τ|/limit: right support {worst_r:.3}, left support {worst_l:.3}");
-    assert!(worst_r < 1.5, "right support: largest |τ|/limit = {worst_r}");
+    assert!(
+        worst_r < 1.5,
+        "right support: largest |τ|/limit = {worst_r}"
+    );
     assert!(worst_l < 3.5, "left support: largest |τ|/limit = {worst_l}");
 }
