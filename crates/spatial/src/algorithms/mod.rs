@@ -46,6 +46,8 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 use core::fmt;
+#[allow(unused_imports)] // sin/cos without std
+use nalgebra::ComplexField;
 pub(crate) use multiversion;
 
 /// A forward-dynamics failure: the joint-space inertia is singular at a joint.
