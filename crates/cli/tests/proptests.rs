@@ -4,14 +4,14 @@
 //! without `time` and `root` columns, through every reader (chunked, split raw + parse, and the
 //! whole-file `read_trajectory_from`).
 //!
-//! Deterministic (fixed proptest seed, 128 cases) unless `PROPTEST_RNG_SEED` or `PROPTEST_CASES`
+//! Deterministic (fixed proptest seed, 512 cases) unless `PROPTEST_RNG_SEED` or `PROPTEST_CASES`
 //! are set; failures are not persisted to files.
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use rigidtree_cli::trajectory_csv::*;
 use std::io::Cursor;
 
-const CASES: u32 = 128;
+const CASES: u32 = 512;
 const SEED: u64 = 0x5EED_0008;
 
 fn config() -> ProptestConfig {
@@ -202,13 +202,20 @@ proptest! {
             root.extend((0..got).filter_map(|r| chunk.root(r).map(str::to_owned)));
         }
         for (k, v) in values.iter().enumerate() {
-            prop_assert_eq!(bits(v), bits(&case.values[k]), "quantity {}\n{}", case.quantities[k], text);
+            prop_assert_eq!(
+                bits(v),
+                bits(&case.values[k]),
+                "quantity {}\n{}",
+                case.quantities[k],
+                text
+            );
         }
         prop_assert_eq!(bits(&time), bits(case.time.as_deref().unwrap_or(&[])));
         prop_assert_eq!(&root, &case.root.clone().unwrap_or_default());
 
         // Split reader: raw chunks parsed separately.
-        let mut reader = TrajectoryReader::from_reader(Cursor::new(&bytes), "in.csv", &request).unwrap();
+        let mut reader =
+            TrajectoryReader::from_reader(Cursor::new(&bytes), "in.csv", &request).unwrap();
         let layout = reader.layout().clone();
         let mut raw = RawChunk::default();
         let mut split = vec![Vec::new(); case.quantities.len()];
@@ -243,7 +250,8 @@ proptest! {
 
 /// A first column whose name starts with U+FEFF is written unquoted at the start of the file, and
 /// the reader takes those bytes for a byte-order mark: the name loses its first character.
-/// Found by the `trajectory_csv` fuzz target (fuzz/regressions/trajectory_csv/bom_first_column.bin).
+/// Found by the `trajectory_csv` fuzz target
+/// (input: fuzz/regressions/trajectory_csv/bom_first_column.bin).
 /// Fix (crates/cli/src/trajectory_csv.rs, `push_text`): also quote text that starts with
 /// '\u{feff}'.
 #[test]

@@ -3,12 +3,14 @@
 //! (200 bodies). In each, RNEA, CRBA + LᵀDL and ABA must agree: with τ = RNEA(q, q̇, q̈),
 //! both ABA(q, q̇, τ) and the CRBA forward dynamics give back q̈ to
 //!
-//! `max|q̈' − q̈| / max(1, max|q̈|) ≤ C · cond(H) · ε`, with C = 10 and cond(H) = λmax / λmin
+//! `max|q̈' − q̈| / max(1, max|q̈|) ≤ C · cond(H) · ε`, with C = 100 and cond(H) = λmax / λmin
 //! (H is symmetric positive definite: its 2-norm condition number, from its eigenvalues).
 //!
 //! A forward solve with H loses up to cond(H) · (backward error) in accuracy; the backward error
-//! of these O(n) recursions is a small multiple of ε (the largest error/(cond(H)·ε) seen here is
-//! 0.63, so C = 10 leaves a margin of 16 for other trees and states). Every case prints n, cond(H), both errors and their ratio to cond(H)·ε
+//! of these O(n) recursions is a small multiple of ε, times ‖τ‖ / (‖H‖ ‖q̈‖) where gravity and
+//! velocity terms dominate τ. The largest error/(cond(H)·ε) seen in these cases is 0.63, and 14
+//! over 6,000 random trees and states of the property tests' distribution: C = 100. Every case
+//! prints n, cond(H), both errors and their ratio to cond(H)·ε
 //! (`cargo test --test edge_cases -- --nocapture`); docs/FUZZING.md lists the figures.
 use nalgebra::{DMatrix, Vector3};
 use spatial::model::{lock::lock, reroot::reroot, urdf};
@@ -16,7 +18,7 @@ use spatial::random::{random_tree, Rng, TreeOptions};
 use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, Inertia, Model};
 
 /// The constant C of the tolerance C · cond(H) · ε.
-const C: f64 = 10.0;
+const C: f64 = 100.0;
 
 /// max |a − b| / max(1, max |b|).
 fn rel(a: &[f64], b: &[f64]) -> f64 {
@@ -288,12 +290,12 @@ fn nested_urdf(depth: usize) -> String {
 
 /// `urdf::from_str` must return an error (or a model), never crash. urdf-rs 0.10 walks the
 /// document recursively (`urdf_rs::funcs::convert_versioned`, then serde-xml-rs), so elements
-/// nested 3,000–5,000 deep (a 35 KB file) overflow a 2 MiB thread stack (Rust's default for spawned
-/// threads): the process aborts. Fix in crates/spatial/src/model/urdf.rs, `from_str_with`: before
-/// `urdf_rs::read_from_string`, refuse text whose element nesting exceeds a bound (e.g. 256; real
-/// URDFs nest < 10 deep) with an error. The fuzz targets cannot reach it (inputs ≤ 23 KB, and
-/// libFuzzer runs on the 8 MiB main stack). The parse runs in a child process so that the abort
-/// fails this test instead of killing the test binary.
+/// nested 3,000–5,000 deep (a 35 KB file) overflow a 2 MiB thread stack (Rust's default for
+/// spawned threads): the process aborts. Fix in crates/spatial/src/model/urdf.rs,
+/// `from_str_with`: before `urdf_rs::read_from_string`, refuse text whose element nesting exceeds
+/// a bound (e.g. 256; real URDFs nest < 10 deep) with an error. The fuzz targets cannot reach it
+/// (inputs ≤ 23 KB, and libFuzzer runs on the 8 MiB main stack). The parse runs in a child
+/// process so that the abort fails this test instead of killing the test binary.
 #[test]
 #[ignore = "bug: stack overflow (process abort) in urdf-rs on deeply nested elements"]
 fn deeply_nested_urdf_is_an_error_not_a_stack_overflow() {

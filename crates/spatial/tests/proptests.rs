@@ -8,17 +8,18 @@
 //! - H q̈ + C = RNEA: rel ≤ 1e-12 (relative to τ); LᵀDL rebuilds H: rel ≤ 1e-12;
 //! - H is exactly symmetric and positive definite (Cholesky succeeds, smallest eigenvalue > 0);
 //! - re-rooting at a random link and back at `base`: RNEA and CRBA by joint name within 1e-12,
-//!   ABA within max(1e-12, 10 · cond(H) · ε) (its q̈ is a solve; 1e-12 alone fails for about one
-//!   case in 3000, at cond(H) ≈ 1e4, with ABA off by up to 1.8e-12 while RNEA and CRBA agree to
-//!   5e-16);
+//!   ABA within max(1e-12, 100 · cond(H) · ε), C = 100 as in tests/edge_cases.rs (its q̈ is a
+//!   solve: 1e-12 alone fails for about one case in 3000, at cond(H) ≈ 1e4, with ABA off by up to
+//!   1.8e-12 while RNEA and CRBA agree to 5e-16);
 //! - a model with locked joints = the full model with those joints held still (RNEA and H's block
 //!   of the free joints, 1e-12);
 //! - `spatial::batch` = a loop of single calls: within 1e-14 per sample (the documented bound of
 //!   its SIMD-lane path, q̈ as a normwise backward error; bit for bit with the scalar backend).
 //!
-//! The run is deterministic (fixed proptest seed, 64 cases per property) unless `PROPTEST_RNG_SEED`
-//! or `PROPTEST_CASES` are set; failures are not persisted to files: a failure prints the shrunk
-//! case (seed, size, options, state), to be kept as a plain regression test.
+//! The run is deterministic (fixed proptest seed, 256 cases per property) unless
+//! `PROPTEST_RNG_SEED` or `PROPTEST_CASES` are set; failures are not persisted to files: a
+//! failure prints the shrunk case (seed, size, options, state), to be kept as a plain regression
+//! test.
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -31,7 +32,7 @@ use spatial::{
 };
 use std::f64::consts::PI;
 
-const CASES: u32 = 64;
+const CASES: u32 = 256;
 const SEED: u64 = 0x5EED_0008;
 
 fn config() -> ProptestConfig {
@@ -240,7 +241,7 @@ proptest! {
             "round trip through {} differs by {:e} (RNEA), {:e} (CRBA)", target, by_rnea, by_crba
         );
         // ABA's q̈ is a solve: its round-off is amplified by cond(H) (≈ 1e4 at worst here).
-        let aba_tol = f64::max(1e-12, 10.0 * c * f64::EPSILON);
+        let aba_tol = f64::max(1e-12, 100.0 * c * f64::EPSILON);
         prop_assert!(
             by_aba <= aba_tol,
             "round trip through {}: ABA differs by {:e} > {:e} (cond(H) {:e})",
@@ -356,14 +357,19 @@ proptest! {
             }
             let h_norm = hk.row_iter().map(|row| row.abs().sum()).fold(0.0, f64::max);
             for (what, single, batched) in [
-                ("ABA", aba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(), &by_aba[r.clone()]),
+                (
+                    "ABA",
+                    aba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(),
+                    &by_aba[r.clone()],
+                ),
                 (
                     "FD_CRBA",
                     forward_dynamics_crba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(),
                     &by_crba[r.clone()],
                 ),
             ] {
-                let diff = DVector::from_iterator(n, batched.iter().zip(&single).map(|(a, b)| a - b));
+                let diff =
+                    DVector::from_iterator(n, batched.iter().zip(&single).map(|(a, b)| a - b));
                 let residual = norm((&hk * diff).as_slice());
                 let e = residual / (h_norm * norm(&single) + norm(tk) + norm(&ck));
                 prop_assert!(

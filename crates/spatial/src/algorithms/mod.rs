@@ -46,9 +46,9 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 use core::fmt;
+pub(crate) use multiversion;
 #[allow(unused_imports)] // sin/cos without std
 use nalgebra::ComplexField;
-pub(crate) use multiversion;
 
 /// A forward-dynamics failure: the joint-space inertia is singular at a joint.
 #[derive(Clone, Debug, PartialEq)]
