@@ -1425,7 +1425,9 @@ fn push_text(buf: &mut Vec<u8>, text: &str) {
         || text
             .bytes()
             .any(|b| matches!(b, b',' | b'"' | b'\n' | b'\r'))
-        || text.trim() != text;
+        || text.trim() != text
+        // A leading U+FEFF at the start of the file would be read back as a byte-order mark.
+        || text.starts_with('\u{feff}');
     if needs_quotes {
         buf.push(b'"');
         for b in text.bytes() {

@@ -255,7 +255,6 @@ proptest! {
 /// Fix (crates/cli/src/trajectory_csv.rs, `push_text`): also quote text that starts with
 /// '\u{feff}'.
 #[test]
-#[ignore = "bug: a leading U+FEFF in the first column name is read back as a BOM"]
 fn first_column_name_starting_with_bom_round_trips() {
     let t = Trajectory {
         time: None,
@@ -270,7 +269,6 @@ fn first_column_name_starting_with_bom_round_trips() {
 
 /// The fuzz target's crashing input itself: read, write, read must give the same columns.
 #[test]
-#[ignore = "bug: a leading U+FEFF in the first column name is read back as a BOM"]
 fn fuzz_regression_bom_first_column() {
     let input = include_bytes!("../../../fuzz/regressions/trajectory_csv/bom_first_column.bin");
     // The fuzz target's first byte selects the request; the file is the rest.
@@ -278,4 +276,14 @@ fn fuzz_regression_bom_first_column() {
     let bytes = write_trajectory_to(Vec::new(), "out.csv", &t).unwrap();
     let again = read_trajectory_from(Cursor::new(&bytes), "out.csv").unwrap();
     assert_eq!(again.columns, t.columns);
+}
+
+/// The reader side of the fix above already works: a quoted first field that starts with U+FEFF
+/// keeps it (only unquoted leading bytes EF BB BF are a byte-order mark).
+#[test]
+fn quoted_leading_bom_in_the_first_column_name_is_kept() {
+    let t = read_trajectory_from(Cursor::new("\"\u{feff}x\"\n1\n"), "in.csv").unwrap();
+    assert_eq!(t.columns, ["\u{feff}x"]);
+    let t = read_trajectory_from(Cursor::new("\u{feff}x\n1\n"), "in.csv").unwrap();
+    assert_eq!(t.columns, ["x"], "an unquoted leading BOM is skipped");
 }

@@ -73,7 +73,7 @@ fn check(name: &str, model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Figur
     };
     let tol = C * c * f64::EPSILON;
     println!(
-        "{name:<58} n = {:>3}  cond(H) = {:9.3e}  ABA {:9.3e}  CRBA {:9.3e}  max/(cond·ε) = {:8.3}",
+        "{name:<58} n = {:>3}  cond(H) = {:9.3e}  ABA {:9.3e}  CRBA {:9.3e}  max/(cond·ε) = {:9.3e}",
         model.dof(),
         f.cond,
         f.aba,
@@ -297,7 +297,6 @@ fn nested_urdf(depth: usize) -> String {
 /// (inputs ≤ 23 KB, and libFuzzer runs on the 8 MiB main stack). The parse runs in a child
 /// process so that the abort fails this test instead of killing the test binary.
 #[test]
-#[ignore = "bug: stack overflow (process abort) in urdf-rs on deeply nested elements"]
 fn deeply_nested_urdf_is_an_error_not_a_stack_overflow() {
     const CHILD: &str = "RIGIDTREE_NESTED_URDF_CHILD";
     const NAME: &str = "deeply_nested_urdf_is_an_error_not_a_stack_overflow";

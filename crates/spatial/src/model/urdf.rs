@@ -151,6 +151,7 @@ fn link_inertia(
 
 /// Imports URDF text with options.
 pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, UrdfError> {
+    check_nesting(text)?;
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| err(format!("malformed URDF: {}", one_line(&e.to_string()))))?;
     let mut warnings = Vec::new();
@@ -362,6 +363,42 @@ pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, Urdf
     }
     let model = builder.build().map_err(|e| err(e.to_string()))?;
     Ok(Imported { model, warnings })
+}
+
+/// Real URDFs nest fewer than ten elements deep; the XML parser below recurses per level, so a
+/// pathological depth would overflow the stack (an abort, not an error). Refuse it first.
+const MAX_NESTING: usize = 256;
+
+fn check_nesting(text: &str) -> Result<(), UrdfError> {
+    let bytes = text.as_bytes();
+    let mut depth: usize = 0;
+    let mut i = 0;
+    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
+        let start = i + k;
+        let end = bytes[start..]
+            .iter()
+            .position(|&b| b == b'>')
+            .map_or(bytes.len(), |e| start + e);
+        let tag = &bytes[start..end];
+        match tag.get(1) {
+            Some(b'/') => depth = depth.saturating_sub(1),
+            Some(b'!') | Some(b'?') => {}
+            _ if tag.last() == Some(&b'/') => {}
+            _ => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Err(err(format!(
+                        "malformed URDF: elements nested deeper than {MAX_NESTING} levels"
+                    )));
+                }
+            }
+        }
+        i = end.min(bytes.len().saturating_sub(1)) + 1;
+        if i >= bytes.len() {
+            break;
+        }
+    }
+    Ok(())
 }
 
 fn one_line(s: &str) -> String {
