@@ -127,13 +127,6 @@ fuzz_target!(|data: &[u8]| {
     }
 
     match read_trajectory_from(Cursor::new(body), "fuzz.csv") {
-        // Known bug (regression test `first_column_name_starting_with_bom_round_trips` in
-        // crates/cli/tests/proptests.rs): a first column whose name starts with U+FEFF is
-        // written unquoted at the start of the file and read back as a byte-order mark.
-        Ok(t)
-            if t.time.is_none()
-                && t.root.is_none()
-                && t.columns.first().is_some_and(|c| c.starts_with('\u{feff}')) => {}
         Ok(t) => {
             assert!(t.data.iter().all(|x| x.is_finite()));
             assert_eq!(t.data.len(), t.rows() * t.columns.len());

@@ -248,12 +248,12 @@ proptest! {
     }
 }
 
-/// A first column whose name starts with U+FEFF is written unquoted at the start of the file, and
-/// the reader takes those bytes for a byte-order mark: the name loses its first character.
+/// A first column whose name starts with U+FEFF was written unquoted at the start of the file, and
+/// the reader took those bytes for a byte-order mark: the name lost its first character.
 /// Found by the `trajectory_csv` fuzz target
 /// (input: fuzz/regressions/trajectory_csv/bom_first_column.bin).
-/// Fix (crates/cli/src/trajectory_csv.rs, `push_text`): also quote text that starts with
-/// '\u{feff}'.
+/// Fixed in crates/cli/src/trajectory_csv.rs, `push_text`, which now quotes text that starts
+/// with U+FEFF.
 #[test]
 fn first_column_name_starting_with_bom_round_trips() {
     let t = Trajectory {
@@ -278,8 +278,8 @@ fn fuzz_regression_bom_first_column() {
     assert_eq!(again.columns, t.columns);
 }
 
-/// The reader side of the fix above already works: a quoted first field that starts with U+FEFF
-/// keeps it (only unquoted leading bytes EF BB BF are a byte-order mark).
+/// The reader side of the fix above: a quoted first field that starts with U+FEFF keeps it (only
+/// unquoted leading bytes EF BB BF are a byte-order mark).
 #[test]
 fn quoted_leading_bom_in_the_first_column_name_is_kept() {
     let t = read_trajectory_from(Cursor::new("\"\u{feff}x\"\n1\n"), "in.csv").unwrap();

@@ -290,12 +290,11 @@ fn nested_urdf(depth: usize) -> String {
 
 /// `urdf::from_str` must return an error (or a model), never crash. urdf-rs 0.10 walks the
 /// document recursively (`urdf_rs::funcs::convert_versioned`, then serde-xml-rs), so elements
-/// nested 3,000–5,000 deep (a 35 KB file) overflow a 2 MiB thread stack (Rust's default for
-/// spawned threads): the process aborts. Fix in crates/spatial/src/model/urdf.rs,
-/// `from_str_with`: before `urdf_rs::read_from_string`, refuse text whose element nesting exceeds
-/// a bound (e.g. 256; real URDFs nest < 10 deep) with an error. The fuzz targets cannot reach it
-/// (inputs ≤ 23 KB, and libFuzzer runs on the 8 MiB main stack). The parse runs in a child
-/// process so that the abort fails this test instead of killing the test binary.
+/// nested 3,000–5,000 deep (a 35 KB file) overflowed a 2 MiB thread stack (Rust's default for
+/// spawned threads) and aborted the process. Fixed by `check_nesting` in
+/// crates/spatial/src/model/urdf.rs (more than 256 levels is an error). The fuzz targets cannot
+/// reach it (inputs ≤ 23 KB, and libFuzzer runs on the 8 MiB main stack). The parse runs in a
+/// child process so that an abort fails this test instead of killing the test binary.
 #[test]
 fn deeply_nested_urdf_is_an_error_not_a_stack_overflow() {
     const CHILD: &str = "RIGIDTREE_NESTED_URDF_CHILD";
@@ -310,19 +309,23 @@ fn deeply_nested_urdf_is_an_error_not_a_stack_overflow() {
                 .join()
                 .expect("no panic");
             println!("depth {depth}: {result:?}");
+            if depth > 256 {
+                assert!(result.is_err(), "{depth} levels imported");
+            }
         }
         return;
     }
+    // `--include-ignored`: the child must run this test whether it is ignored or not.
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--ignored", "--exact", NAME, "--nocapture"])
+        .args(["--include-ignored", "--exact", NAME, "--nocapture"])
         .env(CHILD, "1")
         .output()
         .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
-        out.status.success(),
-        "urdf::from_str crashed on a deeply nested URDF ({}):\n{}{}",
+        out.status.success() && stdout.contains("depth 100000: Err"),
+        "urdf::from_str crashed or accepted a deeply nested URDF ({}):\n{stdout}{}",
         out.status,
-        String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
 }
