@@ -12,6 +12,8 @@ fn main() {
     let mut data = Data::new(&model);
     let (q, qd, qdd) = random_state(&mut Rng::new(2), model.dof());
     let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
+    crba(&model, &mut data, &q);
+    ltdl(&model, &mut data).unwrap();
     for _ in 0..calls {
         match algo {
             "rnea" => {
@@ -28,6 +30,14 @@ fn main() {
             }
             "aba" => {
                 black_box(aba(&model, &mut data, black_box(&q), &qd, &tau, None).unwrap());
+            }
+            "ltdl" => {
+                black_box(ltdl(&model, &mut data).unwrap());
+            }
+            "solve" => {
+                let mut x = black_box(tau.clone());
+                ltdl_solve(&model, &data, &mut x);
+                black_box(&x);
             }
             "none" => {}
             _ => panic!("unknown algorithm {algo}"),

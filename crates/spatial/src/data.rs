@@ -26,11 +26,19 @@ pub struct Data {
     pub qdd: Vec<f64>,
     /// Joint-space inertia matrix H (n × n, full symmetric; CRBA output).
     pub mass_matrix: DMatrix<f64>,
-    /// The LᵀDL factors of H: `L` strictly below the diagonal (unit diagonal implied), `D` on
-    /// the diagonal, zero outside the branch-induced sparsity pattern.
-    pub ltdl: DMatrix<f64>,
-    /// Composite rigid-body inertias `I^c_i` (CRBA).
+    /// The LᵀDL factor L of H (`H = Lᵀ D L`, L unit lower triangular), row i packed over the
+    /// ancestors of body i, nearest first (`Model::ancestors` order); read it with
+    /// [`ltdl_factors`](crate::ltdl_factors).
+    pub(crate) ltdl_l: Vec<f64>,
+    /// The LᵀDL pivots D (n).
+    pub(crate) ltdl_d: Vec<f64>,
+    /// Composite rigid-body inertias `I^c_i` (CRBA), in world (root-frame) coordinates.
     pub composite: Vec<Inertia>,
+    /// Joint motion subspaces `S_i` in world coordinates (CRBA).
+    pub(crate) world_subspace: Vec<Motion>,
+    /// `F_i = I^c_i S_i` in world coordinates (CRBA), stored by component: `crba_force[c][i]`
+    /// (c = 0..6 for `[n; f]`), so that a row block of H is one contiguous dot-product sweep.
+    pub(crate) crba_force: [Vec<f64>; 6],
     /// Articulated-body inertias `I^A_i` (ABA).
     pub articulated: Vec<ArticulatedInertia>,
     /// Articulated bias forces `p^A_i` (ABA).
@@ -63,8 +71,11 @@ impl Data {
             tau: vec![0.0; n],
             qdd: vec![0.0; n],
             mass_matrix: DMatrix::zeros(n, n),
-            ltdl: DMatrix::zeros(n, n),
+            ltdl_l: vec![0.0; model.ancestors.len()],
+            ltdl_d: vec![0.0; n],
             composite: vec![Inertia::ZERO; n],
+            world_subspace: vec![Motion::ZERO; n],
+            crba_force: core::array::from_fn(|_| vec![0.0; n]),
             articulated: vec![ArticulatedInertia::default(); n],
             bias_force: vec![Force::ZERO; n],
             bias_acceleration: vec![Motion::ZERO; n],

@@ -34,7 +34,9 @@ pub use algorithms::crba::{crba, mass_matrix};
 pub use algorithms::energy::{kinetic_energy, potential_energy};
 pub use algorithms::jacobian::{frame_jacobian, point_jacobian};
 pub use algorithms::kinematics::{forward_kinematics, pose_of};
-pub use algorithms::ltdl::{forward_dynamics, forward_dynamics_crba, ltdl, ltdl_solve};
+pub use algorithms::ltdl::{
+    forward_dynamics, forward_dynamics_crba, ltdl, ltdl_factors, ltdl_solve,
+};
 pub use algorithms::rnea::{gravity_torques, inverse_dynamics, nonlinear_effects, rnea};
 pub use algorithms::DynamicsError;
 pub use data::Data;

@@ -6,8 +6,8 @@ use nalgebra::{DMatrix, DVector};
 use spatial::random::{random_state, random_tree, Rng, TreeOptions};
 use spatial::{
     aba, crba, forward_dynamics_crba, forward_kinematics, frame_jacobian, gravity_torques,
-    kinetic_energy, ltdl, ltdl_solve, nonlinear_effects, potential_energy, rnea, Data, Force,
-    Location, Model,
+    kinetic_energy, ltdl, ltdl_factors, ltdl_solve, nonlinear_effects, potential_energy, rnea,
+    Data, Force, Location, Model,
 };
 
 /// (seed, bodies) pairs: every size from 1 to 40, three seeds each.
@@ -118,16 +118,12 @@ fn ltdl_rebuilds_mass_matrix_and_solves() {
         let (q, b, _) = random_state(&mut rng, n);
         let h = crba(&model, &mut data, &q).clone();
         ltdl(&model, &mut data).unwrap();
-        let f = &data.ltdl;
-        let mut l = DMatrix::<f64>::identity(n, n);
-        let mut d = DMatrix::<f64>::zeros(n, n);
-        for i in 0..n {
-            d[(i, i)] = f[(i, i)];
-            for j in 0..i {
-                l[(i, j)] = f[(i, j)];
-            }
-        }
-        let rebuilt = l.transpose() * d * &l;
+        let (l, d) = ltdl_factors(&model, &data);
+        assert!(
+            d.iter().all(|&d| d > 0.0),
+            "seed {seed}: a pivot is not positive"
+        );
+        let rebuilt = l.transpose() * DMatrix::from_diagonal(&d) * &l;
         let e = rel_err_mat(&rebuilt, &h);
         assert!(e < 1e-13, "seed {seed}: LᵀDL differs from H by {e:e}");
         let mut x = b.clone();

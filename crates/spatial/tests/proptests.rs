@@ -28,7 +28,8 @@ use spatial::batch::{self, ForwardMethod};
 use spatial::model::{lock::lock, reroot::reroot};
 use spatial::random::{random_tree, Rng, TreeOptions};
 use spatial::{
-    aba, crba, forward_dynamics_crba, gravity_torques, ltdl, nonlinear_effects, rnea, Data, Model,
+    aba, crba, forward_dynamics_crba, gravity_torques, ltdl, ltdl_factors, nonlinear_effects, rnea,
+    Data, Model,
 };
 use std::f64::consts::PI;
 
@@ -210,17 +211,11 @@ proptest! {
         let mut data = Data::new(&model);
         let h = crba(&model, &mut data, &q).clone();
         ltdl(&model, &mut data).unwrap();
-        let f = &data.ltdl;
-        let mut l = DMatrix::<f64>::identity(n, n);
-        let mut d = DMatrix::<f64>::zeros(n, n);
+        let (l, d) = ltdl_factors(&model, &data);
         for i in 0..n {
-            d[(i, i)] = f[(i, i)];
-            prop_assert!(f[(i, i)] > 0.0, "pivot {} is {:e}", i, f[(i, i)]);
-            for j in 0..i {
-                l[(i, j)] = f[(i, j)];
-            }
+            prop_assert!(d[i] > 0.0, "pivot {} is {:e}", i, d[i]);
         }
-        let rebuilt = l.transpose() * d * &l;
+        let rebuilt = l.transpose() * DMatrix::from_diagonal(&d) * &l;
         let e = rel(rebuilt.as_slice(), h.as_slice());
         prop_assert!(e <= 1e-12, "LᵀDL differs from H by {:e}", e);
     }
@@ -352,8 +347,11 @@ proptest! {
                 // H is symmetric: row-major batch block = column-major matrix.
                 ("CRBA", hk.as_slice().to_vec(), &h[k * n * n..(k + 1) * n * n]),
             ] {
+                // The scalar CRBA sums H in world coordinates, the SIMD lanes still in body
+                // coordinates: the two orders of summation differ by a few tens of ulps of ‖H‖.
+                let tol = if what == "CRBA" { 5e-14 } else { BATCH_TOL };
                 let e = rel(batched, &single);
-                prop_assert!(e <= BATCH_TOL, "sample {}: batch {} differs by {:e}", k, what, e);
+                prop_assert!(e <= tol, "sample {}: batch {} differs by {:e}", k, what, e);
             }
             let h_norm = hk.row_iter().map(|row| row.abs().sum()).fold(0.0, f64::max);
             for (what, single, batched) in [

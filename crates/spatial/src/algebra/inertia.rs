@@ -1,5 +1,5 @@
 //! Rigid-body spatial inertia stored as (mass, first moment, rotational inertia).
-use super::{skew, Force, Motion, Transform};
+use super::{skew, Force, Motion, Pose, Transform};
 use core::ops::{Add, AddAssign};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -82,8 +82,25 @@ impl Inertia {
         let e = &x.rotation;
         let hp = e.tr_mul(&self.first_moment);
         let ib = congruence_sym(e, &self.rotational);
-        let r = &x.translation;
-        let m = self.mass;
+        Self::shifted(self.mass, hp, &ib, &x.translation)
+    }
+
+    /// The inertia in reference coordinates of a body whose frame sits at `pose` (e.g. the world
+    /// pose of a body, for the world-frame CRBA): with `R = pose.rotation`, `p =
+    /// pose.translation`, `h' = R h`, `Ī' = R Ī Rᵀ`, then the shift by `p` as in
+    /// [`Inertia::transform_to_parent`] (the same result as with `x = pose.to_transform()`).
+    #[inline(always)]
+    pub fn to_reference(&self, pose: &Pose) -> Inertia {
+        let rt = pose.rotation.transpose();
+        let hp = pose.rotation * self.first_moment;
+        let ib = congruence_sym(&rt, &self.rotational);
+        Self::shifted(self.mass, hp, &ib, &pose.translation)
+    }
+
+    /// `(m, h', Ī')` of a body whose origin is at `r` (rotated moments already), about the
+    /// reference origin: `h = h' + m r`, `Ī = Ī' − [r]×[h']× − [h]×[r]×`.
+    #[inline(always)]
+    fn shifted(m: f64, hp: Vector3<f64>, ib: &Matrix3<f64>, r: &Vector3<f64>) -> Inertia {
         // −[r]×[h']× − [h' + m r]×[r]× = −(h' rᵀ + r h'ᵀ) − m r rᵀ + (2 r·h' + m r·r) 1,
         // using [a]×[b]× = b aᵀ − (a·b) 1.
         let d = 2.0 * r.dot(&hp) + m * r.dot(r);

@@ -13,9 +13,15 @@ use crate::algebra::Force;
 use crate::data::Data;
 use crate::model::Model;
 use alloc::vec::Vec;
+use nalgebra::{DMatrix, DVector};
 
-/// Factorises `data.mass_matrix` into `data.ltdl` (H itself is kept). Fails, naming the joint,
-/// when a pivot is zero (singular H).
+/// Factorises `data.mass_matrix` into `H = Lᵀ D L` (H itself is kept). Fails, naming the
+/// joint, when a pivot is zero (singular H).
+///
+/// Row k of L is non-zero only at the ancestors of k; it is stored packed over them, nearest
+/// first, so that the ancestors of an ancestor i = `anc_k[t]` are exactly `anc_k[t+1..]` and the
+/// update of row i by row k (Featherstone's Table 6.3: `L_ij −= L_ki/D_k · L_kj` for j = i and
+/// i's ancestors) is one contiguous slice operation on both packed rows.
 pub fn ltdl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
     ltdl_dispatch(model, data)
 }
@@ -25,36 +31,51 @@ multiversion!(fn ltdl_dispatch => ltdl_impl(model: &Model, data: &mut Data) -> R
 #[inline(always)]
 fn ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
     let n = model.dof();
-    data.ltdl.copy_from(&data.mass_matrix);
-    let l = data.ltdl.as_mut_slice(); // column-major: (r, c) at c·n + r
-    assert!(l.len() == n * n && model.parents.len() == n);
-    let parent = |i: usize| unsafe { *model.parents.get_unchecked(i) };
-    const NONE: usize = crate::model::NO_PARENT;
-    for k in (0..n).rev() {
-        // SAFETY (unchecked accesses): k and its ancestors are < n; l has n² entries.
-        unsafe {
-            let d = *l.get_unchecked(k * n + k);
-            if !(d > model.pivot_tolerance(k)) {
+    let h = data.mass_matrix.as_slice(); // column-major: (r, c) at c·n + r
+    let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+    let (l, d) = (&mut data.ltdl_l[..], &mut data.ltdl_d[..]);
+    assert!(h.len() == n * n && off.len() == n + 1 && d.len() == n);
+    assert!(l.len() == anc.len() && off[n] == anc.len());
+    // SAFETY (unchecked accesses): offsets are non-decreasing up to anc.len() = l.len(), and
+    // bodies and ancestors are < n, so every index is in range.
+    unsafe {
+        for k in 0..n {
+            *d.get_unchecked_mut(k) = *h.get_unchecked(k * n + k);
+            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                *l.get_unchecked_mut(u) = *h.get_unchecked(*anc.get_unchecked(u) * n + k);
+            }
+        }
+        let l = l.as_mut_ptr();
+        for k in (0..n).rev() {
+            let dk = *d.get_unchecked(k);
+            if !(dk > model.pivot_tolerance(k)) {
                 return Err(singular(model, k));
             }
-            let inv_d = 1.0 / d;
-            let mut i = parent(k);
-            while i != NONE {
-                let a = *l.get_unchecked(i * n + k) * inv_d;
-                let mut j = i;
-                while j != NONE {
-                    *l.get_unchecked_mut(j * n + i) -= a * *l.get_unchecked(j * n + k);
-                    j = parent(j);
+            let inv_d = 1.0 / dk;
+            let start = *off.get_unchecked(k);
+            let m = *off.get_unchecked(k + 1) - start;
+            let row_k = l.add(start);
+            let anc_k = anc.as_ptr().add(start);
+            for t in 0..m {
+                // i = anc_k[t]; its packed row has the m − t − 1 entries of anc_k[t + 1..]
+                // and lies before row k (offsets follow body order), so the rows never overlap.
+                let i = *anc_k.add(t);
+                let lki = *row_k.add(t);
+                let a = lki * inv_d;
+                *d.get_unchecked_mut(i) -= a * lki;
+                let row_i = l.add(*off.get_unchecked(i));
+                let rest = row_k.add(t + 1);
+                for u in 0..m - t - 1 {
+                    *row_i.add(u) -= a * *rest.add(u);
                 }
-                *l.get_unchecked_mut(i * n + k) = a;
-                i = parent(i);
+                *row_k.add(t) = a;
             }
         }
     }
     Ok(())
 }
 
-/// Solves `H x = b` in place (`x` holds b on entry) with the factors in `data.ltdl`:
+/// Solves `H x = b` in place (`x` holds b on entry) with the factors from [`ltdl`]:
 /// `Lᵀ w = b`, `z = D⁻¹ w`, `L x = z`.
 pub fn ltdl_solve(model: &Model, data: &Data, x: &mut [f64]) {
     check_len(model, "x", x.len());
@@ -66,33 +87,45 @@ multiversion!(fn ltdl_solve_dispatch => ltdl_solve_impl(model: &Model, data: &Da
 #[inline(always)]
 fn ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]) {
     let n = model.dof();
-    let l = data.ltdl.as_slice(); // column-major: (r, c) at c·n + r
-    assert!(l.len() == n * n && x.len() == n && model.parents.len() == n);
-    let parent = |i: usize| unsafe { *model.parents.get_unchecked(i) };
-    const NONE: usize = crate::model::NO_PARENT;
-    // SAFETY (unchecked accesses): indices are k < n and ancestors of k.
+    let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+    let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
+    assert!(x.len() == n && off.len() == n + 1 && d.len() == n);
+    assert!(l.len() == anc.len() && off[n] == anc.len());
+    // SAFETY (unchecked accesses): as in `ltdl_impl`.
     unsafe {
+        // Lᵀ w = b: x_i −= L_ki x_k for the ancestors i of k, k from the leaves.
         for k in (0..n).rev() {
             let xk = *x.get_unchecked(k);
-            let mut i = parent(k);
-            while i != NONE {
-                *x.get_unchecked_mut(i) -= *l.get_unchecked(i * n + k) * xk;
-                i = parent(i);
+            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                *x.get_unchecked_mut(*anc.get_unchecked(u)) -= *l.get_unchecked(u) * xk;
             }
         }
         for k in 0..n {
-            *x.get_unchecked_mut(k) /= *l.get_unchecked(k * n + k);
+            *x.get_unchecked_mut(k) /= *d.get_unchecked(k);
         }
+        // L x = z: x_k −= Σ L_ki x_i over the ancestors i of k, k from the root.
         for k in 0..n {
             let mut acc = *x.get_unchecked(k);
-            let mut i = parent(k);
-            while i != NONE {
-                acc -= *l.get_unchecked(i * n + k) * *x.get_unchecked(i);
-                i = parent(i);
+            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                acc -= *l.get_unchecked(u) * *x.get_unchecked(*anc.get_unchecked(u));
             }
             *x.get_unchecked_mut(k) = acc;
         }
     }
+}
+
+/// The factors of the last [`ltdl`] as dense matrices, `(L, D)` with L n × n unit lower
+/// triangular and D the n pivots, so that `H = Lᵀ diag(D) L` (allocates; for inspection and
+/// tests).
+pub fn ltdl_factors(model: &Model, data: &Data) -> (DMatrix<f64>, DVector<f64>) {
+    let n = model.dof();
+    let mut l = DMatrix::identity(n, n);
+    for k in 0..n {
+        for u in model.ancestor_offset[k]..model.ancestor_offset[k + 1] {
+            l[(k, model.ancestors[u])] = data.ltdl_l[u];
+        }
+    }
+    (l, DVector::from_column_slice(&data.ltdl_d))
 }
 
 /// Forward dynamics through the mass matrix: `q̈ = H⁻¹ (τ − C(q, q̇))`, with `C` by the RNEA,

@@ -240,6 +240,8 @@ impl ModelBuilder {
             parents: Vec::new(),
             subtree_end: Vec::new(),
             depth: Vec::new(),
+            ancestors: Vec::new(),
+            ancestor_offset: Vec::new(),
             pivot_scale: Vec::new(),
         }
         .finish())

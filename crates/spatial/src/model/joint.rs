@@ -1,5 +1,5 @@
 //! One-degree-of-freedom joints: revolute about, or prismatic along, a unit axis.
-use crate::algebra::{Force, Motion, Transform};
+use crate::algebra::{Force, Motion, Pose, Transform};
 #[allow(unused_imports)] // the traits give sin/cos/atan2 without std
 use nalgebra::{ComplexField, Matrix3, RealField, Vector3};
 
@@ -158,6 +158,24 @@ impl Joint {
         match self.kind {
             JointKind::Revolute => Motion::new(self.axis * s, Vector3::zeros()),
             JointKind::Prismatic => Motion::new(Vector3::zeros(), self.axis * s),
+        }
+    }
+
+    /// The motion subspace `S` in reference (e.g. world) coordinates for a body at `pose`:
+    /// with the axis `a = R u`, `[a; p × a]` (revolute, about the line through the body origin
+    /// `p`) or `[0; a]` (prismatic).
+    #[inline(always)]
+    pub fn subspace_at(&self, pose: &Pose) -> Motion {
+        let r = &pose.rotation;
+        let a = match self.axis_kind {
+            AxisKind::X => r.column(0) * self.sign,
+            AxisKind::Y => r.column(1) * self.sign,
+            AxisKind::Z => r.column(2) * self.sign,
+            AxisKind::General => r * self.axis,
+        };
+        match self.kind {
+            JointKind::Revolute => Motion::new(a, pose.translation.cross(&a)),
+            JointKind::Prismatic => Motion::new(Vector3::zeros(), a),
         }
     }
 

@@ -95,6 +95,11 @@ pub struct Model {
     pub(crate) parents: Vec<usize>,
     pub(crate) subtree_end: Vec<usize>,
     pub(crate) depth: Vec<usize>,
+    /// The ancestors of every body, nearest first, concatenated: those of i are
+    /// `ancestors[ancestor_offset[i]..ancestor_offset[i + 1]]` (`depth(i) − 1` of them). The
+    /// sparse LᵀDL stores row i of L packed in the same order.
+    pub(crate) ancestors: Vec<usize>,
+    pub(crate) ancestor_offset: Vec<usize>,
     pub(crate) pivot_scale: Vec<f64>,
 }
 
@@ -235,6 +240,17 @@ impl Model {
             };
             self.depth.push(d);
         }
+        self.ancestors = Vec::new();
+        self.ancestor_offset = Vec::with_capacity(n + 1);
+        for i in 0..n {
+            self.ancestor_offset.push(self.ancestors.len());
+            let mut j = self.parents[i];
+            while j != NO_PARENT {
+                self.ancestors.push(j);
+                j = self.parents[j];
+            }
+        }
+        self.ancestor_offset.push(self.ancestors.len());
         self.subtree_end = (0..n).map(|i| i + 1).collect();
         for i in (0..n).rev() {
             if let Some(p) = self.parent(i) {
