@@ -1,5 +1,6 @@
 //! Runs one algorithm N times on the 23-DoF humanoid tree, for instruction counting under
-//! `valgrind --tool=callgrind` (machine-load independent): `count <algo> <N>`.
+//! `valgrind --tool=callgrind` (machine-load independent): `count <algo> <N>`
+//! (`COUNT_URDF=file.urdf` for another model).
 use spatial::random::{humanoid_tree, random_state, Rng};
 use spatial::*;
 use std::hint::black_box;
@@ -8,7 +9,11 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let algo = args.get(1).map(String::as_str).unwrap_or("rnea");
     let calls: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    let model = humanoid_tree(1);
+    // COUNT_URDF=path: that model instead of the 23-DoF humanoid tree.
+    let model = match std::env::var("COUNT_URDF") {
+        Ok(path) => spatial::model::urdf::from_file(&path).expect("URDF"),
+        Err(_) => humanoid_tree(1),
+    };
     let mut data = Data::new(&model);
     let (q, qd, qdd) = random_state(&mut Rng::new(2), model.dof());
     let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();

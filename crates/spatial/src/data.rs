@@ -32,8 +32,11 @@ pub struct Data {
     pub(crate) ltdl_l: Vec<f64>,
     /// The LᵀDL pivots D (n).
     pub(crate) ltdl_d: Vec<f64>,
-    /// Composite rigid-body inertias `I^c_i` (CRBA), in world (root-frame) coordinates.
+    /// Composite rigid-body inertias `I^c_i` (CRBA), in the canonical body frames (the body
+    /// frames up to a signed axis permutation, see the CRBA).
     pub composite: Vec<Inertia>,
+    /// World poses of the canonical body frames (CRBA, see `CanonicalBody`).
+    pub(crate) crba_pose: Vec<Pose>,
     /// Joint motion subspaces `S_i` in world coordinates (CRBA).
     pub(crate) world_subspace: Vec<Motion>,
     /// `F_i = I^c_i S_i` in world coordinates (CRBA), stored by component: `crba_force[c][i]`
@@ -74,6 +77,7 @@ impl Data {
             ltdl_l: vec![0.0; model.ancestors.len()],
             ltdl_d: vec![0.0; n],
             composite: vec![Inertia::ZERO; n],
+            crba_pose: vec![Pose::IDENTITY; n],
             world_subspace: vec![Motion::ZERO; n],
             crba_force: core::array::from_fn(|_| vec![0.0; n]),
             articulated: vec![ArticulatedInertia::default(); n],

@@ -100,7 +100,12 @@ impl Inertia {
     /// `(m, h', Ī')` of a body whose origin is at `r` (rotated moments already), about the
     /// reference origin: `h = h' + m r`, `Ī = Ī' − [r]×[h']× − [h]×[r]×`.
     #[inline(always)]
-    fn shifted(m: f64, hp: Vector3<f64>, ib: &Matrix3<f64>, r: &Vector3<f64>) -> Inertia {
+    pub(crate) fn shifted(
+        m: f64,
+        hp: Vector3<f64>,
+        ib: &Matrix3<f64>,
+        r: &Vector3<f64>,
+    ) -> Inertia {
         // −[r]×[h']× − [h' + m r]×[r]× = −(h' rᵀ + r h'ᵀ) − m r rᵀ + (2 r·h' + m r·r) 1,
         // using [a]×[b]× = b aᵀ − (a·b) 1.
         let d = 2.0 * r.dot(&hp) + m * r.dot(r);

@@ -13,6 +13,7 @@ mod motion;
 mod transform;
 
 pub use articulated::ArticulatedInertia;
+pub(crate) use inertia::congruence_sym;
 pub use inertia::Inertia;
 pub use motion::{Force, Motion};
 pub use transform::{Pose, Transform};

@@ -144,7 +144,7 @@ pub fn forward_dynamics_crba<'d>(
     for i in 0..model.dof() {
         data.qdd[i] = tau[i] - data.tau[i];
     }
-    crba_from_transforms(model, data);
+    crba_from_transforms(model, data, q);
     ltdl(model, data)?;
     let mut qdd = core::mem::take(&mut data.qdd);
     ltdl_solve(model, data, &mut qdd);

@@ -242,6 +242,7 @@ impl ModelBuilder {
             depth: Vec::new(),
             ancestors: Vec::new(),
             ancestor_offset: Vec::new(),
+            canonical: Vec::new(),
             pivot_scale: Vec::new(),
         }
         .finish())

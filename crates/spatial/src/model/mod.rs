@@ -21,7 +21,7 @@ use crate::algebra::{Inertia, Transform};
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Sentinel parent index of a body attached to the root.
 #[allow(missing_docs)]
@@ -49,7 +49,9 @@ pub struct Body {
     pub joint: Joint,
     /// Parent body index, `None` for a body attached to the root link.
     pub parent: Option<usize>,
-    /// Joint placement `X_tree`: parent body frame → this body's frame at q = 0.
+    /// Joint placement `X_tree`: parent body frame → this body's frame at q = 0. A rotation
+    /// within 1e-15 per entry of a signed axis permutation (e.g. a URDF quarter turn) is stored
+    /// as that exact permutation.
     pub placement: Transform,
     /// Spatial inertia in this body's frame (including links welded to it).
     pub inertia: Inertia,
@@ -100,7 +102,110 @@ pub struct Model {
     /// sparse LᵀDL stores row i of L packed in the same order.
     pub(crate) ancestors: Vec<usize>,
     pub(crate) ancestor_offset: Vec<usize>,
+    /// The tree in "canonical" body frames (see [`CanonicalBody`]), used by the CRBA.
+    pub(crate) canonical: Vec<CanonicalBody>,
     pub(crate) pivot_scale: Vec<f64>,
+}
+
+/// A body re-expressed in its canonical frame B′: the body frame B turned by a rotation C
+/// (`v_B = C v_B′`, same origin) chosen so that the joint placement has no rotation whenever
+/// that keeps the axes signed permutations of the parent's: with `M = E_tree C_λ`, C = M if M
+/// is a signed permutation (then `X_up′ = X_J′(q) xlt(C_λᵀ r)` and the joint axis `Cᵀ u` is
+/// still ±x, ±y or ±z when u is), else C = 1 and the placement keeps the rotation M. The
+/// joint-space quantities (H, τ, q̈) do not depend on the body frames, so the CRBA runs on
+/// this tree: for HOAP-3's quarter-turn placements every joint becomes a rotation about a
+/// coordinate axis with no placement rotation (two matrix rows turned per body).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CanonicalBody {
+    /// C: B′ coordinates → B coordinates.
+    pub(crate) frame: Matrix3<f64>,
+    /// The joint with its axis in B′.
+    pub(crate) joint: Joint,
+    /// `X_tree′`: parent B′ → this B′ at q = 0.
+    pub(crate) placement: Transform,
+    /// The placement rotation is exactly the identity.
+    pub(crate) unrotated: bool,
+    /// The inertia in B′.
+    pub(crate) inertia: Inertia,
+    /// `Some((k, σ))` for the fast case of the CRBA: a revolute joint about `σ e_k` (in B′)
+    /// with no placement rotation.
+    pub(crate) coordinate_revolute: Option<(usize, f64)>,
+}
+
+impl CanonicalBody {
+    fn new(body: &Body, frame_of_parent: &Matrix3<f64>) -> CanonicalBody {
+        let m = body.placement.rotation * frame_of_parent;
+        let (frame, rotation) = match SignedPermutation::of(&m) {
+            Some(p) => (p.matrix(), Matrix3::identity()),
+            None => (Matrix3::identity(), m),
+        };
+        let axis = frame.tr_mul(&body.joint.axis());
+        let joint = Joint::with_kind(body.joint.kind(), axis).expect("a rotated unit axis");
+        let inertia = Inertia::new(
+            body.inertia.mass,
+            frame.tr_mul(&body.inertia.first_moment),
+            crate::algebra::congruence_sym(&frame, &body.inertia.rotational),
+        );
+        let unrotated = rotation == Matrix3::identity();
+        CanonicalBody {
+            frame,
+            joint,
+            placement: Transform::new(
+                rotation,
+                frame_of_parent.tr_mul(&body.placement.translation),
+            ),
+            unrotated,
+            inertia,
+            coordinate_revolute: unrotated
+                .then(|| joint.coordinate_axis())
+                .flatten()
+                .map(|(k, _, _, sigma)| (k, sigma)),
+        }
+    }
+}
+
+/// A rotation matrix that permutes axes with signs: row r is `sign[r] · e_{col[r]}`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SignedPermutation {
+    pub(crate) col: [usize; 3],
+    pub(crate) sign: [f64; 3],
+}
+
+impl SignedPermutation {
+    /// Entries within this distance of 0 or ±1 count as exact (cos(π/2) = 6.1e−17 in f64).
+    const SNAP: f64 = 1e-15;
+
+    /// The signed permutation that `e` equals to within [`Self::SNAP`] per entry, if any.
+    pub(crate) fn of(e: &nalgebra::Matrix3<f64>) -> Option<SignedPermutation> {
+        let mut col = [0; 3];
+        let mut sign = [0.0; 3];
+        for r in 0..3 {
+            let mut found = None;
+            for c in 0..3 {
+                let x = e[(r, c)];
+                if (x.abs() - 1.0).abs() <= Self::SNAP {
+                    if found.is_some() {
+                        return None;
+                    }
+                    found = Some((c, x.signum()));
+                } else if x.abs() > Self::SNAP {
+                    return None;
+                }
+            }
+            (col[r], sign[r]) = found?;
+        }
+        (col[0] != col[1] && col[1] != col[2] && col[0] != col[2])
+            .then_some(SignedPermutation { col, sign })
+    }
+
+    /// The exact matrix.
+    pub(crate) fn matrix(&self) -> nalgebra::Matrix3<f64> {
+        let mut e = nalgebra::Matrix3::zeros();
+        for r in 0..3 {
+            e[(r, self.col[r])] = self.sign[r];
+        }
+        e
+    }
 }
 
 /// Standard gravity, m/s².
@@ -239,6 +344,22 @@ impl Model {
                 p => self.depth[p] + 1,
             };
             self.depth.push(d);
+        }
+        // Placement rotations that are signed permutations up to rounding (URDF quarter turns)
+        // are made exact, so that the algorithms may treat them as index shuffles.
+        for b in &mut self.bodies {
+            if let Some(p) = SignedPermutation::of(&b.placement.rotation) {
+                b.placement.rotation = p.matrix();
+            }
+        }
+        self.canonical = Vec::with_capacity(n);
+        for i in 0..n {
+            let frame_of_parent = match self.parents[i] {
+                NO_PARENT => Matrix3::identity(),
+                p => self.canonical[p].frame,
+            };
+            self.canonical
+                .push(CanonicalBody::new(&self.bodies[i], &frame_of_parent));
         }
         self.ancestors = Vec::new();
         self.ancestor_offset = Vec::with_capacity(n + 1);
