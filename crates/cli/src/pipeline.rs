@@ -448,21 +448,44 @@ impl Worker {
             let line = self.chunk.line(r);
             self.tau
                 .copy_from_slice(rnea(m, data, x[0], x[1], x[2], None));
+            // A value that overflows (huge velocities, say) is an input error, as in
+            // `inverse` and `forward`, not a failed validation.
+            let not_finite = |what: &str, quantity: &str, values: &[f64]| {
+                values.iter().position(|v| !v.is_finite()).map(|k| {
+                    let column = &sh.columns[var.to_base[k]];
+                    let joint = column.strip_prefix("qdd:").unwrap_or(column);
+                    format!(
+                        "{what} \"{quantity}:{joint}\" is not finite ({})",
+                        values[k]
+                    )
+                })
+            };
             let (crba_stats, aba_stats) = (&mut p.crba, &mut p.aba);
-            let result: Result<(), DynamicsError> =
-                forward_dynamics_crba(m, data, x[0], x[1], &self.tau, None)
-                    .map(|qdd| {
-                        for (k, &b) in var.to_base.iter().enumerate() {
-                            crba_stats.add(b, qdd[k] - x[2][k], line);
+            let result: Result<(), String> = match not_finite("the RNEA torque", "tau", &self.tau) {
+                Some(message) => Err(message),
+                None => forward_dynamics_crba(m, data, x[0], x[1], &self.tau, None)
+                    .map_err(|e: DynamicsError| e.to_string())
+                    .and_then(|qdd| match not_finite("the CRBA result", "qdd", qdd) {
+                        Some(message) => Err(message),
+                        None => {
+                            for (k, &b) in var.to_base.iter().enumerate() {
+                                crba_stats.add(b, qdd[k] - x[2][k], line);
+                            }
+                            Ok(())
                         }
                     })
                     .and_then(|()| {
-                        aba(m, data, x[0], x[1], &self.tau, None).map(|qdd| {
-                            for (k, &b) in var.to_base.iter().enumerate() {
-                                aba_stats.add(b, qdd[k] - x[2][k], line);
-                            }
-                        })
-                    });
+                        let qdd =
+                            aba(m, data, x[0], x[1], &self.tau, None).map_err(|e| e.to_string())?;
+                        if let Some(message) = not_finite("the ABA result", "qdd", qdd) {
+                            return Err(message);
+                        }
+                        for (k, &b) in var.to_base.iter().enumerate() {
+                            aba_stats.add(b, qdd[k] - x[2][k], line);
+                        }
+                        Ok(())
+                    }),
+            };
             if let Err(e) = result {
                 p.rows = r;
                 p.error = Some(CliError::new(format!(

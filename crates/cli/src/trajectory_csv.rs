@@ -1980,6 +1980,27 @@ pub fn write_trajectory_to<W: Write>(out: W, name: &str, trajectory: &Trajectory
     if cols == 0 && !trajectory.data.is_empty() {
         return Err(Error::invalid(name, "values given without column names"));
     }
+    // Names the reader would not give back: a duplicate or a reserved name (the reader trims
+    // ASCII white space around names, so compare what it would see).
+    let mut seen: HashMap<&str, usize> = HashMap::with_capacity(cols);
+    for (i, column) in trajectory.columns.iter().enumerate() {
+        let seen_as = column.trim_ascii();
+        if seen_as == TIME || seen_as == ROOT {
+            return Err(Error::invalid(
+                name,
+                format!(
+                    "columns[{i}] is {seen_as:?}, a reserved name (the {seen_as} column is \
+                     written from the {seen_as} values)"
+                ),
+            ));
+        }
+        if let Some(first) = seen.insert(seen_as, i) {
+            return Err(Error::invalid(
+                name,
+                format!("duplicate column {seen_as:?} (columns[{first}] and columns[{i}])"),
+            ));
+        }
+    }
     let rows = trajectory.rows();
     let layout = OutputLayout::from_columns(&trajectory.columns)
         .with_time(trajectory.time.is_some())

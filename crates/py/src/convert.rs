@@ -9,7 +9,7 @@ use numpy::{
     IntoPyArray, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
     PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyModule};
@@ -316,4 +316,17 @@ pub fn vector3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
 /// Validates a gravity vector: three finite numbers.
 pub fn gravity(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
     vector3(obj, "gravity")
+}
+
+/// A `str` argument, or a `TypeError` naming the argument (pyo3's own message names only the
+/// types).
+pub fn str_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
+    obj.extract::<String>().map_err(|_| {
+        let type_name = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
+        PyTypeError::new_err(format!("{name}: expected a str, got {type_name}"))
+    })
 }

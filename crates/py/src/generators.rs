@@ -218,6 +218,26 @@ pub fn dance_py<'py>(py: Python<'py>, params: &Bound<'py, PyDict>) -> PyResult<B
             other => return Err(unknown(D, other, &DANCE_PARAMS)),
         }
     }
+    // Name the parameter (the generator's own check says only "non-finite value").
+    for (name, value) in [
+        ("rate_hz", p.rate_hz),
+        ("gain_k", p.gain_k),
+        ("limit_gain_kl", p.limit_gain_kl),
+        ("damping", p.damping),
+        ("start_limit_gain_kl", p.start_limit_gain_kl),
+    ] {
+        if !value.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "{D}: {name} must be a finite number, got {value}"
+            )));
+        }
+    }
+    if let Some(k) = p.rest_posture.iter().position(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{D}: rest_posture[{k}] must be a finite number, got {}",
+            p.rest_posture[k]
+        )));
+    }
     let result = py
         .detach(|| dance::dance(&p))
         .map_err(|e| PyValueError::new_err(format!("dance: {e}")))?;

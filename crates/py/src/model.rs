@@ -1,6 +1,6 @@
 //! The Python `Model` class: an immutable kinematic tree and the dynamics algorithms as methods.
 use crate::convert::{self, detached_fill, matrices_out, rows_out};
-use crate::errors::{dynamics_error, model_error};
+use crate::errors::{dynamics_error, first_non_finite, model_error, overflow_error};
 use crate::par::for_each_sample;
 use nalgebra::Vector3;
 use numpy::ndarray::{Array2, ArrayView2};
@@ -124,29 +124,39 @@ impl PyModel {
             _ => None,
         };
         let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
+        let model: &SpModel = &self.model;
+        let single = |tau: &[f64]| match first_non_finite(tau) {
+            Some(k) => Err(overflow_error(
+                py,
+                "the torque",
+                Some(model),
+                tau[k],
+                k,
+                n,
+                None,
+            )),
+            None => Ok(PyArray1::from_slice(py, tau).into_any()),
+        };
         match (s.batch, f) {
-            (None, None) => Ok(self.with_data(|m, d| {
-                PyArray1::from_slice(py, spatial::rnea(m, d, q, qd, qdd, None)).into_any()
-            })),
+            (None, None) => self.with_data(|m, d| single(spatial::rnea(m, d, q, qd, qdd, None))),
             (None, Some(f)) => {
                 let forces = to_forces(&self.model, f.slice());
-                Ok(self.with_data(|m, d| {
-                    PyArray1::from_slice(py, spatial::rnea(m, d, q, qd, qdd, Some(&forces)))
-                        .into_any()
-                }))
+                self.with_data(|m, d| single(spatial::rnea(m, d, q, qd, qdd, Some(&forces))))
             }
             (Some(samples), None) => {
-                let model: &SpModel = &self.model;
-                let (tau, ()) = detached_fill(py, &[samples, n], |out| {
-                    batch::inverse_dynamics(model, q, qd, qdd, out)
+                let (tau, bad) = detached_fill(py, &[samples, n], |out| {
+                    batch::inverse_dynamics(model, q, qd, qdd, out);
+                    first_non_finite(out).map(|k| (k, out[k]))
                 });
-                Ok(tau)
+                match bad {
+                    Some((k, v)) => Err(overflow_at(py, "the torque", model, k, v, n)),
+                    None => Ok(tau),
+                }
             }
             (Some(samples), Some(f)) => {
-                let model: &SpModel = &self.model;
                 let fs = f.slice();
-                let (tau, r) = detached_fill(py, &[samples, n], |tau| {
-                    for_each_sample(model, samples, n, tau, |d, k, out| {
+                let (tau, (r, bad)) = detached_fill(py, &[samples, n], |tau| {
+                    let r = for_each_sample(model, samples, n, tau, |d, k, out| {
                         let r = k * n..(k + 1) * n;
                         let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
                         let t = spatial::rnea(
@@ -159,10 +169,14 @@ impl PyModel {
                         );
                         out.copy_from_slice(t);
                         Ok(())
-                    })
+                    });
+                    (r, first_non_finite(tau).map(|k| (k, tau[k])))
                 });
                 r.expect("inverse dynamics cannot fail");
-                Ok(tau)
+                match bad {
+                    Some((k, v)) => Err(overflow_at(py, "the torque", model, k, v, n)),
+                    None => Ok(tau),
+                }
             }
         }
     }
@@ -232,21 +246,39 @@ impl PyModel {
                 let qdd = self
                     .with_data(|m, d| one(m, d, q, qd, tau, forces.as_deref()))
                     .map_err(|e| dynamics_error(py, &e, None))?;
+                if let Some(k) = first_non_finite(&qdd) {
+                    let what = "the acceleration";
+                    return Err(overflow_error(
+                        py,
+                        what,
+                        Some(&self.model),
+                        qdd[k],
+                        k,
+                        n,
+                        None,
+                    ));
+                }
                 rows_out(py, None, n, qdd)
             }
             (Some(samples), None) => {
                 let model: &SpModel = &self.model;
-                let (qdd, r) = detached_fill(py, &[samples, n], |qdd| {
-                    batch::forward_dynamics(model, method, q, qd, tau, qdd)
+                let (qdd, (r, bad)) = detached_fill(py, &[samples, n], |qdd| {
+                    let r = batch::forward_dynamics(model, method, q, qd, tau, qdd);
+                    // Rows after a failing sample are not computed: look before it only.
+                    let done = r.as_ref().map_or_else(|e| e.sample * n, |()| qdd.len());
+                    (r, first_non_finite(&qdd[..done]).map(|k| (k, qdd[k])))
                 });
+                if let Some((k, v)) = bad {
+                    return Err(overflow_at(py, "the acceleration", model, k, v, n));
+                }
                 r.map_err(|e| dynamics_error(py, &e.error, Some(e.sample)))?;
                 Ok(qdd)
             }
             (Some(samples), Some(f)) => {
                 let model: &SpModel = &self.model;
                 let fs = f.slice();
-                let (qdd, r) = detached_fill(py, &[samples, n], |qdd| {
-                    for_each_sample(model, samples, n, qdd, |d, k, out| {
+                let (qdd, (r, bad)) = detached_fill(py, &[samples, n], |qdd| {
+                    let r = for_each_sample(model, samples, n, qdd, |d, k, out| {
                         let r = k * n..(k + 1) * n;
                         let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
                         let x = one(
@@ -259,8 +291,13 @@ impl PyModel {
                         )?;
                         out.copy_from_slice(&x);
                         Ok(())
-                    })
+                    });
+                    let done = r.as_ref().map_or_else(|(k, _)| k * n, |()| qdd.len());
+                    (r, first_non_finite(&qdd[..done]).map(|k| (k, qdd[k])))
                 });
+                if let Some((k, v)) = bad {
+                    return Err(overflow_at(py, "the acceleration", model, k, v, n));
+                }
                 r.map_err(|(k, e)| dynamics_error(py, &e, Some(k)))?;
                 Ok(qdd)
             }
@@ -431,10 +468,14 @@ impl PyModel {
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
-        root: Option<String>,
+        root: Option<&Bound<'_, PyAny>>,
         lock: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyModel> {
+        let root = match root.filter(|r| !r.is_none()) {
+            Some(r) => Some(convert::str_arg(r, "root")?),
+            None => None,
+        };
         let (mut model, text) = load_urdf(py, &path)?;
         let mut steps = Vec::new();
         if let Some(lock) = lock.filter(|l| !l.is_none()) {
@@ -458,8 +499,9 @@ impl PyModel {
     /// Raises:
     ///     ModelError: unknown name.
     #[staticmethod]
-    fn builtin(name: &str) -> PyResult<PyModel> {
-        let model = crate::transform::builtin(name)?;
+    fn builtin(name: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let name = convert::str_arg(name, "name")?;
+        let model = crate::transform::builtin(&name)?;
         Ok(PyModel::new(
             model,
             Some(Source::Builtin(name.to_string())),
@@ -478,8 +520,8 @@ impl PyModel {
     ///
     /// Raises:
     ///     ModelError: no such link or frame.
-    fn reroot(&self, link: &str) -> PyResult<PyModel> {
-        let step = Step::Reroot(link.to_string());
+    fn reroot(&self, link: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let step = Step::Reroot(convert::str_arg(link, "link")?);
         Ok(self.derived(apply_step(&self.model, &step)?, step))
     }
 
@@ -506,9 +548,13 @@ impl PyModel {
     /// with the same dynamics: one link per body at its joint frame, fixed frames as massless
     /// links, and, when gravity is not along -z of the root, a massless root link ``world``
     /// (z up) welded to the root.
-    #[pyo3(signature = (robot_name="rigidtree"))]
-    fn to_urdf(&self, robot_name: &str) -> String {
-        spatial::model::export::to_urdf(&self.model, robot_name)
+    #[pyo3(signature = (robot_name=None), text_signature = "(self, robot_name=\"rigidtree\")")]
+    fn to_urdf(&self, robot_name: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
+        let robot_name = match robot_name {
+            Some(r) => convert::str_arg(r, "robot_name")?,
+            None => "rigidtree".to_string(),
+        };
+        Ok(spatial::model::export::to_urdf(&self.model, &robot_name))
     }
 
     /// Number of degrees of freedom (= number of moving bodies, ``nbodies``).
@@ -623,9 +669,10 @@ impl PyModel {
     ///
     /// Raises:
     ///     ValueError: no joint of that name.
-    fn joint_index(&self, name: &str) -> PyResult<usize> {
+    fn joint_index(&self, name: &Bound<'_, PyAny>) -> PyResult<usize> {
+        let name = convert::str_arg(name, "name")?;
         self.model
-            .joint_index(name)
+            .joint_index(&name)
             .ok_or_else(|| PyValueError::new_err(format!("no joint named {name:?}")))
     }
 
@@ -704,16 +751,25 @@ impl PyModel {
         let n = self.n();
         let s = convert::states(&[("q", q), ("qd", qd)], n)?;
         let (q, qd) = (s.slice(0), s.slice(1));
+        let model: &SpModel = &self.model;
+        const WHAT: &str = "the nonlinear-effects torque";
         match s.batch {
-            None => Ok(self.with_data(|m, d| {
-                PyArray1::from_slice(py, spatial::nonlinear_effects(m, d, q, qd, None)).into_any()
-            })),
+            None => self.with_data(|m, d| {
+                let c = spatial::nonlinear_effects(m, d, q, qd, None);
+                match first_non_finite(c) {
+                    Some(k) => Err(overflow_error(py, WHAT, Some(model), c[k], k, n, None)),
+                    None => Ok(PyArray1::from_slice(py, c).into_any()),
+                }
+            }),
             Some(samples) => {
-                let model: &SpModel = &self.model;
-                let (c, ()) = detached_fill(py, &[samples, n], |c| {
-                    batch::nonlinear_effects_batch(model, q, qd, c)
+                let (c, bad) = detached_fill(py, &[samples, n], |c| {
+                    batch::nonlinear_effects_batch(model, q, qd, c);
+                    first_non_finite(c).map(|k| (k, c[k]))
                 });
-                Ok(c)
+                match bad {
+                    Some((k, v)) => Err(overflow_at(py, WHAT, model, k, v, n)),
+                    None => Ok(c),
+                }
             }
         }
     }
@@ -761,17 +817,21 @@ impl PyModel {
     /// Raises:
     ///     DynamicsError: the joint-space inertia is singular; the message names the joint
     ///         (attribute ``joint``) and, in a batch, the first failing sample (``sample``).
-    #[pyo3(signature = (q, qd, tau, method="aba", f_ext=None))]
+    #[pyo3(signature = (q, qd, tau, method=None, f_ext=None), text_signature = "(self, q, qd, tau, method=\"aba\", f_ext=None)")]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        method: &str,
+        method: Option<&Bound<'py, PyAny>>,
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.fd_impl(py, q, qd, tau, method, f_ext)
+        let method = match method {
+            Some(m) => convert::str_arg(m, "method")?,
+            None => "aba".to_string(),
+        };
+        self.fd_impl(py, q, qd, tau, &method, f_ext)
     }
 
     /// Alias of ``forward_dynamics(q, qd, tau, method="aba", f_ext=f_ext)``.
@@ -806,10 +866,14 @@ impl PyModel {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let (names, locs) = match frame {
+        let frame = match frame.filter(|f| !f.is_none()) {
+            Some(f) => Some(convert::str_arg(f, "frame")?),
+            None => None,
+        };
+        let (names, locs) = match frame.as_deref() {
             Some(f) => {
                 let loc = self.model.locate(f).ok_or_else(|| {
                     PyValueError::new_err(format!("frame: no link or frame named {f:?}"))
@@ -1012,11 +1076,19 @@ impl PyModel {
             }
         };
         if let Err((sample, force)) = result {
-            let message = format!(
-                "{}no ZMP: the normal support force is {force} N (<= 0)",
-                sample.map(|k| format!("sample {k}: ")).unwrap_or_default()
-            );
-            return Err(crate::errors::no_zmp_error(py, message, sample));
+            let message = if force.is_finite() {
+                format!("no ZMP: the normal support force is {force} N (<= 0)")
+            } else {
+                format!(
+                    "no ZMP: the normal support force is not finite ({force}): the inputs are \
+                     too large"
+                )
+            };
+            let prefix = sample.map(|k| format!("sample {k}: ")).unwrap_or_default();
+            return Err(crate::errors::no_zmp_error(py, prefix + &message, sample));
+        }
+        if let Some(k) = first_non_finite(&out) {
+            return Err(overflow_error(py, "the ZMP", None, out[k], k, 3, s.batch));
         }
         rows_out(py, s.batch, 3, out)
     }
@@ -1064,6 +1136,17 @@ impl PyModel {
                     })
                 })
                 .expect("cannot fail"),
+        }
+        if let Some(k) = first_non_finite(&out) {
+            return Err(overflow_error(
+                py,
+                "the support wrench",
+                None,
+                out[k],
+                k,
+                6,
+                s.batch,
+            ));
         }
         rows_out(py, s.batch, 6, out)
     }
@@ -1127,4 +1210,9 @@ impl PyModel {
             ],
         )
     }
+}
+
+/// The overflow error of value `k` (of `n` per sample) of a batch result.
+fn overflow_at(py: Python<'_>, what: &str, model: &SpModel, k: usize, v: f64, n: usize) -> PyErr {
+    overflow_error(py, what, Some(model), v, k, n, Some(k / n.max(1)))
 }

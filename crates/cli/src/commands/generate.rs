@@ -51,43 +51,43 @@ pub struct WalkArgs {
     #[arg(long, default_value_t = gait().steps)]
     pub steps: usize,
     /// Step length (m).
-    #[arg(long, default_value_t = gait().step_length, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = gait().step_length, allow_negative_numbers = true)]
     pub step_length: f64,
     /// Lateral distance between the sole centres (m).
-    #[arg(long, default_value_t = gait().step_width)]
+    #[arg(long, default_value_t = gait().step_width, allow_negative_numbers = true)]
     pub step_width: f64,
     /// CoM height above the ground (m); the paper's 0.32 m is out of reach for HOAP-3.
-    #[arg(long, default_value_t = gait().com_height)]
+    #[arg(long, default_value_t = gait().com_height, allow_negative_numbers = true)]
     pub com_height: f64,
     /// Preview horizon of the ZMP preview controller (s).
-    #[arg(long, default_value_t = gait().preview_time)]
+    #[arg(long, default_value_t = gait().preview_time, allow_negative_numbers = true)]
     pub preview: f64,
     /// Weight R of the preview controller.
-    #[arg(long, default_value_t = gait().preview_r)]
+    #[arg(long, default_value_t = gait().preview_r, allow_negative_numbers = true)]
     pub preview_r: f64,
     /// Swing-foot apex height (m).
-    #[arg(long, default_value_t = gait().swing_height)]
+    #[arg(long, default_value_t = gait().swing_height, allow_negative_numbers = true)]
     pub swing_height: f64,
     /// Single-support duration (s).
-    #[arg(long, default_value_t = gait().single_support)]
+    #[arg(long, default_value_t = gait().single_support, allow_negative_numbers = true)]
     pub single_support: f64,
     /// Double-support duration between swings (s).
-    #[arg(long, default_value_t = gait().double_support)]
+    #[arg(long, default_value_t = gait().double_support, allow_negative_numbers = true)]
     pub double_support: f64,
     /// Standing time before the first lift-off (s).
-    #[arg(long, default_value_t = gait().initial_stand)]
+    #[arg(long, default_value_t = gait().initial_stand, allow_negative_numbers = true)]
     pub initial_stand: f64,
     /// Standing time after the last touch-down (s).
-    #[arg(long, default_value_t = gait().final_stand)]
+    #[arg(long, default_value_t = gait().final_stand, allow_negative_numbers = true)]
     pub final_stand: f64,
     /// Sample period of the generator (s).
-    #[arg(long, default_value_t = gait().dt)]
+    #[arg(long, default_value_t = gait().dt, allow_negative_numbers = true)]
     pub period: f64,
     /// The first swing foot.
     #[arg(long, value_enum, default_value_t = Foot::Left)]
     pub first_swing: Foot,
     /// Smallest knee angle allowed (degrees).
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
     pub min_knee: f64,
     /// Right-arm posture held while walking, SFE,SAA,SHR,EB (rad; the left arm mirrors it).
     #[arg(long, value_name = "SFE,SAA,SHR,EB", allow_hyphen_values = true)]
@@ -111,19 +111,19 @@ pub struct DanceArgs {
     #[arg(long, short = 'o', value_name = "FILE")]
     pub output: PathBuf,
     /// Sample and integration rate (Hz).
-    #[arg(long, default_value_t = dance_defaults().rate_hz)]
+    #[arg(long, default_value_t = dance_defaults().rate_hz, allow_negative_numbers = true)]
     pub rate: f64,
     /// Position feedback gain K of the IK (1/s).
-    #[arg(long, default_value_t = dance_defaults().gain_k)]
+    #[arg(long, default_value_t = dance_defaults().gain_k, allow_negative_numbers = true)]
     pub gain_k: f64,
     /// Joint-limit gain k_l of the null-space term (0: off).
-    #[arg(long, default_value_t = dance_defaults().limit_gain_kl)]
+    #[arg(long, default_value_t = dance_defaults().limit_gain_kl, allow_negative_numbers = true)]
     pub limit_gain: f64,
     /// Damping λ of the pseudo-inverse (m; 0: Moore–Penrose).
-    #[arg(long, default_value_t = dance_defaults().damping)]
+    #[arg(long, default_value_t = dance_defaults().damping, allow_negative_numbers = true)]
     pub damping: f64,
     /// k_l while settling the start posture.
-    #[arg(long, default_value_t = dance_defaults().start_limit_gain_kl)]
+    #[arg(long, default_value_t = dance_defaults().start_limit_gain_kl, allow_negative_numbers = true)]
     pub start_limit_gain: f64,
     /// Rest posture, 8 joint values in hoap3-upper order (rad).
     #[arg(long, value_name = "Q1,...,Q8", allow_hyphen_values = true)]
@@ -210,6 +210,22 @@ impl DanceArgs {
         if let Some(r) = &self.rest_posture {
             p.rest_posture = parse_values::<8>("--rest-posture", r)?;
         }
+        for (flag, value) in [
+            ("--rate", self.rate),
+            ("--gain-k", self.gain_k),
+            ("--limit-gain", self.limit_gain),
+            ("--damping", self.damping),
+            ("--start-limit-gain", self.start_limit_gain),
+        ] {
+            if !value.is_finite() {
+                return Err(CliError::new(format!(
+                    "dance: {flag}: {value} is not a finite number"
+                )));
+            }
+        }
+        if p.rate_hz <= 0.0 {
+            return Err(CliError::new("dance: --rate: must be > 0 Hz"));
+        }
         if p.rate_hz > 100_000.0 {
             return Err(CliError::new("--rate must be at most 100000 Hz"));
         }
@@ -219,7 +235,19 @@ impl DanceArgs {
 
 /// Runs the walk generator.
 pub fn generate_walk(params: &GaitParams) -> Result<WalkResult, CliError> {
-    hoap3::walk::walk(params).map_err(|e| CliError::new(format!("walk: {e}")))
+    hoap3::walk::walk(params).map_err(|e| match e {
+        // Name the command-line flag, not the field of `GaitParams`.
+        hoap3::walk::WalkError::InvalidParameter { name, reason } => {
+            let flag = match name {
+                "dt" => "period".to_string(),
+                "preview_time" => "preview".to_string(),
+                "csv_stride" => "stride".to_string(),
+                other => other.replace('_', "-"),
+            };
+            CliError::new(format!("walk: --{flag}: {reason}"))
+        }
+        other => CliError::new(format!("walk: {other}")),
+    })
 }
 
 /// Runs the dance generator.

@@ -116,6 +116,18 @@ fn stem(path: &Path) -> String {
 /// Runs the command.
 pub fn run(args: &PlotArgs, _global: &Global) -> CliResult {
     figure::format_of(&args.output)?;
+    for (flag, value) in [("--from", args.from), ("--to", args.to)] {
+        if value.is_some_and(|v| v.is_nan()) {
+            return Err(CliError::new(format!("{flag}: not a number (NaN)")));
+        }
+    }
+    if let (Some(from), Some(to)) = (args.from, args.to) {
+        if from > to {
+            return Err(CliError::new(format!(
+                "--from {from} is after --to {to}: no time is in the range"
+            )));
+        }
+    }
     let mut files: Vec<(String, Trajectory)> = Vec::new();
     for path in &args.input {
         let traj = read_trajectory(path)?;
@@ -196,7 +208,10 @@ pub fn run(args: &PlotArgs, _global: &Global) -> CliResult {
         return Err(CliError::new(format!(
             "no column matches {:?} (columns of {}: {})",
             args.columns.as_deref().unwrap_or("*"),
-            files.first().map(|f| f.0.as_str()).unwrap_or("?"),
+            args.input
+                .first()
+                .map(|p| input_display_name(p))
+                .unwrap_or_default(),
             files
                 .first()
                 .map(|f| f.1.columns.join(", "))

@@ -36,7 +36,7 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Tolerance of the validation (rad/s²).
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Figures as SVG only (no PNG copies).
     #[arg(long)]
@@ -466,6 +466,9 @@ fn matches_committed(name: &str, path: &Path) -> Option<bool> {
 /// Runs the command.
 pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
     let started = Instant::now();
+    if args.tolerance.is_nan() || args.tolerance < 0.0 {
+        return Err(CliError::new("--tolerance must be a number >= 0"));
+    }
     let dir = &args.out;
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::new(format!("{}: cannot create directory: {e}", dir.display())))?;

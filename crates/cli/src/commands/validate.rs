@@ -28,7 +28,7 @@ pub struct ValidateArgs {
     #[command(flatten)]
     pub stream: StreamArgs,
     /// Largest accepted absolute difference (rad/s² or m/s²).
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]

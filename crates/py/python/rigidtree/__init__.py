@@ -22,8 +22,10 @@ the root frame unless set.
 
 Errors: ``ValueError`` for a wrong shape, dtype, NaN or infinity (naming the argument);
 :class:`ModelError` for a bad model description or an unknown name; :class:`DynamicsError` for a
-singular joint-space inertia in forward dynamics; :class:`TrajectoryError` for a malformed
-trajectory CSV file. All three are ``ValueError`` subclasses.
+singular joint-space inertia in forward dynamics or a result that is not finite (inputs so large
+that the computation overflows); :class:`TrajectoryError` for a malformed trajectory CSV file.
+All three are ``ValueError`` subclasses. Every class of bad input and its exact message:
+``docs/ERRORS.md`` in the repository.
 
 Trajectory files (the CSV format of the ``rigidtree`` command line) are read and written by
 :func:`read_trajectory` and :func:`write_trajectory` as :class:`Trajectory` objects.

@@ -30,7 +30,8 @@ class ModelError(ValueError):
     """A model description or transformation is invalid (bad URDF, unknown name)."""
 
 class DynamicsError(ValueError):
-    """Singular joint-space inertia in forward dynamics, or no ZMP."""
+    """Singular joint-space inertia in forward dynamics, a result that is not finite (the
+    inputs are too large), or no ZMP."""
 
     joint: Optional[str]
     sample: Optional[int]

@@ -8,7 +8,9 @@
 //! - Visual, collision, `<transmission>` and `<gazebo>` elements are ignored.
 //! - Refused with an error naming the element: floating and planar (and spherical) joints,
 //!   several roots or a cycle, a zero axis, negative mass, a rotational inertia that is not
-//!   positive semi-definite, NaN or infinite numbers, a missing file.
+//!   positive semi-definite, NaN or infinite numbers, a missing file. XML that urdf-rs refuses
+//!   (an unclosed or mismatched element, a missing attribute, a number that does not parse) is
+//!   an error naming the line, the column and the element.
 //! - Warned about: a `<mimic>` joint (loaded as an independent joint) and an inertia that breaks
 //!   the triangle inequality (an error with [`UrdfOptions::strict`]).
 use super::builder::{check_inertia, triangle_inequality_violation};
@@ -152,8 +154,7 @@ fn link_inertia(
 /// Imports URDF text with options.
 pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, UrdfError> {
     check_nesting(text)?;
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| err(format!("malformed URDF: {}", one_line(&e.to_string()))))?;
+    let robot = urdf_rs::read_from_string(text).map_err(|e| malformed(text, &e.to_string()))?;
     let mut warnings = Vec::new();
     if robot.links.is_empty() {
         return Err(err("the URDF has no link"));
@@ -190,7 +191,7 @@ pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, Urdf
         .collect();
     match roots.len() {
         1 => {}
-        0 => return Err(err("no root link: the joints form a cycle")),
+        0 => return Err(err(cycle_message(&robot.links, &parent_joint))),
         _ => {
             return Err(err(format!(
                 "several root links: {}",
@@ -403,4 +404,382 @@ fn check_nesting(text: &str) -> Result<(), UrdfError> {
 
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// "no root link" with the cycle named: every link is some joint's child, so following parents
+/// from any link comes back to a link already seen.
+fn cycle_message(links: &[urdf_rs::Link], parent_joint: &HashMap<&str, &urdf_rs::Joint>) -> String {
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    let mut path: Vec<&str> = Vec::new();
+    let mut cur = links.first().map(|l| l.name.as_str());
+    while let Some(link) = cur {
+        if let Some(&start) = seen.get(link) {
+            let cycle = &path[start..];
+            let quoted = |names: &mut dyn Iterator<Item = &str>| {
+                names
+                    .map(|n| format!("\"{n}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let joints = quoted(
+                &mut cycle
+                    .iter()
+                    .filter_map(|l| parent_joint.get(l))
+                    .map(|j| j.name.as_str()),
+            );
+            let links = quoted(&mut cycle.iter().copied());
+            return format!("no root link: joints {joints} form a cycle through links {links}");
+        }
+        seen.insert(link, path.len());
+        path.push(link);
+        cur = parent_joint.get(link).map(|j| j.parent.link.as_str());
+    }
+    "no root link: the joints form a cycle".into()
+}
+
+/// The error for a URDF that urdf-rs refuses. Its XML builder and its deserializer do not say
+/// where the problem is; for those messages the text is scanned here (only after the failure,
+/// so a file urdf-rs accepts is never refused by this scan) to name the line, the column and
+/// the element.
+fn malformed(text: &str, message: &str) -> UrdfError {
+    let message = one_line(message);
+    let located = if text.trim().is_empty() {
+        Some("empty file: a URDF is a <robot> element".to_string())
+    } else if message.contains("Line:") {
+        None // the XML parser's own message names the line and column
+    } else {
+        locate(text, &message)
+    };
+    match located {
+        Some(m) => err(format!("malformed URDF: {}", one_line(&m))),
+        None => err(format!("malformed URDF: {message}")),
+    }
+}
+
+/// One element of the text: name, start offset, attributes (name, value, value offset) and its
+/// parent element.
+struct Element<'a> {
+    name: &'a str,
+    at: usize,
+    attributes: Vec<(&'a str, &'a str, usize)>,
+    parent: Option<usize>,
+}
+
+impl Element<'_> {
+    fn attribute(&self, name: &str) -> Option<&str> {
+        self.attributes
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|(_, v, _)| *v)
+    }
+
+    /// `<joint name="j">`, or `<mass>` for an element without a name.
+    fn label(&self) -> String {
+        match self.attribute("name") {
+            Some(n) => format!("<{} name=\"{n}\">", self.name),
+            None => format!("<{}>", self.name),
+        }
+    }
+}
+
+/// `line L, column C` (both from 1; columns count characters) of a byte offset.
+fn position(text: &str, at: usize) -> String {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |k| k + 1);
+    let column = before[line_start..].chars().count() + 1;
+    format!("line {line}, column {column}")
+}
+
+/// The elements of `text` in document order, or the first structural problem (an unclosed tag,
+/// comment or quote, a closing tag that does not match) as a message naming its position.
+/// Linear in the text, no recursion, no panic on any input.
+fn scan_elements(text: &str) -> Result<Vec<Element<'_>>, String> {
+    let bytes = text.as_bytes();
+    let mut elements: Vec<Element> = Vec::new();
+    let mut open: Vec<usize> = Vec::new();
+    let mut i = 0;
+    let name_end = |from: usize| {
+        let mut k = from;
+        while k < bytes.len()
+            && !bytes[k].is_ascii_whitespace()
+            && !matches!(bytes[k], b'>' | b'/' | b'=' | b'<')
+        {
+            k += 1;
+        }
+        k
+    };
+    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
+        let start = i + k;
+        let rest = &text[start..];
+        let skip_to = |end: &str, what: &str| -> Result<usize, String> {
+            rest.find(end)
+                .map(|e| start + e + end.len())
+                .ok_or_else(|| format!("{}: {what} is not closed", position(text, start)))
+        };
+        if rest.starts_with("<!--") {
+            i = skip_to("-->", "the comment")?;
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_to("]]>", "the CDATA section")?;
+        } else if rest.starts_with("<?") {
+            i = skip_to("?>", "the processing instruction")?;
+        } else if rest.starts_with("<!") {
+            i = skip_to(">", "the declaration")?;
+        } else if rest.starts_with("</") {
+            let end = name_end(start + 2);
+            let name = &text[start + 2..end];
+            let close = bytes[end..]
+                .iter()
+                .position(|&b| b == b'>')
+                .map(|e| end + e);
+            let Some(close) = close else {
+                return Err(format!("{}: </{name} is not closed", position(text, start)));
+            };
+            match open.pop() {
+                None => {
+                    return Err(format!(
+                        "{}: </{name}> closes no open element",
+                        position(text, start)
+                    ))
+                }
+                Some(e) if elements[e].name != name => {
+                    return Err(format!(
+                        "{}: </{name}> does not close {} ({})",
+                        position(text, start),
+                        elements[e].label(),
+                        position(text, elements[e].at)
+                    ))
+                }
+                Some(_) => {}
+            }
+            i = close + 1;
+        } else {
+            let end = name_end(start + 1);
+            let name = &text[start + 1..end];
+            if name.is_empty() {
+                return Err(format!(
+                    "{}: \"<\" does not start a tag",
+                    position(text, start)
+                ));
+            }
+            let mut element = Element {
+                name,
+                at: start,
+                attributes: Vec::new(),
+                parent: open.last().copied(),
+            };
+            let mut k = end;
+            let self_closing;
+            loop {
+                while k < bytes.len() && bytes[k].is_ascii_whitespace() {
+                    k += 1;
+                }
+                match bytes.get(k) {
+                    None | Some(b'<') => {
+                        return Err(format!(
+                            "{}: the tag <{name} is not closed by \">\"",
+                            position(text, start)
+                        ))
+                    }
+                    Some(b'>') => {
+                        self_closing = false;
+                        k += 1;
+                        break;
+                    }
+                    Some(b'/') if bytes.get(k + 1) == Some(&b'>') => {
+                        self_closing = true;
+                        k += 2;
+                        break;
+                    }
+                    Some(_) => {
+                        let a_end = name_end(k).max(k + 1);
+                        let a_name = &text[k..a_end.min(text.len())];
+                        let mut v = a_end;
+                        while v < bytes.len() && bytes[v].is_ascii_whitespace() {
+                            v += 1;
+                        }
+                        if bytes.get(v) != Some(&b'=') {
+                            return Err(format!(
+                                "{}: <{name}: {a_name:?} is not an attribute (name=\"value\")",
+                                position(text, k)
+                            ));
+                        }
+                        v += 1;
+                        while v < bytes.len() && bytes[v].is_ascii_whitespace() {
+                            v += 1;
+                        }
+                        match bytes.get(v) {
+                            Some(&q) if q == b'"' || q == b'\'' => {
+                                let Some(close) = bytes[v + 1..].iter().position(|&b| b == q)
+                                else {
+                                    return Err(format!(
+                                        "{}: the quoted value of attribute \"{a_name}\" is not closed",
+                                        position(text, v)
+                                    ));
+                                };
+                                let value = &text[v + 1..v + 1 + close];
+                                element.attributes.push((a_name, value, v + 1));
+                                k = v + 1 + close + 1;
+                            }
+                            _ => {
+                                return Err(format!(
+                                    "{}: the value of attribute \"{a_name}\" is not quoted",
+                                    position(text, v)
+                                ))
+                            }
+                        }
+                    }
+                }
+            }
+            elements.push(element);
+            if !self_closing {
+                open.push(elements.len() - 1);
+            }
+            i = k;
+        }
+        if i >= bytes.len() {
+            break;
+        }
+    }
+    if let Some(&e) = open.last() {
+        return Err(format!(
+            "{}: {} is not closed",
+            position(text, elements[e].at),
+            elements[e].label()
+        ));
+    }
+    if elements.is_empty() {
+        return Err("no XML element: a URDF is a <robot> element".into());
+    }
+    Ok(elements)
+}
+
+/// Required attributes and child elements of the URDF elements urdf-rs insists on.
+const REQUIRED: &[(&str, &[&str], &[&str])] = &[
+    ("link", &["name"], &[]),
+    ("joint", &["name", "type"], &["parent", "child"]),
+    ("inertial", &[], &["mass", "inertia"]),
+    ("limit", &["effort", "velocity"], &[]),
+    ("axis", &["xyz"], &[]),
+    ("parent", &["link"], &[]),
+    ("child", &["link"], &[]),
+    ("mass", &["value"], &[]),
+    ("inertia", &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"], &[]),
+    ("mesh", &["filename"], &[]),
+    ("box", &["size"], &[]),
+    ("cylinder", &["radius", "length"], &[]),
+    ("sphere", &["radius"], &[]),
+    ("material", &["name"], &[]),
+];
+
+/// Attributes holding one number.
+const SCALAR: &[&str] = &[
+    "value",
+    "ixx",
+    "ixy",
+    "ixz",
+    "iyy",
+    "iyz",
+    "izz",
+    "lower",
+    "upper",
+    "effort",
+    "velocity",
+    "damping",
+    "friction",
+    "radius",
+    "length",
+    "multiplier",
+    "offset",
+    "soft_lower_limit",
+    "soft_upper_limit",
+    "k_position",
+    "k_velocity",
+    "rising",
+    "falling",
+];
+
+/// Attributes holding several numbers separated by white space.
+const VECTOR: &[&str] = &["xyz", "rpy", "size", "scale", "rgba", "quat_xyzw"];
+
+/// Where urdf-rs's location-less message comes from, as `line L, column C: <element>: what`.
+fn locate(text: &str, message: &str) -> Option<String> {
+    let elements = match scan_elements(text) {
+        Ok(elements) => elements,
+        Err(problem) => return Some(problem),
+    };
+    let what = message.strip_prefix("custom: ").unwrap_or(message);
+    let at = |e: &Element, offset: usize, what: String| {
+        Some(format!("{}: {}: {what}", position(text, offset), e.label()))
+    };
+    if let Some(field) = between(what, "missing field `", "`") {
+        let has_child: HashSet<(usize, &str)> = elements
+            .iter()
+            .filter_map(|c| c.parent.map(|p| (p, c.name)))
+            .collect();
+        for (index, e) in elements.iter().enumerate() {
+            let Some((_, attributes, children)) = REQUIRED.iter().find(|r| r.0 == e.name) else {
+                continue;
+            };
+            let lacks_attribute = attributes.contains(&field) && e.attribute(field).is_none();
+            let lacks_child = children.contains(&field) && !has_child.contains(&(index, field));
+            if lacks_attribute {
+                return at(e, e.at, format!("no {field} attribute"));
+            }
+            if lacks_child {
+                return at(e, e.at, format!("no <{field}> element"));
+            }
+        }
+    } else if what.starts_with("invalid float literal")
+        || what.contains("is not a valid float")
+        || what.contains("cannot parse float")
+    {
+        for e in &elements {
+            for (name, value, offset) in &e.attributes {
+                let bad = if SCALAR.contains(name) {
+                    value.trim().parse::<f64>().is_err()
+                } else {
+                    VECTOR.contains(name)
+                        && value.split_whitespace().any(|v| v.parse::<f64>().is_err())
+                };
+                if bad {
+                    return at(e, *offset, format!("{name}=\"{value}\" is not a number"));
+                }
+            }
+        }
+    } else if let Some(value) = between(what, " for [", "]") {
+        // "Wrong vector element count, expected 3 found 2 for [0 0 x]"
+        let problem = what.split(" for [").next().unwrap_or(what).to_lowercase();
+        for e in &elements {
+            for (name, v, offset) in &e.attributes {
+                if v.trim() == value.trim() {
+                    return at(e, *offset, format!("{name}=\"{v}\": {problem}"));
+                }
+            }
+        }
+    } else if let Some(variant) = between(what, "unknown variant `", "`") {
+        for e in &elements {
+            for (name, value, offset) in &e.attributes {
+                if value.trim() == variant {
+                    let expected = what.split_once(", expected").map_or("", |(_, x)| x);
+                    return at(
+                        e,
+                        *offset,
+                        format!("{name}=\"{value}\" is unknown (expected{expected})"),
+                    );
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The text between the first `open` and the next `close`.
+fn between<'a>(s: &'a str, open: &str, close: &str) -> Option<&'a str> {
+    let (_, rest) = s.split_once(open)?;
+    rest.split_once(close).map(|(inner, _)| inner)
 }
