@@ -6,7 +6,8 @@ What it does (everything lands under target/compare_pinocchio/, nothing is insta
      cmeel-eigen and cmeel-urdfdom-headers;
   2. compiles pinocchio_bench.cpp against that prefix (g++ -O3 -march=native, rpath), and builds
      rigidtree_timer (and dynibo_timer with --dynibo) with cargo -C target-cpu=native;
-  3. writes the models' URDFs (hoap3 and/or --urdf files, plus synthetic trees from gen_urdf.py)
+  3. writes the models' URDFs (the built-ins hoap3-right and hoap3-upper exported by `rigidtree
+     export-urdf`, models/hoap3.urdf, or the --urdf files; plus synthetic trees from gen_urdf.py)
      and one seeded state file per model, read by every engine;
   4. runs the engines interleaved (pinocchio, rigidtree[, dynibo], ... for --rounds rounds),
      checks that the results agree to --tolerance (relative, joints mapped by name), and prints
@@ -37,6 +38,7 @@ load_before = None
 # Targets of issue 7: rigidtree time / Pinocchio time at most this.
 TARGETS = {"rnea": 1 / 3, "crba": 1 / 2, "fd_crba": 1 / 2, "aba": 1 / 2}
 SYNTHETIC = ["twoarm8", "humanoid23", "humanoid34"]
+BUILTINS = ["hoap3-right", "hoap3-upper"]
 
 
 def log(msg):
@@ -217,7 +219,9 @@ def max_relative_error(a, b):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--urdf", action="append", default=[],
-                   help="a fixed-base URDF to compare (repeatable; default models/hoap3.urdf)")
+                   help="a fixed-base URDF to compare (repeatable; default: the built-ins "
+                        "hoap3-right and hoap3-upper exported by `rigidtree export-urdf`, and "
+                        "models/hoap3.urdf)")
     p.add_argument("--no-synthetic", action="store_true",
                    help="skip the generated twoarm8 / humanoid23 / humanoid34 URDFs")
     p.add_argument("--dynibo", action="store_true", help="add a dynibo row (dynibo_timer)")
@@ -241,7 +245,19 @@ def main():
     rt_exe = build_cargo(args, "rigidtree_timer")
     dy_exe = build_cargo(args, "dynibo_timer") if args.dynibo else None
 
-    urdfs = [Path(u).resolve() for u in args.urdf] or [ROOT / "models" / "hoap3.urdf"]
+    urdfs = [Path(u).resolve() for u in args.urdf]
+    if not args.urdf:
+        # The issue's models: the built-in re-rooted / locked HOAP-3 models, exported as URDF
+        # by the CLI (so that Pinocchio loads exactly the same tree), and the whole robot.
+        run(["cargo", "build", "--release", "--quiet", "-p", "rigidtree-cli"], cwd=ROOT)
+        cli = ROOT / "target" / "release" / "rigidtree"
+        gen = WORK / "urdf"
+        gen.mkdir(exist_ok=True)
+        for model in BUILTINS:
+            out = gen / f"{model}.urdf"
+            run([cli, "export-urdf", "--model", model, "-o", out])
+            urdfs.append(out)
+        urdfs.append(ROOT / "models" / "hoap3.urdf")
     if not args.no_synthetic:
         gen = WORK / "urdf"
         gen.mkdir(exist_ok=True)
