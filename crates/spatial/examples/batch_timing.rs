@@ -6,6 +6,11 @@
 //! `/proc/self/task/*/schedstat`, which leaves out the time the threads waited for a core on
 //! a loaded machine; for 2 threads it is the sum over both).
 //!
+//! Every output buffer is allocated once and reused by every round (warm: the caller of the
+//! batch API that owns its output). `crba-fresh` is the mass matrix into a newly allocated
+//! output every time (the pages of its 42 MB are first touched inside the call: page faults,
+//! as for a caller that allocates a new array per call).
+//!
 //! `cargo run --release -p spatial --example batch_timing [-- rounds]`
 use spatial::batch::{self, ForwardMethod};
 use spatial::random::{humanoid_tree, Rng};
@@ -72,7 +77,7 @@ fn main() {
     if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
         println!("load average before: {}", load.trim());
     }
-    let algos = ["rnea", "crba", "fd-crba", "aba"];
+    let algos = ["rnea", "crba", "fd-crba", "aba", "crba-fresh"];
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -90,6 +95,11 @@ fn main() {
                     pool.install(|| match *algo {
                         "rnea" => batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v),
                         "crba" => batch::mass_matrix(&model, &q, &mut out_h),
+                        "crba-fresh" => {
+                            let mut fresh = vec![0.0; N * n * n];
+                            batch::mass_matrix(&model, &q, &mut fresh);
+                            black_box(&fresh);
+                        }
                         "fd-crba" => batch::forward_dynamics(
                             &model,
                             ForwardMethod::Crba,

@@ -7,9 +7,10 @@
 //! of threads.
 //!
 //! On x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes
-//! ([`crate::simd`]); the results then agree with a loop of single calls to within 1e−14
-//! (relative, per sample) rather than bit for bit. Elsewhere, or with the scalar backend forced,
-//! a block is a loop of single calls and the results are identical to it.
+//! ([`crate::simd`]): inverse dynamics, C, G and ABA forward dynamics are then bit for bit those
+//! of a loop of single calls; the mass matrix agrees within `1e−13 ‖H‖max` and the CRBA forward
+//! dynamics within 1e−13 as a normwise backward error (per sample). Elsewhere, or with the
+//! scalar backend forced, a block is a loop of single calls and every result is identical to it.
 use crate::algorithms::DynamicsError;
 use crate::data::Data;
 use crate::model::Model;

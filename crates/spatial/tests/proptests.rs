@@ -13,8 +13,12 @@
 //!   1.8e-12 while RNEA and CRBA agree to 5e-16);
 //! - a model with locked joints = the full model with those joints held still (RNEA and H's block
 //!   of the free joints, 1e-12);
-//! - `spatial::batch` = a loop of single calls: within 1e-14 per sample (the documented bound of
-//!   its SIMD-lane path, q̈ as a normwise backward error; bit for bit with the scalar backend).
+//! - `spatial::batch` = a loop of single calls, per sample (the documented bounds of its
+//!   SIMD-lane path; everything bit for bit with the scalar backend): τ, C, G and the ABA's q̈
+//!   bit for bit; H normwise, `‖ΔH‖max ≤ 1e-13 ‖H‖max`; the CRBA + LᵀDL q̈ as a normwise
+//!   backward error `‖H Δq̈‖∞ / (‖H‖∞ ‖q̈‖∞ + ‖τ‖∞ + ‖C‖∞) ≤ 1e-13` and as the forward error
+//!   that allows, `‖Δq̈‖∞ ≤ 1e-13 κ∞(H) (‖q̈‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞)`. (At 512 cases the old
+//!   1e-14 bound failed on τ, 1.4e-14; see tests/simd.rs for the measured worst cases.)
 //!
 //! The run is deterministic (fixed proptest seed, 256 cases per property) unless
 //! `PROPTEST_RNG_SEED` or `PROPTEST_CASES` are set; failures are not persisted to files: a
@@ -327,12 +331,16 @@ proptest! {
         let mut by_crba = vec![0.0; samples * n];
         batch::forward_dynamics(&model, ForwardMethod::Crba, &q, &qd, &tau, &mut by_crba)
             .unwrap();
-        // With SIMD lanes (x86-64 with AVX2 and FMA) the batch agrees with single calls to 1e-14
-        // per sample (bit for bit with the scalar backend): `rel` for τ, C, G and H; for q̈ the
-        // normwise backward error ‖H (q̈_batch − q̈)‖∞ / (‖H‖∞ ‖q̈‖∞ + ‖τ‖∞ + ‖C‖∞), since the
-        // forward difference is that amplified by cond(H) (as in tests/simd.rs).
-        const BATCH_TOL: f64 = 1e-14;
+        // With SIMD lanes (x86-64 with AVX2 and FMA): τ, C, G and the ABA's q̈ bit for bit;
+        // H normwise to 1e-13; the CRBA's q̈ to 1e-13 as a normwise backward error
+        // ‖H (q̈_batch − q̈)‖∞ / (‖H‖∞ ‖q̈‖∞ + ‖τ‖∞ + ‖C‖∞) and as the forward error that allows,
+        // relative to κ∞(H) (‖q̈‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞) (as in tests/simd.rs). The scalar
+        // backend is bit for bit everywhere.
+        const BATCH_TOL: f64 = 1e-13;
         let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let same_bits = |a: &[f64], b: &[f64]| {
+            a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        };
         let mut data = Data::new(&model);
         for k in 0..samples {
             let r = k * n..(k + 1) * n;
@@ -344,37 +352,34 @@ proptest! {
                 ("RNEA", rnea(&model, &mut data, qk, qdk, qddk, None).to_vec(), tk),
                 ("C", ck.clone(), &c[r.clone()]),
                 ("G", gravity_torques(&model, &mut data, qk).to_vec(), &g[r.clone()]),
-                // H is symmetric: row-major batch block = column-major matrix.
-                ("CRBA", hk.as_slice().to_vec(), &h[k * n * n..(k + 1) * n * n]),
+                ("ABA", aba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(), &by_aba[r.clone()]),
             ] {
-                // The scalar CRBA sums H in world coordinates, the SIMD lanes still in body
-                // coordinates: the two orders of summation differ by a few tens of ulps of ‖H‖.
-                let tol = if what == "CRBA" { 5e-14 } else { BATCH_TOL };
-                let e = rel(batched, &single);
-                prop_assert!(e <= tol, "sample {}: batch {} differs by {:e}", k, what, e);
-            }
-            let h_norm = hk.row_iter().map(|row| row.abs().sum()).fold(0.0, f64::max);
-            for (what, single, batched) in [
-                (
-                    "ABA",
-                    aba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(),
-                    &by_aba[r.clone()],
-                ),
-                (
-                    "FD_CRBA",
-                    forward_dynamics_crba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec(),
-                    &by_crba[r.clone()],
-                ),
-            ] {
-                let diff =
-                    DVector::from_iterator(n, batched.iter().zip(&single).map(|(a, b)| a - b));
-                let residual = norm((&hk * diff).as_slice());
-                let e = residual / (h_norm * norm(&single) + norm(tk) + norm(&ck));
                 prop_assert!(
-                    e <= BATCH_TOL,
-                    "sample {}: batch {} backward error {:e}", k, what, e
+                    same_bits(batched, &single),
+                    "sample {}: batch {} is not bit for bit: {:?} vs {:?}", k, what, batched, single
                 );
             }
+            // H is symmetric: row-major batch block = column-major matrix.
+            let hb = &h[k * n * n..(k + 1) * n * n];
+            let dh = hb.iter().zip(hk.as_slice()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let e = if dh == 0.0 { 0.0 } else { dh / norm(hk.as_slice()) };
+            prop_assert!(e <= BATCH_TOL, "sample {}: batch CRBA differs by {:e} of max|H|", k, e);
+            let single = forward_dynamics_crba(&model, &mut data, qk, qdk, tk, None).unwrap().to_vec();
+            let batched = &by_crba[r.clone()];
+            let inf = |m: &DMatrix<f64>| m.row_iter().map(|row| row.abs().sum()).fold(0.0, f64::max);
+            let h_norm = inf(&hk);
+            let diff = DVector::from_iterator(n, batched.iter().zip(&single).map(|(a, b)| a - b));
+            let residual = norm((&hk * &diff).as_slice());
+            let e = residual / (h_norm * norm(&single) + norm(tk) + norm(&ck));
+            prop_assert!(e <= BATCH_TOL, "sample {}: batch FD_CRBA backward error {:e}", k, e);
+            // The forward error this backward error allows: ‖Δq̈‖ ≤ ‖H⁻¹‖ ‖H Δq̈‖.
+            let kappa = h_norm * inf(&hk.clone().try_inverse().unwrap());
+            let scale = norm(&single) + (norm(tk) + norm(&ck)) / h_norm;
+            let e = norm(diff.as_slice()) / (kappa * scale);
+            prop_assert!(
+                norm(diff.as_slice()) == 0.0 || e <= BATCH_TOL,
+                "sample {}: batch FD_CRBA forward error {:e} (κ∞ = {:e})", k, e, kappa
+            );
         }
     }
 }

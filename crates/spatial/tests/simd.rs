@@ -3,16 +3,23 @@
 //! batch function, both lane widths, batch sizes that leave tails, and singular samples in a
 //! lane.
 //!
-//! "Relative difference", per sample (a = lanes, b = the scalar reference):
-//! - τ, C, G and H: `max_i |a_i − b_i| / max(1, max_i |b_i|)` (the `rel_err` of
-//!   `tests/common`: relative, and absolute below unit size, where the cancellation of larger
-//!   terms leaves a small result whose own relative accuracy means nothing);
-//! - q̈: the residual that the difference leaves in the scalar equation `H q̈ = τ − C`,
-//!   `‖H (q̈_a − q̈_b)‖∞ / (‖H‖∞ ‖q̈_b‖∞ + ‖τ‖∞ + ‖C‖∞)` (normwise backward error). The forward
-//!   difference `|q̈_a − q̈_b|` is the backward one amplified by the conditioning of H and by the
-//!   cancellation in τ − C: on the humanoid it reaches ~1e−13 of ‖q̈‖, which is also how far
-//!   apart the two *scalar* methods (ABA and CRBA + LᵀDL) are on the same states; no
-//!   implementation that rounds differently from the scalar one can do better there.
+//! - τ (RNEA), C, G and q̈ by the ABA: **bit for bit**. The lane kernels perform the scalar
+//!   operations in the scalar order without FMA, and share the scalar path's sin/cos.
+//! - H (CRBA): normwise, `‖H_a − H_b‖max ≤ 1e−13 ‖H_b‖max` per sample (a = lanes, b = the
+//!   scalar reference). The lanes use the body-frame CRBA (Table 6.2) with FMAs, the scalar
+//!   path its own formulation (in world coordinates), so they round differently. On random
+//!   trees the lanes are within ~5 ε·‖H‖ of H's columns computed by the RNEA (`H e_j` = τ at
+//!   q̇ = 0, q̈ = e_j, no gravity), and most of the difference is the world-frame CRBA's, whose
+//!   intermediate values are of size m·|p|² with |p| the distance from the root (≫ ‖H‖): up to
+//!   105 ε·‖H‖max measured.
+//! - q̈ by CRBA + LᵀDL (its C by the fused RNEA, which is faster): the normwise backward error
+//!   that the difference leaves in the scalar equation `H q̈ = τ − C`,
+//!   `‖H (q̈_a − q̈_b)‖∞ / (‖H‖∞ ‖q̈_b‖∞ + ‖τ‖∞ + ‖C‖∞) ≤ 1e−13`, and the forward difference that
+//!   it allows, `‖q̈_a − q̈_b‖∞ ≤ 1e−13 κ∞(H) (‖q̈_b‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞)`.
+//!
+//! Measured over 640,000 random samples (40,000 random trees of 1–30 bodies with random
+//! options, 16 states each, q ∈ [−π, π], q̇, q̈ ∈ [−3, 3]): H 2.3e−14 = 105 ε, FD backward
+//! 5.3e−15 = 24 ε, FD forward 24 ε of its scale; τ, C, G and the ABA bit for bit throughout.
 //!
 //! The backend is a process-wide switch, so every test here holds `LOCK` while it uses it.
 use spatial::batch::{self, BatchError, ForwardMethod};
@@ -45,23 +52,62 @@ impl Drop for Switch {
     }
 }
 
-const TOL: f64 = 1e-14;
+/// Normwise bound of H and of the CRBA forward dynamics (see the module documentation).
+const TOL: f64 = 1e-13;
 const WIDTHS: [(Backend, usize); 2] = [(Backend::Lanes4, 4), (Backend::Lanes8, 8)];
 
-/// Max over samples of `max |a − b| / max(1, max |b|)` (rows `width` wide).
+/// Max over samples of `max |a − b| / max |b|` (rows `width` wide; 0 where both are 0).
 fn max_rel(a: &[f64], b: &[f64], width: usize) -> f64 {
     assert_eq!(a.len(), b.len());
     a.chunks(width)
         .zip(b.chunks(width))
         .map(|(x, y)| {
-            let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let scale = max_abs(y);
             let diff = x
                 .iter()
                 .zip(y)
                 .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-            diff / scale
+            if diff == 0.0 {
+                0.0
+            } else {
+                diff / scale
+            }
         })
         .fold(0.0, f64::max)
+}
+
+/// The number of values whose bits differ (NaN = NaN).
+fn bits_differ(a: &[f64], b: &[f64]) -> usize {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .filter(|(x, y)| !(x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())))
+        .count()
+}
+
+/// Max over samples of `‖a − b‖∞ / (κ∞(H) (‖b‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞))` with the scalar H
+/// (row-major per sample), C and the input τ: the forward error that a backward error (as in
+/// [`max_residual`]) allows, `‖Δq̈‖ ≤ ‖H⁻¹‖ ‖H Δq̈‖`.
+fn max_forward(a: &[f64], b: &[f64], h: &[f64], c: &[f64], tau: &[f64], n: usize) -> f64 {
+    let mut worst = 0.0f64;
+    for k in 0..a.len() / n {
+        let r = k * n..(k + 1) * n;
+        let hk = nalgebra::DMatrix::from_row_slice(n, n, &h[k * n * n..(k + 1) * n * n]);
+        let norm = |m: &nalgebra::DMatrix<f64>| {
+            m.row_iter().map(|row| row.abs().sum()).fold(0.0, f64::max)
+        };
+        let norm_h = norm(&hk);
+        let kappa = norm_h * norm(&hk.clone().try_inverse().expect("regular H"));
+        let diff = a[r.clone()]
+            .iter()
+            .zip(&b[r.clone()])
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        let scale = max_abs(&b[r.clone()]) + (max_abs(&tau[r.clone()]) + max_abs(&c[r])) / norm_h;
+        if diff > 0.0 {
+            worst = worst.max(diff / (kappa * scale));
+        }
+    }
+    worst
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -157,21 +203,28 @@ fn loop_outputs(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau_in: &[f64
     o
 }
 
-/// The worst relative difference of each output of `a` against the scalar `b`, `(name, value)`;
-/// `tau` is the input of the forward dynamics.
-fn differences(a: &Outputs, b: &Outputs, tau: &[f64], n: usize) -> [(&'static str, f64); 6] {
+/// The number of values of each bit-exact output of `a` that differ from the scalar `b`.
+fn exact_differences(a: &Outputs, b: &Outputs) -> [(&'static str, usize); 4] {
     [
-        ("rnea", max_rel(&a.tau, &b.tau, n)),
-        ("nonlinear_effects", max_rel(&a.nle, &b.nle, n)),
-        ("gravity_torques", max_rel(&a.grav, &b.grav, n)),
+        ("rnea", bits_differ(&a.tau, &b.tau)),
+        ("nonlinear_effects", bits_differ(&a.nle, &b.nle)),
+        ("gravity_torques", bits_differ(&a.grav, &b.grav)),
+        ("fd_aba", bits_differ(&a.fd_aba, &b.fd_aba)),
+    ]
+}
+
+/// The normwise differences of the other outputs (see the module documentation), `(name,
+/// value)`; `tau` is the input of the forward dynamics.
+fn differences(a: &Outputs, b: &Outputs, tau: &[f64], n: usize) -> [(&'static str, f64); 3] {
+    [
         ("mass_matrix", max_rel(&a.h, &b.h, n * n)),
         (
-            "fd_aba",
-            max_residual(&a.fd_aba, &b.fd_aba, &b.h, &b.nle, tau, n),
+            "fd_crba backward",
+            max_residual(&a.fd_crba, &b.fd_crba, &b.h, &b.nle, tau, n),
         ),
         (
-            "fd_crba",
-            max_residual(&a.fd_crba, &b.fd_crba, &b.h, &b.nle, tau, n),
+            "fd_crba forward / cond",
+            max_forward(&a.fd_crba, &b.fd_crba, &b.h, &b.nle, tau, n),
         ),
     ]
 }
@@ -210,6 +263,9 @@ fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
     for (backend, _) in WIDTHS {
         switch.set(backend);
         let lanes = batch_outputs(model, &q, &qd, &qdd, &tau);
+        for (name, d) in exact_differences(&lanes, &reference) {
+            assert_eq!(d, 0, "{what}, {backend:?}, {name}: {d} values differ");
+        }
         for (name, d) in differences(&lanes, &reference, &tau, n) {
             assert!(
                 d <= TOL,
@@ -221,9 +277,15 @@ fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
     // The scalar backend is the loop, bit for bit.
     switch.set(Backend::Scalar);
     let scalar = batch_outputs(model, &q, &qd, &qdd, &tau);
-    for (name, d) in differences(&scalar, &reference, &tau, n) {
-        assert_eq!(d, 0.0, "{what}, scalar backend, {name}");
+    for (name, d) in exact_differences(&scalar, &reference) {
+        assert_eq!(d, 0, "{what}, scalar backend, {name}");
     }
+    assert_eq!(bits_differ(&scalar.h, &reference.h), 0, "{what}, scalar H");
+    assert_eq!(
+        bits_differ(&scalar.fd_crba, &reference.fd_crba),
+        0,
+        "{what}, scalar FD"
+    );
     worst
 }
 
@@ -282,6 +344,9 @@ fn every_batch_size_and_its_tail() {
         for (backend, width) in WIDTHS {
             switch.set(backend);
             let lanes = batch_outputs(&model, &q, &qd, &qdd, &tau);
+            for (name, d) in exact_differences(&lanes, &reference) {
+                assert_eq!(d, 0, "{samples} samples, {backend:?}, {name}");
+            }
             for (name, d) in differences(&lanes, &reference, &tau, n) {
                 assert!(d <= TOL, "{samples} samples, {backend:?}, {name}: {d:e}");
             }
@@ -392,10 +457,15 @@ fn a_singular_sample_in_a_lane_is_named() {
                     }
                     .unwrap()
                     .to_vec();
-                    assert!(
-                        max_rel(&out[r], &single, 2) <= TOL,
-                        "{backend:?} sample {k}"
-                    );
+                    match method {
+                        ForwardMethod::Aba => {
+                            assert_eq!(bits_differ(&out[r], &single), 0, "{backend:?} sample {k}")
+                        }
+                        ForwardMethod::Crba => assert!(
+                            max_rel(&out[r], &single, 2) <= TOL,
+                            "{backend:?} sample {k}"
+                        ),
+                    }
                 }
             }
         }
@@ -407,8 +477,9 @@ fn large_angles_and_special_values() {
     if !lanes_supported() {
         return;
     }
-    // Joint angles beyond the vector sin/cos range (|q| > 1e5) take the scalar sin/cos; NaN
-    // propagates like the scalar path's.
+    // Joint angles beyond the polynomial sin/cos range (|q| > 1e5) take libm's sin and cos in
+    // both paths, lane by lane; NaN propagates like the scalar path's. Everything else is bit
+    // for bit.
     let model = humanoid_tree(2);
     let n = model.dof();
     let samples = 16;
@@ -450,9 +521,8 @@ fn large_angles_and_special_values() {
                     assert_eq!(a.is_nan(), b.is_nan(), "{backend:?}");
                 }
             } else {
-                let d = max_rel(&tau[r.clone()], &reference[r], n);
-                // sin/cos of |q| ~ 3e4 differ from libm's by ~1 ulp of the angle's reduction.
-                assert!(d <= TOL, "{backend:?} sample {k}: {d:e}");
+                let d = bits_differ(&tau[r.clone()], &reference[r]);
+                assert_eq!(d, 0, "{backend:?} sample {k}");
             }
         }
     }

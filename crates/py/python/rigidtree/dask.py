@@ -26,9 +26,11 @@ once: it is wrapped in one ``dask.delayed`` graph key that every partition task 
 the scheduler pickles it once (a model pickles as its URDF text or built-in name plus its
 transformations) and each worker fetches and keeps one copy.
 
-Results are bit-identical to calling the model method on the whole concatenated frame as long as
-every partition starts at a multiple of 8 rows of that frame (the SIMD lane width of the batch
-path); otherwise rows near partition ends may differ in the last bits (within 1e-14 relative).
+Inverse dynamics and ABA forward dynamics are bit-identical to calling the model method on the
+whole concatenated frame, however the frame is partitioned (the SIMD lanes of the batch path
+round exactly like single calls). Forward dynamics through the CRBA is bit-identical when every
+partition starts at a multiple of 8 rows of that frame (the lane width); otherwise rows near
+partition ends may differ in the last bits (normwise backward error within 1e-13).
 ``rigidtree._rigidtree._batch_backend("scalar")`` in every process makes any partitioning exact.
 """
 

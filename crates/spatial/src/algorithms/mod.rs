@@ -104,9 +104,15 @@ fn update_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// `data.sin_cos[i] = (sin qᵢ, cos qᵢ)` for every joint, in one independent pass.
+/// `data.sin_cos[i] = (sin qᵢ, cos qᵢ)` for every joint, in one independent pass: with `std`,
+/// the vector polynomial of the batch lanes, 4 joints at a time (AVX2 + FMA, else the same
+/// operations on scalars, bit-identical; `|qᵢ| > 1e5` and ±∞ by libm), so that per-call and
+/// batch results share their sin/cos bit for bit; without `std`, libm.
 #[inline(always)]
 pub(crate) fn update_sin_cos(data: &mut Data, q: &[f64]) {
+    #[cfg(feature = "std")]
+    crate::simd::sin_cos_slice(q, &mut data.sin_cos);
+    #[cfg(not(feature = "std"))]
     for (sc, &qi) in data.sin_cos.iter_mut().zip(q) {
         *sc = qi.sin_cos();
     }

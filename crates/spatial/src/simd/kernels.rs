@@ -3,7 +3,8 @@
 //! run whole blocks of groups.
 //!
 //! They are the scalar algorithms of [`crate::algorithms`] (Featherstone's Tables 5.1, 6.2,
-//! 6.3/6.4 and 7.1) with `f64` replaced by a lane type; the model's topology and
+//! 6.3/6.4 and 7.1) with `f64` replaced by a lane type — the RNEA and the ABA operation by
+//! operation (bit-identical lanes, see `spatial.rs`), the CRBA and LᵀDL with FMAs; the model's topology and
 //! constants are read from [`ModelK`], a flat copy of what they need from the [`Model`], and are
 //! the same for every lane, so every branch (joint kind, axis, parent) is uniform.
 //!
@@ -12,7 +13,7 @@
 //! factorisation works in place on it (row `k` from the position of ancestor `ii` on lines up
 //! with row `ii` from its start, so Table 6.3's inner loop is a contiguous update).
 use super::lane::Lane;
-use super::spatial::{cmul, AbL, Form, InL, Shape, M3, S3, S6, V3, XL};
+use super::spatial::{cmul, cmul_x, AbL, Form, InL, Shape, M3, S3, S6, V3, XL};
 use super::trig::sin_cos;
 use super::Scalar;
 use crate::batch::BatchError;
@@ -36,16 +37,12 @@ pub(crate) struct BodyK {
     sign: f64,
     /// The unit axis.
     u: [f64; 3],
-    /// `u_i u_j` (revolute about a general axis: Rodrigues' formula).
-    uu: [[f64; 3]; 3],
     shape: Shape,
     /// The shape with "zero translation" (revolute joints placed at the parent's origin).
     form: Form,
     /// The placement `X_tree`: rotation rows and translation.
     tree_e: [[f64; 3]; 3],
     tree_r: [f64; 3],
-    /// `E_treeᵀ u` (prismatic).
-    w: [f64; 3],
     mass: f64,
     h: [f64; 3],
     rot: [[f64; 3]; 3],
@@ -67,6 +64,47 @@ pub(crate) struct ModelK {
     gravity: [f64; 3],
     /// For every entry of the compact H, its column (the ancestor index).
     col: Vec<usize>,
+    /// For every body, one past the end of its row in the compact H (`row + depth`), in a
+    /// dense array for the CRBA's inner loop.
+    row_end: Vec<usize>,
+}
+
+/// Where the dense n × n H (the mass-matrix output) takes its entries from.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct DenseMap {
+    n: usize,
+    /// The largest index in `src`: the compact H's extra lane, which stays zero.
+    zero: usize,
+    /// For every entry of the dense H (row-major), its index in the compact H, or the index of
+    /// the compact H's last lane, which stays zero, outside the pattern.
+    src: Vec<u32>,
+    /// For every block of 4 consecutive dense entries, whether all are outside the pattern.
+    zero4: Vec<bool>,
+}
+
+impl DenseMap {
+    fn new(k: &ModelK) -> DenseMap {
+        let n = k.dof();
+        let zero = u32::try_from(k.col.len()).expect("compact H fits u32 indices");
+        let mut src = vec![zero; n * n];
+        for (i, b) in k.bodies.iter().enumerate() {
+            for t in 0..b.depth {
+                let j = k.col[b.row + t];
+                src[i * n + j] = (b.row + t) as u32;
+                src[j * n + i] = (b.row + t) as u32;
+            }
+        }
+        let zero4 = src
+            .chunks_exact(4)
+            .map(|c| c.iter().all(|&e| e == zero))
+            .collect();
+        DenseMap {
+            n,
+            zero: zero as usize,
+            src,
+            zero4,
+        }
+    }
 }
 
 fn rows(m: &nalgebra::Matrix3<f64>) -> [[f64; 3]; 3] {
@@ -99,7 +137,6 @@ impl ModelK {
                 (false, true, _) => Shape::Identity,
                 _ => Shape::Full,
             };
-            let w = b.placement.rotation.tr_mul(&u);
             let t = &b.placement.translation;
             let row = col.len();
             let mut j = i;
@@ -117,11 +154,6 @@ impl ModelK {
                 axis,
                 sign,
                 u: [u.x, u.y, u.z],
-                uu: [
-                    [u.x * u.x, u.x * u.y, u.x * u.z],
-                    [u.y * u.x, u.y * u.y, u.y * u.z],
-                    [u.z * u.x, u.z * u.y, u.z * u.z],
-                ],
                 shape,
                 form: Form {
                     rot: shape,
@@ -129,7 +161,6 @@ impl ModelK {
                 },
                 tree_e: rows(&b.placement.rotation),
                 tree_r: [t.x, t.y, t.z],
-                w: [w.x, w.y, w.z],
                 mass: b.inertia.mass,
                 h: [h.x, h.y, h.z],
                 rot: rows(&b.inertia.rotational),
@@ -145,10 +176,12 @@ impl ModelK {
             });
         }
         let g = model.gravity;
+        let row_end = bodies.iter().map(|b| b.row + b.depth).collect();
         ModelK {
             bodies,
             gravity: [g.x, g.y, g.z],
             col,
+            row_end,
         }
     }
 
@@ -187,8 +220,8 @@ pub(crate) struct Lanes<L> {
     f: Vec<S6<L>>,
     tau: Vec<L>,
     h: Vec<L>,
-    /// The dense n × n H of the mass-matrix output (zero outside the pattern, which is fixed).
-    dense: Vec<L>,
+    /// Where the dense mass-matrix output takes its entries from.
+    dense: DenseMap,
     comp: Vec<InL<L>>,
     art: Vec<AbL<L>>,
     pa: Vec<S6<L>>,
@@ -208,6 +241,7 @@ fn zeroed<T: Copy>() -> T {
 impl<L: Lane> Lanes<L> {
     pub(crate) fn new(model: &Model) -> Self {
         let k = ModelK::new(model);
+        let dense = DenseMap::new(&k);
         let n = k.dof();
         let nh = k.col.len();
         Lanes {
@@ -220,8 +254,9 @@ impl<L: Lane> Lanes<L> {
             a: vec![zeroed(); n],
             f: vec![zeroed(); n],
             tau: vec![zeroed(); n],
-            h: vec![zeroed(); nh],
-            dense: Vec::new(),
+            // One more lane, always zero: the dense H's entries outside the pattern.
+            h: vec![zeroed(); nh + 1],
+            dense,
             comp: vec![zeroed(); n],
             art: vec![zeroed(); n],
             pa: vec![zeroed(); n],
@@ -235,63 +270,51 @@ impl<L: Lane> Lanes<L> {
 
 // ------------------------------------------------------------------ joint helpers
 
-/// `X_J(q) X_tree` into `x` (see [`crate::Joint::transform`]).
+/// `X_J(q) X_tree` into `x`: [`crate::Joint::transform_sin_cos`] operation by operation (with
+/// the sin/cos of [`super::trig`], which the scalar path shares), so every entry is the scalar
+/// one. The plane-rotation shapes keep only `(cos, ±sin)`: the other entries of the scalar `E`
+/// are exact zeros and ones.
 #[inline(always)]
 fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
     let c = L::splat;
     if !b.revolute {
-        // r = r_tree + E_treeᵀ u q (E_treeᵀ u = u when the placement does not rotate).
-        let w = if b.shape == Shape::Identity {
-            &b.u
+        // r = r_tree + E_treeᵀ (u q).
+        let uq = V3::splat(&b.u).scale(q);
+        let r = V3::splat(&b.tree_r);
+        if b.shape == Shape::Identity {
+            // E_tree = 1: (1·a + 0·b) + 0·c = a.
+            x.r = r + uq;
         } else {
-            &b.w
-        };
-        x.r = V3::splat(&b.tree_r).add_scaled(&V3::splat(w), q);
-        if b.shape == Shape::Full {
-            for (i, row) in b.tree_e.iter().enumerate() {
-                for (j, e) in row.iter().enumerate() {
-                    x.e.m[i][j] = c(*e);
-                }
-            }
+            let e = M3::splat(&b.tree_e);
+            x.r = r + e.tr_mul_vec_x(&uq);
+            x.e = e;
         }
         return;
     }
     x.r = V3::splat(&b.tree_r);
+    let (s, co) = sin_cos(q);
+    // The scalar joint multiplies sin by the axis sign (1 for a general axis).
+    let s = c(b.sign) * s;
     if b.axis == GENERAL {
-        let (s, co) = sin_cos(q);
+        // Rodrigues' formula as `rotation_about_sin_cos`, then E = Rᵀ E_tree (`tr_mul`).
         let k = c(1.0) - co;
         let (ux, uy, uz) = (c(b.u[0]), c(b.u[1]), c(b.u[2]));
-        let uu = &b.uu;
-        let r = [
-            [
-                k.mul_add(c(uu[0][0]), co),
-                k.mul_sub(c(uu[0][1]), s * uz),
-                k.mul_add(c(uu[0][2]), s * uy),
+        let (kx, ky, kz) = (k * ux, k * uy, k * uz);
+        let r = M3 {
+            m: [
+                [co + kx * ux, kx * uy - s * uz, kx * uz + s * uy],
+                [kx * uy + s * uz, co + ky * uy, ky * uz - s * ux],
+                [kx * uz - s * uy, ky * uz + s * ux, co + kz * uz],
             ],
-            [
-                k.mul_add(c(uu[0][1]), s * uz),
-                k.mul_add(c(uu[1][1]), co),
-                k.mul_sub(c(uu[1][2]), s * ux),
-            ],
-            [
-                k.mul_sub(c(uu[0][2]), s * uy),
-                k.mul_add(c(uu[1][2]), s * ux),
-                k.mul_add(c(uu[2][2]), co),
-            ],
-        ];
-        // E = Rᵀ E_tree: E_ij = Σ_k R_ki t_kj.
-        let t = &b.tree_e;
+        };
+        let t = M3::splat(&b.tree_e);
         for (i, row) in x.e.m.iter_mut().enumerate() {
             for (j, e) in row.iter_mut().enumerate() {
-                *e = r[2][i].mul_add(
-                    c(t[2][j]),
-                    r[1][i].mul_add(c(t[1][j]), r[0][i] * c(t[0][j])),
-                );
+                *e = r.col(i).dot_x(&t.col(j));
             }
         }
         return;
     }
-    let (s, co) = sin_cos(q * c(b.sign));
     if b.shape != Shape::Full {
         x.e.m[0][0] = co;
         x.e.m[0][1] = s;
@@ -309,7 +332,7 @@ fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
         1 => [
             mix(cs, sn, &t[0], &t[2], false),
             keep(&t[1]),
-            mix(cs, sn, &t[2], &t[0], true),
+            mix_sc(cs, sn, &t[0], &t[2]),
         ],
         _ => [
             mix(cs, sn, &t[0], &t[1], true),
@@ -322,21 +345,23 @@ fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
 /// The row `c p ± s q` of constant rows p, q.
 #[inline(always)]
 fn mix<L: Lane>(c: L, s: L, p: &[f64; 3], q: &[f64; 3], plus: bool) -> [L; 3] {
-    let (p0, p1, p2) = (L::splat(p[0]), L::splat(p[1]), L::splat(p[2]));
-    let (q0, q1, q2) = (L::splat(q[0]), L::splat(q[1]), L::splat(q[2]));
-    if plus {
-        [
-            c.mul_add(p0, s * q0),
-            c.mul_add(p1, s * q1),
-            c.mul_add(p2, s * q2),
-        ]
-    } else {
-        [
-            c.mul_sub(p0, s * q0),
-            c.mul_sub(p1, s * q1),
-            c.mul_sub(p2, s * q2),
-        ]
-    }
+    let (c, s) = (&c, &s);
+    let f = |j: usize| {
+        let (pj, qj) = (L::splat(p[j]), L::splat(q[j]));
+        if plus {
+            *c * pj + *s * qj
+        } else {
+            *c * pj - *s * qj
+        }
+    };
+    [f(0), f(1), f(2)]
+}
+
+/// The row `s p + c q` of constant rows p, q (the order of the scalar Y-axis row).
+#[inline(always)]
+fn mix_sc<L: Lane>(c: L, s: L, p: &[f64; 3], q: &[f64; 3]) -> [L; 3] {
+    let f = |j: usize| s * L::splat(p[j]) + c * L::splat(q[j]);
+    [f(0), f(1), f(2)]
 }
 
 /// A constant row.
@@ -364,15 +389,24 @@ fn part_mut<'a, L>(b: &BodyK, m: &'a mut S6<L>) -> &'a mut V3<L> {
     }
 }
 
-/// `m += S s`.
+// The joint helpers take `X`: exact (`true`: the scalar operations in the scalar order, no FMA;
+// see `spatial.rs`) or fused (`false`: FMAs, a few ulps off). The bit-exact kernels use `true`;
+// the bias forces of the CRBA forward dynamics, whose result is not bit-exact anyway, `false`.
+
+/// `m += S s` (the scalar `m + joint.motion(s)`: for an aligned axis the other components
+/// add exact zeros, and `±s` is exact, so the fused form is the exact one).
 #[inline(always)]
-fn add_motion<L: Lane>(b: &BodyK, m: &mut S6<L>, s: L) {
+fn add_motion<L: Lane, const X: bool>(b: &BodyK, m: &mut S6<L>, s: L) {
     let p = part_mut(b, m);
     if b.axis == GENERAL {
-        *p = p.add_scaled(&V3::splat(&b.u), s);
+        *p = if X {
+            *p + V3::splat(&b.u).scale(s)
+        } else {
+            p.add_scaled(&V3::splat(&b.u), s)
+        };
     } else {
         let e = p.get_mut(b.axis);
-        *e = s.mul_add(L::splat(b.sign), *e);
+        *e += L::splat(b.sign) * s;
     }
 }
 
@@ -380,16 +414,20 @@ fn add_motion<L: Lane>(b: &BodyK, m: &mut S6<L>, s: L) {
 #[inline(always)]
 fn motion<L: Lane>(b: &BodyK, s: L) -> S6<L> {
     let mut m = S6::zero();
-    add_motion(b, &mut m, s);
+    add_motion::<L, true>(b, &mut m, s);
     m
 }
 
 /// `Sᵀ f`.
 #[inline(always)]
-fn project<L: Lane>(b: &BodyK, f: &S6<L>) -> L {
+fn project<L: Lane, const X: bool>(b: &BodyK, f: &S6<L>) -> L {
     let p = part(b, f);
     if b.axis == GENERAL {
-        p.dot(&V3::splat(&b.u))
+        if X {
+            V3::splat(&b.u).dot_x(p)
+        } else {
+            p.dot(&V3::splat(&b.u))
+        }
     } else if b.sign > 0.0 {
         p.get(b.axis)
     } else {
@@ -397,31 +435,59 @@ fn project<L: Lane>(b: &BodyK, f: &S6<L>) -> L {
     }
 }
 
-/// `acc += w × (e_k t)`.
+/// `a b + c`: two roundings (exact, `X`) or one (fused).
 #[inline(always)]
-fn add_cross_axis<L: Lane>(acc: &mut V3<L>, w: &V3<L>, k: usize, t: L) {
+fn mac<L: Lane, const X: bool>(a: L, b: L, c: L) -> L {
+    if X {
+        c + a * b
+    } else {
+        a.mul_add(b, c)
+    }
+}
+
+/// `c − a b`: two roundings (exact, `X`) or one (fused).
+#[inline(always)]
+fn nmac<L: Lane, const X: bool>(a: L, b: L, c: L) -> L {
+    if X {
+        c - a * b
+    } else {
+        a.neg_mul_add(b, c)
+    }
+}
+
+/// `acc += w × (e_k t)` (the scalar cross product with `u t`, whose other products are exact
+/// zeros).
+#[inline(always)]
+fn add_cross_axis<L: Lane, const X: bool>(acc: &mut V3<L>, w: &V3<L>, k: usize, t: L) {
     match k {
         0 => {
-            acc.y = w.z.mul_add(t, acc.y);
-            acc.z = w.y.neg_mul_add(t, acc.z);
+            acc.y = mac::<L, X>(w.z, t, acc.y);
+            acc.z = nmac::<L, X>(w.y, t, acc.z);
         }
         1 => {
-            acc.x = w.z.neg_mul_add(t, acc.x);
-            acc.z = w.x.mul_add(t, acc.z);
+            acc.x = nmac::<L, X>(w.z, t, acc.x);
+            acc.z = mac::<L, X>(w.x, t, acc.z);
         }
         _ => {
-            acc.x = w.y.mul_add(t, acc.x);
-            acc.y = w.x.neg_mul_add(t, acc.y);
+            acc.x = mac::<L, X>(w.y, t, acc.x);
+            acc.y = nmac::<L, X>(w.x, t, acc.y);
         }
     }
 }
 
 /// `acc += v × S s` (see [`crate::Joint::cross_motion`]).
 #[inline(always)]
-fn add_joint_cross<L: Lane>(b: &BodyK, acc: &mut S6<L>, v: &S6<L>, s: L) {
+fn add_joint_cross<L: Lane, const X: bool>(b: &BodyK, acc: &mut S6<L>, v: &S6<L>, s: L) {
     if b.axis == GENERAL {
         let us = V3::splat(&b.u).scale(s);
-        if b.revolute {
+        if X {
+            if b.revolute {
+                acc.ang += v.ang.cross_x(&us);
+                acc.lin += v.lin.cross_x(&us);
+            } else {
+                acc.lin += v.ang.cross_x(&us);
+            }
+        } else if b.revolute {
             acc.ang = acc.ang.add_cross(&v.ang, &us);
             acc.lin = acc.lin.add_cross(&v.lin, &us);
         } else {
@@ -430,21 +496,28 @@ fn add_joint_cross<L: Lane>(b: &BodyK, acc: &mut S6<L>, v: &S6<L>, s: L) {
     } else {
         let t = s * L::splat(b.sign);
         if b.revolute {
-            add_cross_axis(&mut acc.ang, &v.ang, b.axis, t);
-            add_cross_axis(&mut acc.lin, &v.lin, b.axis, t);
+            add_cross_axis::<L, X>(&mut acc.ang, &v.ang, b.axis, t);
+            add_cross_axis::<L, X>(&mut acc.lin, &v.lin, b.axis, t);
         } else {
-            add_cross_axis(&mut acc.lin, &v.ang, b.axis, t);
+            add_cross_axis::<L, X>(&mut acc.lin, &v.ang, b.axis, t);
         }
     }
 }
 
-/// `I m` for the body's own (constant) inertia.
+/// `I m = [Ī ω + h × v; v m − h × ω]` for the body's own (constant) inertia.
 #[inline(always)]
-fn body_mul<L: Lane>(b: &BodyK, m: &S6<L>) -> S6<L> {
+fn body_mul<L: Lane, const X: bool>(b: &BodyK, m: &S6<L>) -> S6<L> {
     let h = V3::splat(&b.h);
-    S6 {
-        ang: cmul(&b.rot, &m.ang).add_cross(&h, &m.lin),
-        lin: m.lin.scale(L::splat(b.mass)).sub_cross(&h, &m.ang),
+    if X {
+        S6 {
+            ang: cmul_x(&b.rot, &m.ang) + h.cross_x(&m.lin),
+            lin: m.lin.scale(L::splat(b.mass)) - h.cross_x(&m.ang),
+        }
+    } else {
+        S6 {
+            ang: cmul(&b.rot, &m.ang).add_cross(&h, &m.lin),
+            lin: m.lin.scale(L::splat(b.mass)).sub_cross(&h, &m.ang),
+        }
     }
 }
 
@@ -487,10 +560,10 @@ fn composite_s<L: Lane>(b: &BodyK, c: &InL<L>) -> S6<L> {
 #[inline(always)]
 fn articulated_s<L: Lane>(b: &BodyK, ia: &AbL<L>) -> S6<L> {
     if b.revolute && b.axis != GENERAL {
-        // I^A [σ e_k; 0] = σ [A e_k; Hᵀ e_k].
+        // I^A [σ e_k; 0] = σ [A e_k; Hᵀ e_k] (column k of A: A is not exactly symmetric).
         let k = b.axis;
         let f = S6 {
-            ang: ia.a.row(k),
+            ang: ia.a.col(k),
             lin: ia.h.row(k),
         };
         if b.sign > 0.0 {
@@ -506,9 +579,18 @@ fn articulated_s<L: Lane>(b: &BodyK, ia: &AbL<L>) -> S6<L> {
 // ------------------------------------------------------------------ algorithms
 
 /// RNEA (Table 5.1) on the gathered `q`, `q̇` (if `with_qd`), `q̈` (if `with_qdd`), with
-/// gravity; τ into `ws.tau`, transforms into `ws.x`.
+/// gravity; τ into `ws.tau`, transforms into `ws.x`. Exact (`X`: bit for bit the scalar
+/// [`crate::rnea`]) or fused.
 #[inline(always)]
-fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
+fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
+    // x m, exact or fused.
+    let apply = |x: &XL<L>, sh: Form, m: &S6<L>| {
+        if X {
+            x.apply_motion_x(sh, m)
+        } else {
+            x.apply_motion(sh, m)
+        }
+    };
     let k = &ws.k;
     let n = k.dof();
     let g = &k.gravity;
@@ -523,23 +605,23 @@ fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
         let sh = b.form;
         let (v, a) = if b.parent != NONE {
             let p = b.parent;
-            let mut a = x.apply_motion(sh, &ws.a[p]);
+            let mut a = apply(&x, sh, &ws.a[p]);
             if with_qdd {
-                add_motion(b, &mut a, ws.q3[i]);
+                add_motion::<L, X>(b, &mut a, ws.q3[i]);
             }
             if with_qd {
                 let qd = ws.qd[i];
-                let mut v = x.apply_motion(sh, &ws.v[p]);
-                add_motion(b, &mut v, qd);
-                add_joint_cross(b, &mut a, &v, qd);
+                let mut v = apply(&x, sh, &ws.v[p]);
+                add_motion::<L, X>(b, &mut v, qd);
+                add_joint_cross::<L, X>(b, &mut a, &v, qd);
                 (v, a)
             } else {
                 (S6::zero(), a)
             }
         } else {
-            let mut a = x.apply_motion(sh, &a0);
+            let mut a = apply(&x, sh, &a0);
             if with_qdd {
-                add_motion(b, &mut a, ws.q3[i]);
+                add_motion::<L, X>(b, &mut a, ws.q3[i]);
             }
             let v = if with_qd {
                 motion(b, ws.qd[i])
@@ -548,11 +630,13 @@ fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
             };
             (v, a)
         };
-        let ia = body_mul(b, &a);
-        let f = if with_qd {
-            v.add_cross_force(&body_mul(b, &v), &ia)
-        } else {
+        let ia = body_mul::<L, X>(b, &a);
+        let f = if !with_qd {
             ia
+        } else if X {
+            ia + v.cross_force_x(&body_mul::<L, X>(b, &v))
+        } else {
+            v.add_cross_force(&body_mul::<L, X>(b, &v), &ia)
         };
         ws.v[i] = v;
         ws.a[i] = a;
@@ -561,9 +645,13 @@ fn rnea<L: Lane>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
     for i in (0..n).rev() {
         let b = &k.bodies[i];
         let f = ws.f[i];
-        ws.tau[i] = project(b, &f);
+        ws.tau[i] = project::<L, X>(b, &f);
         if b.parent != NONE {
-            let fp = ws.x[i].transpose_apply_force(b.form, &f);
+            let fp = if X {
+                ws.x[i].transpose_apply_force_x(b.form, &f)
+            } else {
+                ws.x[i].transpose_apply_force(b.form, &f)
+            };
             ws.f[b.parent] += fp;
         }
     }
@@ -600,7 +688,7 @@ fn crba<L: Lane>(ws: &mut Lanes<L>) {
         let b = &k.bodies[c];
         let ci = ws.comp[c];
         let f = composite_s(b, &ci);
-        ws.h[b.row] = project(b, &f);
+        ws.h[b.row] = project::<L, true>(b, &f);
         ws.f[c] = f;
         if b.parent == NONE {
             continue;
@@ -608,17 +696,17 @@ fn crba<L: Lane>(ws: &mut Lanes<L>) {
         let x = ws.x[c];
         let bj = &k.bodies[b.parent];
         let (fs, h) = (&mut ws.f[c..b.end], &mut ws.h[..]);
-        let bodies = &k.bodies[c..b.end];
+        let ends = &k.row_end[c..b.end];
         // One specialised loop per form.
         macro_rules! lift_as {
             ($($rot:ident),*) => {
                 match b.form {
                     $(
                         Form { rot: Shape::$rot, r0: true } => {
-                            lift(Form { rot: Shape::$rot, r0: true }, &x, bj, bodies, fs, h)
+                            lift(Form { rot: Shape::$rot, r0: true }, &x, bj, ends, fs, h)
                         }
                         Form { rot: Shape::$rot, r0: false } => {
-                            lift(Form { rot: Shape::$rot, r0: false }, &x, bj, bodies, fs, h)
+                            lift(Form { rot: Shape::$rot, r0: false }, &x, bj, ends, fs, h)
                         }
                     )*
                 }
@@ -630,24 +718,38 @@ fn crba<L: Lane>(ws: &mut Lanes<L>) {
     }
 }
 
-/// `F_i ← Xᵀ F_i` and `H_ij = S_jᵀ F_i` for the bodies i of a subtree (`bodies`, `fs`), with
-/// `j = bj` the subtree root's parent.
+/// `F_i ← Xᵀ F_i` and `H_ij = S_jᵀ F_i` for the bodies i of a subtree (their `row_end` and
+/// `fs`), with `j = bj` the subtree root's parent.
 #[inline(always)]
-fn lift<L: Lane>(sh: Form, x: &XL<L>, bj: &BodyK, bodies: &[BodyK], fs: &mut [S6<L>], h: &mut [L]) {
+fn lift<L: Lane>(
+    sh: Form,
+    x: &XL<L>,
+    bj: &BodyK,
+    row_end: &[usize],
+    fs: &mut [S6<L>],
+    h: &mut [L],
+) {
+    // H_ij is entry depth(i) − depth(j) of row i: row_end(i) − depth(j).
+    let dj = bj.depth;
     if bj.k6 == GENERAL {
-        for (f, bi) in fs.iter_mut().zip(bodies) {
+        for (f, &e) in fs.iter_mut().zip(row_end) {
             let g = x.transpose_apply_force(sh, f);
             *f = g;
-            h[bi.row + bi.depth - bj.depth] = project(bj, &g);
+            h[e - dj] = project::<L, true>(bj, &g);
+        }
+    } else if bj.sign > 0.0 {
+        // Sᵀ F = F[k]: read back from the stored F (a load at a fixed offset rather than a
+        // selection among six registers).
+        let k6 = bj.k6;
+        for (f, &e) in fs.iter_mut().zip(row_end) {
+            *f = x.transpose_apply_force(sh, f);
+            h[e - dj] = f.component_in_memory(k6);
         }
     } else {
-        // Sᵀ F = ±F[k]: read back from the stored F (a load at a fixed offset rather than a
-        // selection among six registers).
-        let sign = L::splat(bj.sign);
         let k6 = bj.k6;
-        for (f, bi) in fs.iter_mut().zip(bodies) {
+        for (f, &e) in fs.iter_mut().zip(row_end) {
             *f = x.transpose_apply_force(sh, f);
-            h[bi.row + bi.depth - bj.depth] = f.component_in_memory(k6) * sign;
+            h[e - dj] = -f.component_in_memory(k6);
         }
     }
 }
@@ -677,9 +779,10 @@ fn ltdl_solve<L: Lane>(ws: &mut Lanes<L>) -> bool {
         let xk = x[kk];
         let ancestors = &k.col[b.row + 1..b.row + b.depth];
         for (t, &ii) in (1..b.depth).zip(ancestors) {
-            let bi = &k.bodies[ii];
             let a = row_k[t] * inv_d;
-            let row_i = &mut lo[bi.row..bi.row + bi.depth];
+            // Row ii has depth(ii) = depth(k) − t entries and ends at row_end(ii).
+            let end = k.row_end[ii];
+            let row_i = &mut lo[end - (b.depth - t)..end];
             for (x, y) in row_i.iter_mut().zip(&row_k[t..]) {
                 *x = a.neg_mul_add(*y, *x);
             }
@@ -714,36 +817,39 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
         joint_transform(b, ws.q[i], &mut ws.x[i]);
         let qd = ws.qd[i];
         let (v, c) = if b.parent != NONE {
-            let mut v = ws.x[i].apply_motion(b.form, &ws.v[b.parent]);
-            add_motion(b, &mut v, qd);
+            let mut v = ws.x[i].apply_motion_x(b.form, &ws.v[b.parent]);
+            add_motion::<L, true>(b, &mut v, qd);
             let mut c = S6::zero();
-            add_joint_cross(b, &mut c, &v, qd);
+            add_joint_cross::<L, true>(b, &mut c, &v, qd);
             (v, c)
         } else {
             (motion(b, qd), S6::zero())
         };
         ws.v[i] = v;
         ws.c[i] = c;
-        ws.pa[i] = v.add_cross_force(&body_mul(b, &v), &S6::zero());
+        ws.pa[i] = v.cross_force_x(&body_mul::<L, true>(b, &v));
         let hz: V3<L> = V3::splat(&b.h);
         let z = L::zero();
+        let m = L::splat(b.mass);
         ws.art[i] = AbL {
-            a: S3::splat(&b.rot),
+            a: M3::splat(&b.rot),
             h: M3 {
                 m: [[z, -hz.z, hz.y], [hz.z, z, -hz.x], [-hz.y, hz.x, z]],
             },
-            m: S3::diagonal(L::splat(b.mass)),
+            m: M3 {
+                m: [[m, z, z], [z, m, z], [z, z, m]],
+            },
         };
     }
     for i in (0..n).rev() {
         let b = &k.bodies[i];
         let ia = ws.art[i];
         let uf = articulated_s(b, &ia);
-        let d = project(b, &uf);
+        let d = project::<L, true>(b, &uf);
         if !d.all_gt(b.tol) {
             return false;
         }
-        let u = ws.q3[i] - project(b, &ws.pa[i]);
+        let u = ws.q3[i] - project::<L, true>(b, &ws.pa[i]);
         ws.uf[i] = uf;
         ws.d[i] = d;
         ws.u[i] = u;
@@ -751,11 +857,11 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
             let inv_d = L::splat(1.0) / d;
             let mut ia = ia;
             ia.sub_outer(&uf, inv_d);
-            let pa = (ws.pa[i] + ia.mul_motion(&ws.c[i])).add_scaled(&uf, u * inv_d);
+            let pa = (ws.pa[i] + ia.mul_motion(&ws.c[i])).add_scaled_x(&uf, u * inv_d);
             let x = &ws.x[i];
             let ip = ia.transform_to_parent(b.form, x);
             ws.art[b.parent].add_assign(&ip);
-            let pp = x.transpose_apply_force(b.form, &pa);
+            let pp = x.transpose_apply_force_x(b.form, &pa);
             ws.pa[b.parent] += pp;
         }
     }
@@ -767,11 +873,11 @@ fn aba<L: Lane>(ws: &mut Lanes<L>) -> bool {
     for i in 0..n {
         let b = &k.bodies[i];
         let ap = if b.parent != NONE { ws.a[b.parent] } else { a0 };
-        let a = ws.x[i].apply_motion(b.form, &ap) + ws.c[i];
-        let qdd = (ws.u[i] - ws.uf[i].dot(&a)) / ws.d[i];
+        let a = ws.x[i].apply_motion_x(b.form, &ap) + ws.c[i];
+        let qdd = (ws.u[i] - a.dot_x(&ws.uf[i])) / ws.d[i];
         ws.tau[i] = qdd;
         let mut a = a;
-        add_motion(b, &mut a, qdd);
+        add_motion::<L, true>(b, &mut a, qdd);
         ws.a[i] = a;
     }
     true
@@ -809,6 +915,47 @@ fn scatter<L: Lane>(src: &[L], dst: &mut [f64], n: usize) {
     }
 }
 
+/// The dense n × n H of every lane from the compact `h` (whose last lane is zero) into the `W`
+/// sample rows of `dst` (`n²` values each), 4 consecutive entries at a time: one 4 × 4
+/// transpose per 4 samples, or plain zeros for the blocks outside the pattern (no dense
+/// intermediate: the output is written once, in order).
+#[inline(always)]
+fn scatter_h<L: Lane>(map: &DenseMap, h: &[L], dst: &mut [f64]) {
+    let nn = map.n * map.n;
+    let dst = &mut dst[..L::WIDTH * nn];
+    let full = nn / 4;
+    let (src, zero4) = (&map.src[..], &map.zero4[..]);
+    // Every index of `src` is at most the compact H's length, whose extra last lane is zero
+    // (by construction in `DenseMap::new` and `Lanes::new`).
+    assert!(h.len() > map.zero && src.len() == nn && zero4.len() == full);
+    let p = dst.as_mut_ptr();
+    for c in 0..full {
+        // SAFETY: c < nn/4, so the writes `l · nn + 4c + j` (l < W, j < 4) are inside `dst`
+        // (W · nn values); the indices of `src` are below h.len() (asserted above).
+        unsafe {
+            let q = p.add(4 * c);
+            if *zero4.get_unchecked(c) {
+                L::store_zero4_raw(q, nn);
+            } else {
+                let s = src.get_unchecked(4 * c..4 * c + 4);
+                let v = [
+                    *h.get_unchecked(s[0] as usize),
+                    *h.get_unchecked(s[1] as usize),
+                    *h.get_unchecked(s[2] as usize),
+                    *h.get_unchecked(s[3] as usize),
+                ];
+                L::store_transposed4_raw(&v, q, nn);
+            }
+        }
+    }
+    for e in 4 * full..nn {
+        let v = h[src[e] as usize];
+        for l in 0..L::WIDTH {
+            dst[l * nn + e] = v.lane(l);
+        }
+    }
+}
+
 /// One group of `W` samples from `s0`; `out` holds their `W` output rows. False when a pivot
 /// was singular in some lane (nothing useful written).
 #[inline(always)]
@@ -828,25 +975,13 @@ fn group<L: Lane>(
         gather(&mut ws.q3, inputs[2], s0, n);
     }
     match kernel {
-        Kernel::Rnea => rnea(ws, true, true),
-        Kernel::NonlinearEffects => rnea(ws, true, false),
-        Kernel::Gravity => rnea(ws, false, false),
+        Kernel::Rnea => rnea::<L, true>(ws, true, true),
+        Kernel::NonlinearEffects => rnea::<L, true>(ws, true, false),
+        Kernel::Gravity => rnea::<L, true>(ws, false, false),
         Kernel::MassMatrix => {
             transforms(ws);
             crba(ws);
-            let nn = n * n;
-            if ws.dense.len() != nn {
-                ws.dense = vec![L::zero(); nn];
-            }
-            for (i, b) in ws.k.bodies.iter().enumerate() {
-                for t in 0..b.depth {
-                    let j = ws.k.col[b.row + t];
-                    let v = ws.h[b.row + t];
-                    ws.dense[i * n + j] = v;
-                    ws.dense[j * n + i] = v;
-                }
-            }
-            scatter(&ws.dense, out, nn);
+            scatter_h(&ws.dense, &ws.h, out);
             return true;
         }
         Kernel::ForwardAba => {
@@ -855,7 +990,8 @@ fn group<L: Lane>(
             }
         }
         Kernel::ForwardCrba => {
-            rnea(ws, true, false);
+            // C fused: the CRBA's H is not the scalar one bit for bit anyway.
+            rnea::<L, false>(ws, true, false);
             for (c, t) in ws.tau.iter_mut().zip(&ws.q3) {
                 *c = *t - *c;
             }

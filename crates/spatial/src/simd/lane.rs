@@ -40,6 +40,16 @@ pub(crate) trait Lane:
     /// Writes `v[c]`'s lane `l` to `dst[l · stride + c]` for `c < 4`, `l < WIDTH` (a transpose
     /// of four consecutive values of every sample into the samples' rows).
     fn store_transposed4(v: &[Self; 4], dst: &mut [f64], stride: usize);
+    /// [`Lane::store_transposed4`] to `dst + l · stride + c` without bounds checks.
+    ///
+    /// # Safety
+    /// `dst + l · stride + c` must be valid for writes for `l < WIDTH`, `c < 4`.
+    unsafe fn store_transposed4_raw(v: &[Self; 4], dst: *mut f64, stride: usize);
+    /// Writes `0.0` to `dst + l · stride + c` for `l < WIDTH`, `c < 4`.
+    ///
+    /// # Safety
+    /// As [`Lane::store_transposed4_raw`].
+    unsafe fn store_zero4_raw(dst: *mut f64, stride: usize);
     /// The inverse of [`Lane::store_transposed4`]: lane `l` of value `c` is
     /// `src[l · stride + c]`.
     fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4];
@@ -116,6 +126,47 @@ unsafe fn transpose4(
     _mm256_storeu_pd(p.add(stride), r1);
     _mm256_storeu_pd(p.add(2 * stride), r2);
     _mm256_storeu_pd(p.add(3 * stride), r3);
+}
+
+/// [`transpose4`] to raw `dst` rows (no bounds checks).
+///
+/// # Safety
+/// AVX; `dst + l · stride + c` valid for writes for `l, c < 4`.
+#[inline(always)]
+unsafe fn transpose4_raw(
+    a: __m256d,
+    b: __m256d,
+    c: __m256d,
+    d: __m256d,
+    p: *mut f64,
+    stride: usize,
+) {
+    let ab_lo = _mm256_unpacklo_pd(a, b);
+    let ab_hi = _mm256_unpackhi_pd(a, b);
+    let cd_lo = _mm256_unpacklo_pd(c, d);
+    let cd_hi = _mm256_unpackhi_pd(c, d);
+    _mm256_storeu_pd(p, _mm256_permute2f128_pd::<0x20>(ab_lo, cd_lo));
+    _mm256_storeu_pd(p.add(stride), _mm256_permute2f128_pd::<0x20>(ab_hi, cd_hi));
+    _mm256_storeu_pd(
+        p.add(2 * stride),
+        _mm256_permute2f128_pd::<0x31>(ab_lo, cd_lo),
+    );
+    _mm256_storeu_pd(
+        p.add(3 * stride),
+        _mm256_permute2f128_pd::<0x31>(ab_hi, cd_hi),
+    );
+}
+
+/// Zeros to raw `dst` rows `l < rows`, 4 values each.
+///
+/// # Safety
+/// AVX; `dst + l · stride + c` valid for writes for `l < rows`, `c < 4`.
+#[inline(always)]
+unsafe fn zero_rows_raw(p: *mut f64, stride: usize, rows: usize) {
+    let z = _mm256_setzero_pd();
+    for l in 0..rows {
+        _mm256_storeu_pd(p.add(l * stride), z);
+    }
 }
 
 /// Four rows `src[l · stride ..][..4]`, `l < 4`, transposed: value `c` holds column `c`.
@@ -213,6 +264,14 @@ impl Lane for F64x4 {
     fn store_transposed4(v: &[Self; 4], dst: &mut [f64], stride: usize) {
         // SAFETY: see the module documentation; `transpose4` checks the length of `dst`.
         unsafe { transpose4(v[0].0, v[1].0, v[2].0, v[3].0, dst, stride) }
+    }
+    #[inline(always)]
+    unsafe fn store_transposed4_raw(v: &[Self; 4], dst: *mut f64, stride: usize) {
+        transpose4_raw(v[0].0, v[1].0, v[2].0, v[3].0, dst, stride)
+    }
+    #[inline(always)]
+    unsafe fn store_zero4_raw(dst: *mut f64, stride: usize) {
+        zero_rows_raw(dst, stride, 4)
     }
     #[inline(always)]
     fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4] {
@@ -358,6 +417,15 @@ impl Lane for F64x8 {
                 stride,
             );
         }
+    }
+    #[inline(always)]
+    unsafe fn store_transposed4_raw(v: &[Self; 4], dst: *mut f64, stride: usize) {
+        transpose4_raw(v[0].0, v[1].0, v[2].0, v[3].0, dst, stride);
+        transpose4_raw(v[0].1, v[1].1, v[2].1, v[3].1, dst.add(4 * stride), stride);
+    }
+    #[inline(always)]
+    unsafe fn store_zero4_raw(dst: *mut f64, stride: usize) {
+        zero_rows_raw(dst, stride, 8)
     }
     #[inline(always)]
     fn load_transposed4(src: &[f64], stride: usize) -> [Self; 4] {

@@ -16,12 +16,14 @@
 //!   is zero; H is kept in a compact ancestor-row layout that the LᵀDL factorises in place
 //!   (fused with the first triangular solve); the CRBA applies its force transforms subtree by
 //!   subtree so that each inner loop has one transform of one known shape (see `kernels.rs`).
-//! - **Same formulas, not the same roundings.** The lane code fuses products into FMAs and
-//!   evaluates `sin`/`cos` with its own polynomial (`trig.rs`, ≤ 1 ulp from libm), so its
-//!   results agree with a loop of scalar calls to rounding, not bit for bit: τ and H within
-//!   1e−14 relative, q̈ within 1e−14 as a residual of `H q̈ = τ − C` (its forward difference is
-//!   that amplified by the conditioning of H, as between the two scalar FD methods); see
-//!   `tests/simd.rs`.
+//! - **Same roundings where it is cheap.** The RNEA (τ, C, G) and the ABA (q̈) perform the scalar
+//!   algorithms' operations in the scalar order, without FMA (rustc never contracts, and
+//!   nalgebra's small products have a fixed order; see `spatial.rs`), and `sin`/`cos` come from
+//!   the polynomial of `trig.rs`, which the per-call path uses too: their lanes are the scalar
+//!   results **bit for bit**. The CRBA keeps its own formulation (body frame, FMAs, compact H)
+//!   while the scalar CRBA is being rewritten: H within `1e−13 ‖H‖max`, and the CRBA forward
+//!   dynamics (its C by the fused RNEA) within 1e−13 as a normwise backward error of
+//!   `H q̈ = τ − C` (and the forward error that allows, scaled by κ∞(H)); see `tests/simd.rs`.
 //! - **Runtime dispatch.** [`active_backend`] checks AVX2 and FMA once per batch call; the
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
@@ -31,13 +33,19 @@
 //!   the batch go through the scalar path.
 //! - **Singular pivots.** When a pivot `D_i` of the ABA or the LᵀDL is not above the joint's
 //!   tolerance in some lane, the whole group is redone sample by sample by the scalar path,
-//!   which returns the first failing sample and names the joint exactly as the loop would. (A
-//!   pivot within rounding of its tolerance may be judged differently by the two paths.)
+//!   which returns the first failing sample and names the joint exactly as the loop would. (The
+//!   ABA's pivots are the scalar ones bit for bit; an LᵀDL pivot within rounding of its
+//!   tolerance may be judged differently by the two paths.)
+//! - **The mass-matrix output** (n² values per sample) is written once, in order, straight
+//!   from the compact H: 4 consecutive entries of every lane at a time, transposed in registers
+//!   into the samples' rows, zeros for the blocks outside the pattern. (Streaming stores,
+//!   staging, and spreading the stores over the next group's computation were all measured
+//!   slower on the 2-core EPYC VM, whose plain and streaming write bandwidths are the same,
+//!   ~150 ns per 4.2 KB sample.)
 //!
 //! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
 //! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4
-//! (RNEA ≈ 3.5k, CRBA ≈ 5.8k with the n² output, FD-CRBA ≈ 8.3k, ABA ≈ 7.1k, against
-//! 15k / 23k / 47k / 34k for the scalar calls) and more independent work per instruction.
+//! (callgrind: RNEA ≈ 4.1k, CRBA ≈ 4.3k with the n² output, FD-CRBA ≈ 8.1k, ABA ≈ 8.4k).
 //!
 //! AVX-512 (one register per 8 lanes, 32 registers) would remove most of the register spills of
 //! the 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the
@@ -52,8 +60,24 @@ mod kernels;
 mod lane;
 #[cfg(target_arch = "x86_64")]
 mod spatial;
-#[cfg(target_arch = "x86_64")]
-mod trig;
+pub(crate) mod trig;
+
+/// `out[i] = (sin q[i], cos q[i])` for `i < min(len)`: the per-call sin/cos pass of the
+/// algorithms, with the polynomial of the lanes (`trig.rs`), so that a configuration gets the
+/// same bits as in a batch lane. Four joints at a time in AVX registers on CPUs with AVX2 and
+/// FMA (checked at run time, cached), otherwise the same operations on scalars with
+/// `f64::mul_add` (bit-identical). Allocates nothing.
+#[inline]
+pub(crate) fn sin_cos_slice(q: &[f64], out: &mut [(f64, f64)]) {
+    #[cfg(target_arch = "x86_64")]
+    if lanes_supported() {
+        // SAFETY: AVX2 and FMA were detected.
+        return unsafe { trig::sin_cos_slice_avx2(q, out) };
+    }
+    for (o, &x) in out.iter_mut().zip(q) {
+        *o = trig::sin_cos_f64(x);
+    }
+}
 
 /// How the batch functions evaluate their samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,8 +1,19 @@
 //! The spatial algebra of [`crate::algebra`] with every scalar replaced by a lane: 3-vectors,
 //! 3×3 matrices (general and symmetric), spatial vectors, Plücker transforms and the two
-//! inertia types. Same formulas as the scalar types, written with FMAs where a product is
-//! added to something; the result of a lane is therefore within a few ulps of the scalar one,
-//! not bit-identical.
+//! inertia types.
+//!
+//! Two kinds of operations:
+//! - **exact** (`*_x`, and everything the RNEA and the ABA use): the scalar types' operations
+//!   in the scalar order, without FMA, as rustc compiles the scalar code (it never contracts)
+//!   and as nalgebra evaluates them: a dot product of 3-vectors is `(a₀b₀ + a₁b₁) + a₂b₂`, a
+//!   matrix–vector product is that dot with each row (`E v`) or column (`Eᵀ v`), a cross
+//!   product `(a_y b_z − a_z b_y, …)`, a matrix product column by column. A lane then holds
+//!   exactly the scalar result (up to the sign of a zero, and except where the scalar code
+//!   multiplies an infinite or NaN value by one of the exact zeros that the plane rotations
+//!   below leave out);
+//! - **fused** (the rest, used by the CRBA and by the bias forces of the CRBA forward
+//!   dynamics): the same formulas with FMAs where a product is added to something, within a
+//!   few ulps of the scalar result.
 //!
 //! Transforms carry a [`Shape`] (uniform over the lanes, known per body from the model): the
 //! rotation of a revolute joint about ±x, ±y or ±z whose placement does not rotate is applied as
@@ -49,13 +60,13 @@ impl<L: Lane> V3<L> {
         }
     }
 
-    /// `self × o`.
+    /// `self + a s`, fused.
     #[inline(always)]
-    pub fn cross(&self, o: &Self) -> Self {
+    pub fn add_scaled(&self, a: &Self, s: L) -> Self {
         V3 {
-            x: self.y.mul_sub(o.z, self.z * o.y),
-            y: self.z.mul_sub(o.x, self.x * o.z),
-            z: self.x.mul_sub(o.y, self.y * o.x),
+            x: a.x.mul_add(s, self.x),
+            y: a.y.mul_add(s, self.y),
+            z: a.z.mul_add(s, self.z),
         }
     }
 
@@ -79,19 +90,25 @@ impl<L: Lane> V3<L> {
         }
     }
 
-    /// `self + a s`.
-    #[inline(always)]
-    pub fn add_scaled(&self, a: &Self, s: L) -> Self {
-        V3 {
-            x: a.x.mul_add(s, self.x),
-            y: a.y.mul_add(s, self.y),
-            z: a.z.mul_add(s, self.z),
-        }
-    }
-
     #[inline(always)]
     pub fn dot(&self, o: &Self) -> L {
         self.z.mul_add(o.z, self.y.mul_add(o.y, self.x * o.x))
+    }
+
+    /// `self · o` as nalgebra's `dot`: `(x x' + y y') + z z'`, no FMA.
+    #[inline(always)]
+    pub fn dot_x(&self, o: &Self) -> L {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// `self × o` as nalgebra's `cross`, no FMA.
+    #[inline(always)]
+    pub fn cross_x(&self, o: &Self) -> Self {
+        V3 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
     }
 
     #[inline(always)]
@@ -146,13 +163,23 @@ impl<L: Lane> AddAssign for V3<L> {
     }
 }
 
-/// `m v` for a constant matrix `m` (rows).
+/// `m v` for a constant matrix `m` (rows), fused.
 #[inline(always)]
 pub(crate) fn cmul<L: Lane>(m: &[[f64; 3]; 3], v: &V3<L>) -> V3<L> {
     V3 {
         x: V3::splat(&m[0]).dot(v),
         y: V3::splat(&m[1]).dot(v),
         z: V3::splat(&m[2]).dot(v),
+    }
+}
+
+/// `m v` for a constant matrix `m` (rows), exact (see the module documentation).
+#[inline(always)]
+pub(crate) fn cmul_x<L: Lane>(m: &[[f64; 3]; 3], v: &V3<L>) -> V3<L> {
+    V3 {
+        x: V3::splat(&m[0]).dot_x(v),
+        y: V3::splat(&m[1]).dot_x(v),
+        z: V3::splat(&m[2]).dot_x(v),
     }
 }
 
@@ -222,6 +249,46 @@ impl<L: Lane> M3<L> {
             z: self.col(2).dot(v),
         }
     }
+
+    /// `M v`, exact.
+    #[inline(always)]
+    pub fn mul_vec_x(&self, v: &V3<L>) -> V3<L> {
+        V3 {
+            x: self.row(0).dot_x(v),
+            y: self.row(1).dot_x(v),
+            z: self.row(2).dot_x(v),
+        }
+    }
+
+    /// `Mᵀ v`, exact.
+    #[inline(always)]
+    pub fn tr_mul_vec_x(&self, v: &V3<L>) -> V3<L> {
+        V3 {
+            x: self.col(0).dot_x(v),
+            y: self.col(1).dot_x(v),
+            z: self.col(2).dot_x(v),
+        }
+    }
+
+    /// From a constant matrix (rows).
+    #[inline(always)]
+    pub fn splat(m: &[[f64; 3]; 3]) -> Self {
+        M3 {
+            m: m.map(|row| row.map(L::splat)),
+        }
+    }
+
+    /// Entry by entry `self + o`.
+    #[inline(always)]
+    pub fn add(&self, o: &M3<L>) -> M3<L> {
+        let mut r = *self;
+        for i in 0..3 {
+            for j in 0..3 {
+                r.m[i][j] = self.m[i][j] + o.m[i][j];
+            }
+        }
+        r
+    }
 }
 
 /// A symmetric 3×3 matrix of lanes (upper triangle).
@@ -246,19 +313,6 @@ impl<L: Lane> S3<L> {
             yy: L::splat(m[1][1]),
             yz: L::splat(m[1][2]),
             zz: L::splat(m[2][2]),
-        }
-    }
-
-    #[inline(always)]
-    pub fn diagonal(d: L) -> Self {
-        let z = L::zero();
-        S3 {
-            xx: d,
-            xy: z,
-            xz: z,
-            yy: d,
-            yz: z,
-            zz: d,
         }
     }
 
@@ -320,7 +374,7 @@ impl<L: Lane> S6<L> {
         }
     }
 
-    /// `acc + self ×* f` (force cross product, eq. 2.32, accumulated).
+    /// `acc + self ×* f` (force cross product, eq. 2.32, accumulated), fused.
     #[inline(always)]
     pub fn add_cross_force(&self, f: &S6<L>, acc: &S6<L>) -> S6<L> {
         S6 {
@@ -329,6 +383,15 @@ impl<L: Lane> S6<L> {
                 .add_cross(&self.ang, &f.ang)
                 .add_cross(&self.lin, &f.lin),
             lin: acc.lin.add_cross(&self.ang, &f.lin),
+        }
+    }
+
+    /// `self ×* f = [ω × n + v × f; ω × f]` (force cross product, eq. 2.32), exact.
+    #[inline(always)]
+    pub fn cross_force_x(&self, f: &S6<L>) -> S6<L> {
+        S6 {
+            ang: self.ang.cross_x(&f.ang) + self.lin.cross_x(&f.lin),
+            lin: self.ang.cross_x(&f.lin),
         }
     }
 
@@ -342,13 +405,10 @@ impl<L: Lane> S6<L> {
         unsafe { core::ptr::read_volatile((self as *const S6<L> as *const L).add(k)) }
     }
 
+    /// `self · o = ω·n + v·f`, exact.
     #[inline(always)]
-    pub fn dot(&self, o: &S6<L>) -> L {
-        let a = self.ang.dot(&o.ang);
-        self.lin.z.mul_add(
-            o.lin.z,
-            self.lin.y.mul_add(o.lin.y, self.lin.x.mul_add(o.lin.x, a)),
-        )
+    pub fn dot_x(&self, o: &S6<L>) -> L {
+        self.ang.dot_x(&o.ang) + self.lin.dot_x(&o.lin)
     }
 
     #[inline(always)]
@@ -359,12 +419,12 @@ impl<L: Lane> S6<L> {
         }
     }
 
-    /// `self + o s`.
+    /// `self + o s`, exact.
     #[inline(always)]
-    pub fn add_scaled(&self, o: &S6<L>, s: L) -> S6<L> {
+    pub fn add_scaled_x(&self, o: &S6<L>, s: L) -> S6<L> {
         S6 {
-            ang: self.ang.add_scaled(&o.ang, s),
-            lin: self.lin.add_scaled(&o.lin, s),
+            ang: self.ang + o.ang.scale(s),
+            lin: self.lin + o.lin.scale(s),
         }
     }
 }
@@ -422,31 +482,6 @@ pub(crate) struct XL<L> {
 }
 
 impl<L: Lane> XL<L> {
-    /// `E v`.
-    #[inline(always)]
-    pub fn rot(&self, sh: Shape, v: &V3<L>) -> V3<L> {
-        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
-        match sh {
-            Shape::Identity => *v,
-            Shape::X => V3 {
-                x: v.x,
-                y: c.mul_add(v.y, s * v.z),
-                z: c.mul_sub(v.z, s * v.y),
-            },
-            Shape::Y => V3 {
-                x: c.mul_sub(v.x, s * v.z),
-                y: v.y,
-                z: s.mul_add(v.x, c * v.z),
-            },
-            Shape::Z => V3 {
-                x: c.mul_add(v.x, s * v.y),
-                y: c.mul_sub(v.y, s * v.x),
-                z: v.z,
-            },
-            Shape::Full => self.e.mul_vec(v),
-        }
-    }
-
     /// `Eᵀ v`.
     #[inline(always)]
     pub fn rot_t(&self, sh: Shape, v: &V3<L>) -> V3<L> {
@@ -472,7 +507,32 @@ impl<L: Lane> XL<L> {
         }
     }
 
-    /// `X m = [E ω; E (v − r × ω)]`.
+    /// `E v`, fused.
+    #[inline(always)]
+    pub fn rot(&self, sh: Shape, v: &V3<L>) -> V3<L> {
+        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
+        match sh {
+            Shape::Identity => *v,
+            Shape::X => V3 {
+                x: v.x,
+                y: c.mul_add(v.y, s * v.z),
+                z: c.mul_sub(v.z, s * v.y),
+            },
+            Shape::Y => V3 {
+                x: c.mul_sub(v.x, s * v.z),
+                y: v.y,
+                z: s.mul_add(v.x, c * v.z),
+            },
+            Shape::Z => V3 {
+                x: c.mul_add(v.x, s * v.y),
+                y: c.mul_sub(v.y, s * v.x),
+                z: v.z,
+            },
+            Shape::Full => self.e.mul_vec(v),
+        }
+    }
+
+    /// `X m = [E ω; E (v − r × ω)]`, fused.
     #[inline(always)]
     pub fn apply_motion(&self, fo: Form, m: &S6<L>) -> S6<L> {
         let sh = fo.rot;
@@ -484,6 +544,88 @@ impl<L: Lane> XL<L> {
         S6 {
             ang: self.rot(sh, &m.ang),
             lin: self.rot(sh, &lin),
+        }
+    }
+
+    /// `E v`, exact. The plane rotations are the scalar products with the full `E`, whose
+    /// other entries are exact zeros and ones (`(0·a + c·b) + s·d = c·b + s·d`).
+    #[inline(always)]
+    pub fn rot_x(&self, sh: Shape, v: &V3<L>) -> V3<L> {
+        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
+        match sh {
+            Shape::Identity => *v,
+            Shape::X => V3 {
+                x: v.x,
+                y: c * v.y + s * v.z,
+                z: c * v.z - s * v.y,
+            },
+            Shape::Y => V3 {
+                x: c * v.x - s * v.z,
+                y: v.y,
+                z: s * v.x + c * v.z,
+            },
+            Shape::Z => V3 {
+                x: c * v.x + s * v.y,
+                y: c * v.y - s * v.x,
+                z: v.z,
+            },
+            Shape::Full => self.e.mul_vec_x(v),
+        }
+    }
+
+    /// `Eᵀ v`, exact.
+    #[inline(always)]
+    pub fn rot_t_x(&self, sh: Shape, v: &V3<L>) -> V3<L> {
+        let (c, s) = (self.e.m[0][0], self.e.m[0][1]);
+        match sh {
+            Shape::Identity => *v,
+            Shape::X => V3 {
+                x: v.x,
+                y: c * v.y - s * v.z,
+                z: s * v.y + c * v.z,
+            },
+            Shape::Y => V3 {
+                x: c * v.x + s * v.z,
+                y: v.y,
+                z: c * v.z - s * v.x,
+            },
+            Shape::Z => V3 {
+                x: c * v.x - s * v.y,
+                y: s * v.x + c * v.y,
+                z: v.z,
+            },
+            Shape::Full => self.e.tr_mul_vec_x(v),
+        }
+    }
+
+    /// `X m = [E ω; E (v − r × ω)]`, exact.
+    #[inline(always)]
+    pub fn apply_motion_x(&self, fo: Form, m: &S6<L>) -> S6<L> {
+        let sh = fo.rot;
+        let lin = if fo.r0 {
+            m.lin
+        } else {
+            m.lin - self.r.cross_x(&m.ang)
+        };
+        S6 {
+            ang: self.rot_x(sh, &m.ang),
+            lin: self.rot_x(sh, &lin),
+        }
+    }
+
+    /// `Xᵀ f = [Eᵀ n + r × Eᵀ f; Eᵀ f]`, exact.
+    #[inline(always)]
+    pub fn transpose_apply_force_x(&self, fo: Form, f: &S6<L>) -> S6<L> {
+        let sh = fo.rot;
+        let lin = self.rot_t_x(sh, &f.lin);
+        let ang = self.rot_t_x(sh, &f.ang);
+        S6 {
+            ang: if fo.r0 {
+                ang
+            } else {
+                ang + self.r.cross_x(&lin)
+            },
+            lin,
         }
     }
 
@@ -503,23 +645,44 @@ impl<L: Lane> XL<L> {
         }
     }
 
-    /// `Eᵀ M E` for a general `M`.
+    /// `Eᵀ M E` for a general `M`, exact as the scalar `e.tr_mul(&(m * e))`: `B = M E` row by
+    /// row (`row_i(B) = (Eᵀ row_i(M)ᵀ)ᵀ`, each entry `(M_i0 E_0j + M_i1 E_1j) + M_i2 E_2j`),
+    /// then `Eᵀ B` column by column.
     #[inline(always)]
-    pub fn congruence(&self, sh: Shape, m: &M3<L>) -> M3<L> {
+    pub fn congruence_x(&self, sh: Shape, m: &M3<L>) -> M3<L> {
         if sh == Shape::Identity {
             return *m;
         }
-        // B = M E row by row (row_i(B) = (Eᵀ row_i(M)ᵀ)ᵀ), then Eᵀ B column by column.
         let b = M3::from_rows([
-            self.rot_t(sh, &m.row(0)),
-            self.rot_t(sh, &m.row(1)),
-            self.rot_t(sh, &m.row(2)),
+            self.rot_t_x(sh, &m.row(0)),
+            self.rot_t_x(sh, &m.row(1)),
+            self.rot_t_x(sh, &m.row(2)),
         ]);
         M3::from_cols([
-            self.rot_t(sh, &b.col(0)),
-            self.rot_t(sh, &b.col(1)),
-            self.rot_t(sh, &b.col(2)),
+            self.rot_t_x(sh, &b.col(0)),
+            self.rot_t_x(sh, &b.col(1)),
+            self.rot_t_x(sh, &b.col(2)),
         ])
+    }
+
+    /// `Eᵀ M E` of a (nearly) symmetric `M`, exact as the scalar `congruence_sym`: the full
+    /// `M E`, then the six entries `i ≤ j` of `Eᵀ (M E)`, mirrored (exactly symmetric).
+    #[inline(always)]
+    pub fn congruence_sym_x(&self, sh: Shape, m: &M3<L>) -> M3<L> {
+        if sh == Shape::Identity {
+            return *m;
+        }
+        let b = M3::from_rows([
+            self.rot_t_x(sh, &m.row(0)),
+            self.rot_t_x(sh, &m.row(1)),
+            self.rot_t_x(sh, &m.row(2)),
+        ]);
+        let c0 = self.rot_t_x(sh, &b.col(0));
+        let c1 = self.rot_t_x(sh, &b.col(1));
+        let c2 = self.rot_t_x(sh, &b.col(2));
+        M3 {
+            m: [[c0.x, c1.x, c2.x], [c1.x, c1.y, c2.y], [c2.x, c2.y, c2.z]],
+        }
     }
 
     /// `Eᵀ S E` for a symmetric `S`.
@@ -608,122 +771,89 @@ impl<L: Lane> InL<L> {
     }
 }
 
-/// `a − (h_ij + h_ji) − rmr`: one entry of `A' − H'R − (H'R)ᵀ − RM'R`.
-#[inline(always)]
-fn a_entry<L: Lane>(a: L, hij: L, hji: L, rmr: L) -> L {
-    a - (hij + hji) - rmr
-}
-
-/// An articulated-body inertia `[A H; Hᵀ M]` of lanes (see [`crate::ArticulatedInertia`]).
+/// An articulated-body inertia `[A H; Hᵀ M]` of lanes (see [`crate::ArticulatedInertia`]),
+/// all three blocks stored in full as in the scalar type: `A − U Uᵀ/d` is not exactly symmetric
+/// in floating point (`(n_i/d) n_j ≠ (n_j/d) n_i`), and the scalar code carries the difference.
+/// Every operation is exact (see the module documentation).
 #[derive(Clone, Copy)]
 pub(crate) struct AbL<L> {
-    pub a: S3<L>,
+    pub a: M3<L>,
     pub h: M3<L>,
-    pub m: S3<L>,
+    pub m: M3<L>,
 }
 
 impl<L: Lane> AbL<L> {
     /// `[A ω + H v; Hᵀ ω + M v]`.
     #[inline(always)]
     pub fn mul_motion(&self, mo: &S6<L>) -> S6<L> {
-        let hv = self.h.mul_vec(&mo.lin);
-        let htw = self.h.tr_mul_vec(&mo.ang);
         S6 {
-            ang: self.a.mul_vec(&mo.ang) + hv,
-            lin: htw + self.m.mul_vec(&mo.lin),
+            ang: self.a.mul_vec_x(&mo.ang) + self.h.mul_vec_x(&mo.lin),
+            lin: self.h.tr_mul_vec_x(&mo.ang) + self.m.mul_vec_x(&mo.lin),
         }
     }
 
-    /// `self − U Uᵀ / d` (eq. 7.40) with `inv_d = 1/d`.
+    /// `self − U Uᵀ / d` (eq. 7.40) with `inv_d = 1/d`: `A_ij −= (n_i/d) n_j`,
+    /// `H_ij −= (n_i/d) f_j`, `M_ij −= (f_i/d) f_j`.
     #[inline(always)]
     pub fn sub_outer(&mut self, u: &S6<L>, inv_d: L) {
         let nd = u.ang.scale(inv_d);
         let fd = u.lin.scale(inv_d);
         let (n, f) = (&u.ang, &u.lin);
-        let a = &mut self.a;
-        a.xx = nd.x.neg_mul_add(n.x, a.xx);
-        a.xy = nd.x.neg_mul_add(n.y, a.xy);
-        a.xz = nd.x.neg_mul_add(n.z, a.xz);
-        a.yy = nd.y.neg_mul_add(n.y, a.yy);
-        a.yz = nd.y.neg_mul_add(n.z, a.yz);
-        a.zz = nd.z.neg_mul_add(n.z, a.zz);
         for i in 0..3 {
-            let ndi = nd.get(i);
+            let (ndi, fdi) = (nd.get(i), fd.get(i));
             for j in 0..3 {
-                self.h.m[i][j] = ndi.neg_mul_add(f.get(j), self.h.m[i][j]);
+                self.a.m[i][j] -= ndi * n.get(j);
+                self.h.m[i][j] -= ndi * f.get(j);
+                self.m.m[i][j] -= fdi * f.get(j);
             }
         }
-        let m = &mut self.m;
-        m.xx = fd.x.neg_mul_add(f.x, m.xx);
-        m.xy = fd.x.neg_mul_add(f.y, m.xy);
-        m.xz = fd.x.neg_mul_add(f.z, m.xz);
-        m.yy = fd.y.neg_mul_add(f.y, m.yy);
-        m.yz = fd.y.neg_mul_add(f.z, m.yz);
-        m.zz = fd.z.neg_mul_add(f.z, m.zz);
     }
 
     /// `Xᵀ I X` for `x = B_X_A`: with the blocks rotated (`A' = EᵀAE`, …) and `R = [r]×`,
-    /// `M_A = M'`, `H_A = H' + R M'`, `A_A = A' − H'R − (H'R)ᵀ − R M' R`.
+    /// `M_A = M'`, `H_A = H' + R M'`, `A_A = A' − H'R − (H'R)ᵀ − R M' R` (the scalar
+    /// `transform_to_parent`, operation by operation).
     #[inline(always)]
     pub fn transform_to_parent(&self, fo: Form, x: &XL<L>) -> AbL<L> {
         let sh = fo.rot;
-        let a = x.congruence_sym(sh, &self.a);
-        let h = x.congruence(sh, &self.h);
-        let m = x.congruence_sym(sh, &self.m);
+        let a = x.congruence_sym_x(sh, &self.a);
+        let h = x.congruence_x(sh, &self.h);
+        let m = x.congruence_sym_x(sh, &self.m);
         if fo.r0 {
             return AbL { a, h, m };
         }
         let r = &x.r;
-        // Rows of H'R: row_i(H') × r. Columns of RM': r × row_j(M').
-        let hr = [h.row(0).cross(r), h.row(1).cross(r), h.row(2).cross(r)];
-        let rm = M3::from_cols([r.cross(&m.row(0)), r.cross(&m.row(1)), r.cross(&m.row(2))]);
-        // Rows of RM'R: row_i(RM') × r (symmetric: only the upper triangle is needed).
-        let rmr0 = rm.row(0).cross(r);
-        let rmr1 = rm.row(1).cross(r);
-        let rmr2z = {
-            let w = rm.row(2);
-            w.x.mul_sub(r.y, w.y * r.x)
-        };
+        // Rows of H'R: row_i(H') × r. Columns of RM': r × col_j(M').
+        let hr = M3::from_rows([
+            h.row(0).cross_x(r),
+            h.row(1).cross_x(r),
+            h.row(2).cross_x(r),
+        ]);
+        let rm = M3::from_cols([
+            r.cross_x(&m.col(0)),
+            r.cross_x(&m.col(1)),
+            r.cross_x(&m.col(2)),
+        ]);
+        // Rows of RM'R: row_i(RM') × r (only the diagonal and above are used).
+        let rmr = [
+            rm.row(0).cross_x(r),
+            rm.row(1).cross_x(r),
+            rm.row(2).cross_x(r),
+        ];
+        let s = |i: usize, j: usize| a.m[i][j] - hr.m[i][j] - hr.m[j][i] - rmr[i].get(j);
+        let (s00, s01, s02, s11, s12, s22) = (s(0, 0), s(0, 1), s(0, 2), s(1, 1), s(1, 2), s(2, 2));
         AbL {
-            a: S3 {
-                xx: a_entry(a.xx, hr[0].x, hr[0].x, rmr0.x),
-                xy: a_entry(a.xy, hr[0].y, hr[1].x, rmr0.y),
-                xz: a_entry(a.xz, hr[0].z, hr[2].x, rmr0.z),
-                yy: a_entry(a.yy, hr[1].y, hr[1].y, rmr1.y),
-                yz: a_entry(a.yz, hr[1].z, hr[2].y, rmr1.z),
-                zz: a_entry(a.zz, hr[2].z, hr[2].z, rmr2z),
+            a: M3 {
+                m: [[s00, s01, s02], [s01, s11, s12], [s02, s12, s22]],
             },
-            h: M3 {
-                m: [
-                    [
-                        h.m[0][0] + rm.m[0][0],
-                        h.m[0][1] + rm.m[0][1],
-                        h.m[0][2] + rm.m[0][2],
-                    ],
-                    [
-                        h.m[1][0] + rm.m[1][0],
-                        h.m[1][1] + rm.m[1][1],
-                        h.m[1][2] + rm.m[1][2],
-                    ],
-                    [
-                        h.m[2][0] + rm.m[2][0],
-                        h.m[2][1] + rm.m[2][1],
-                        h.m[2][2] + rm.m[2][2],
-                    ],
-                ],
-            },
+            h: h.add(&rm),
             m,
         }
     }
 
     #[inline(always)]
     pub fn add_assign(&mut self, o: &AbL<L>) {
-        self.a.add_assign(&o.a);
-        for i in 0..3 {
-            for j in 0..3 {
-                self.h.m[i][j] += o.h.m[i][j];
-            }
-        }
-        self.m.add_assign(&o.m);
+        self.a = self.a.add(&o.a);
+        self.h = self.h.add(&o.h);
+        self.m = self.m.add(&o.m);
     }
 }

@@ -1,7 +1,10 @@
-//! `sin` and `cos` of every lane at once.
+//! `sin` and `cos`, evaluated the same way everywhere: per call for the joints of one
+//! configuration ([`crate::algorithms`]' `update_sin_cos`, 4 joints per AVX register) and in the
+//! lanes of the batch kernels (one sample per lane), so that both paths see bit-identical
+//! `(sin q, cos q)`.
 //!
-//! The scalar `f64::sin_cos` costs two libm calls (~10–20 ns each); 23 joints × 2 calls per
-//! sample would take most of the lane RNEA's time. This is a vectorisable replacement:
+//! The scalar `f64::sin_cos` costs two libm calls (~10–20 ns each); 23 joints × 2 calls would
+//! take a large share of a ~1 µs RNEA. This is a vectorisable replacement:
 //!
 //! 1. **Range reduction** (Cody–Waite): `k = round(x · 2/π)`, `r = x − k·π/2` with π/2 split
 //!    into three doubles `P1 + P2 + P3` (each the rounded remainder of the previous), the
@@ -17,11 +20,19 @@
 //!    f64), `sin x = ±((1−a)·sin r + a·cos r)`, `cos x = ±((1−a)·cos r − a·sin r)`, sign
 //!    `1 − 2b`; one of each pair of products is exactly zero, so the selection is exact.
 //!
-//! Lanes with `|x| > 1e5`, ±∞ (or a group containing one) go through the scalar
-//! `f64::sin_cos`; NaN propagates through the polynomial to NaN, as in libm.
-use super::lane::Lane;
+//! **One rounding sequence on every machine.** The evaluation ([`kernel`]) is written once,
+//! generic over [`Real`]: AVX2 + FMA lanes, or a plain `f64` whose `mul_add` is
+//! `f64::mul_add`. Every step is an IEEE-754 operation with a single correct rounding (add,
+//! sub, mul, fused multiply–add, round-to-nearest-even, floor, negation), so the scalar form
+//! gives the same bits as the vector one: on CPUs without FMA it is slow (`f64::mul_add` is then
+//! a software `fma`) but identical.
+//!
+//! Arguments with `|x| > 1e5` and ±∞ go through libm's `sin` and `cos`, lane by lane (the other
+//! lanes of a group keep the polynomial, so the result of an argument never depends on its
+//! neighbours); NaN propagates through the polynomial to NaN, as in libm. `sin(±0) = +0`.
+use core::ops::{Add, Mul, Neg, Sub};
 
-/// Largest |x| handled by the vector path.
+/// Largest |x| handled by the polynomial.
 const LIMIT: f64 = 1e5;
 
 const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
@@ -48,18 +59,80 @@ const C12: f64 = 1.0 / 479_001_600.0;
 const C14: f64 = -1.0 / 87_178_291_200.0;
 const C16: f64 = 1.0 / 20_922_789_888_000.0;
 
-/// `(sin x, cos x)` of every lane.
-#[inline(always)]
-pub(crate) fn sin_cos<L: Lane>(x: L) -> (L, L) {
-    if x.any_abs_gt(LIMIT) {
-        return sin_cos_scalar(x);
+/// The operations of [`kernel`], each a single correctly rounded IEEE-754 operation: a lane
+/// type (AVX2 + FMA) or a plain `f64`.
+pub(crate) trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// `self · b + c` with one rounding.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self · b` with one rounding.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// Round to the nearest integer, ties to even.
+    fn round_even(self) -> Self;
+    /// Round towards −∞.
+    fn floor(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
     }
-    let k = (x * L::splat(FRAC_2_PI)).round();
-    let r = k.neg_mul_add(L::splat(P1), x);
-    let r = k.neg_mul_add(L::splat(P2), r);
-    let r = k.neg_mul_add(L::splat(P3), r);
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f64::mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        // −(a·b) + c = (−a)·b + c exactly, so one rounding of the same value.
+        f64::mul_add(-self, b, c)
+    }
+    #[inline(always)]
+    fn round_even(self) -> Self {
+        f64::round_ties_even(self)
+    }
+    #[inline(always)]
+    fn floor(self) -> Self {
+        f64::floor(self)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<L: super::lane::Lane> Real for L {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        <L as super::lane::Lane>::splat(x)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        <L as super::lane::Lane>::mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        <L as super::lane::Lane>::neg_mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn round_even(self) -> Self {
+        <L as super::lane::Lane>::round(self)
+    }
+    #[inline(always)]
+    fn floor(self) -> Self {
+        <L as super::lane::Lane>::floor(self)
+    }
+}
+
+/// `(sin x, cos x)` by the polynomial (meaningful for `|x| ≤ 1e5`; NaN gives NaN).
+#[inline(always)]
+pub(crate) fn kernel<T: Real>(x: T) -> (T, T) {
+    let c = T::splat;
+    let k = (x * c(FRAC_2_PI)).round_even();
+    let r = k.neg_mul_add(c(P1), x);
+    let r = k.neg_mul_add(c(P2), r);
+    let r = k.neg_mul_add(c(P3), r);
     let z = r * r;
-    let c = L::splat;
     let ps = c(S17).mul_add(z, c(S15));
     let ps = ps.mul_add(z, c(S13));
     let ps = ps.mul_add(z, c(S11));
@@ -87,25 +160,76 @@ pub(crate) fn sin_cos<L: Lane>(x: L) -> (L, L) {
     (sign * s, sign * co)
 }
 
+/// `(sin x, cos x)` of one `f64`, bit-identical to a lane of [`sin_cos`].
+#[inline(always)]
+pub(crate) fn sin_cos_f64(x: f64) -> (f64, f64) {
+    if x.abs() > LIMIT {
+        return (x.sin(), x.cos());
+    }
+    kernel(x)
+}
+
+/// `(sin x, cos x)` of every lane.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn sin_cos<L: super::lane::Lane>(x: L) -> (L, L) {
+    let (s, c) = kernel(x);
+    if x.any_abs_gt(LIMIT) {
+        return fix_large(x, s, c);
+    }
+    (s, c)
+}
+
+/// The lanes of `x` beyond the polynomial's range by libm, the others kept.
+#[cfg(target_arch = "x86_64")]
 #[cold]
 #[inline(never)]
-fn sin_cos_scalar<L: Lane>(x: L) -> (L, L) {
+fn fix_large<L: super::lane::Lane>(x: L, s: L, c: L) -> (L, L) {
+    let pick = |l: usize, poly: L, f: fn(f64) -> f64| {
+        let xl = x.lane(l);
+        if xl.abs() > LIMIT {
+            f(xl)
+        } else {
+            poly.lane(l)
+        }
+    };
     (
-        L::from_fn(|l| x.lane(l).sin()),
-        L::from_fn(|l| x.lane(l).cos()),
+        L::from_fn(|l| pick(l, s, f64::sin)),
+        L::from_fn(|l| pick(l, c, f64::cos)),
     )
+}
+
+/// `out[i] = (sin q[i], cos q[i])`, four at a time in AVX registers (the tail padded).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub(crate) unsafe fn sin_cos_slice_avx2(q: &[f64], out: &mut [(f64, f64)]) {
+    use super::lane::{F64x4, Lane};
+    let n = q.len().min(out.len());
+    let (q, out) = (&q[..n], &mut out[..n]);
+    let mut qs = q.chunks_exact(4);
+    let mut os = out.chunks_exact_mut(4);
+    for (x, o) in (&mut qs).zip(&mut os) {
+        let (s, c) = sin_cos(F64x4::from_fn(|l| x[l]));
+        for (l, o) in o.iter_mut().enumerate() {
+            *o = (s.lane(l), c.lane(l));
+        }
+    }
+    let (x, o) = (qs.remainder(), os.into_remainder());
+    if !x.is_empty() {
+        let v = F64x4::from_fn(|l| x.get(l).copied().unwrap_or(0.0));
+        let (s, c) = sin_cos(v);
+        for (l, o) in o.iter_mut().enumerate() {
+            *o = (s.lane(l), c.lane(l));
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
-    use crate::simd::lane::{F64x4, Lane};
-
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn four(x: [f64; 4]) -> [(f64, f64); 4] {
-        let (s, c) = sin_cos(F64x4::from_fn(|l| x[l]));
-        [0, 1, 2, 3].map(|l| (s.lane(l), c.lane(l)))
-    }
+    use super::{sin_cos_f64, LIMIT};
 
     /// One unit in the last place of `y`.
     fn ulp(y: f64) -> f64 {
@@ -113,8 +237,8 @@ mod tests {
         f64::from_bits(y.to_bits() + 1) - y
     }
 
-    /// Arguments: dense on [−4π, 4π], sparse up to the vector range's limit, and next to
-    /// multiples of π/2, where the reduced argument is smallest.
+    /// Arguments: dense on [−4π, 4π], sparse up to the polynomial's limit, next to multiples
+    /// of π/2 (where the reduced argument is smallest), and special values.
     fn arguments() -> Vec<f64> {
         let mut xs = Vec::new();
         let mut rng = crate::random::Rng::new(11);
@@ -133,57 +257,178 @@ mod tests {
             xs.extend([x, up, down, -x, -up, -down]);
         }
         xs.extend([0.0, -0.0, 1e-300, -1e-300, 5e-324, 1e5, -1e5]);
-        while xs.len() % 4 != 0 {
-            xs.push(0.5);
-        }
+        xs.resize(xs.len().div_ceil(8) * 8, 0.5);
         xs
     }
 
-    #[test]
-    fn sin_cos_agree_with_libm_to_an_ulp() {
-        if !crate::simd::lanes_supported() {
-            return;
-        }
+    /// Worst error against libm: (in ulps of the result where |result| ≥ 1e−3, in ulps of 1
+    /// near the zeros of sin and cos, where the result is the reduced argument).
+    fn worst_error(xs: &[f64], mut f: impl FnMut(f64) -> (f64, f64)) -> (f64, f64) {
         let (mut worst, mut worst_abs) = (0.0f64, 0.0f64);
-        for x in arguments().chunks_exact(4) {
-            let x = [x[0], x[1], x[2], x[3]];
-            // SAFETY: AVX2 and FMA were detected.
-            let got = unsafe { four(x) };
-            for (xi, (s, c)) in x.iter().zip(got) {
-                for (a, b) in [(s, xi.sin()), (c, xi.cos())] {
-                    let err = (a - b).abs();
-                    if b.abs() >= 1e-3 {
-                        // Relative to the result: at most one ulp.
-                        worst = worst.max(err / ulp(b));
-                    } else {
-                        // Near a zero of sin or cos the result is the reduced argument, exact
-                        // to about an ulp of the argument's reduction.
-                        worst_abs = worst_abs.max(err / ulp(1.0));
+        for &x in xs {
+            let (s, c) = f(x);
+            for (a, b) in [(s, x.sin()), (c, x.cos())] {
+                let err = (a - b).abs();
+                if b.abs() >= 1e-3 {
+                    worst = worst.max(err / ulp(b));
+                } else {
+                    worst_abs = worst_abs.max(err / ulp(1.0));
+                }
+            }
+        }
+        (worst, worst_abs)
+    }
+
+    #[test]
+    fn scalar_polynomial_agrees_with_libm_to_an_ulp() {
+        let (worst, worst_abs) = worst_error(&arguments(), sin_cos_f64);
+        eprintln!("scalar: worst error {worst} ulp, near zeros {worst_abs} ulp(1)");
+        assert!(worst <= 1.0, "worst error {worst} ulp");
+        assert!(worst_abs <= 0.01, "near zeros {worst_abs} ulp(1)");
+    }
+
+    #[test]
+    fn scalar_large_and_special_arguments() {
+        for x in [2e5, -3e7, 1e300, LIMIT * (1.0 + f64::EPSILON)] {
+            assert_eq!(sin_cos_f64(x), (x.sin(), x.cos()));
+        }
+        for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let (s, c) = sin_cos_f64(x);
+            assert!(s.is_nan() && c.is_nan(), "{x}");
+        }
+        assert_eq!(sin_cos_f64(0.0), (0.0, 1.0));
+    }
+
+    /// The update of a whole configuration through the dispatcher, whatever the CPU.
+    #[test]
+    fn slice_matches_the_scalar_polynomial_bit_for_bit() {
+        let xs = arguments();
+        for len in [0, 1, 3, 4, 5, 8, 23, 26, 34, 1000] {
+            let q = &xs[xs.len() - len..];
+            let mut out = vec![(f64::NAN, f64::NAN); len + 1];
+            crate::simd::sin_cos_slice(q, &mut out);
+            for (x, got) in q.iter().zip(&out) {
+                let want = sin_cos_f64(*x);
+                assert_eq!(got.0.to_bits(), want.0.to_bits(), "sin {x}");
+                assert_eq!(got.1.to_bits(), want.1.to_bits(), "cos {x}");
+            }
+            // Nothing past the configuration is written.
+            assert!(out[len].0.is_nan());
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    mod lanes {
+        use super::super::{sin_cos, sin_cos_f64};
+        use super::{arguments, worst_error};
+        use crate::simd::lane::{F64x4, F64x8, Lane};
+
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn four(x: [f64; 4]) -> [(f64, f64); 4] {
+            let (s, c) = sin_cos(F64x4::from_fn(|l| x[l]));
+            [0, 1, 2, 3].map(|l| (s.lane(l), c.lane(l)))
+        }
+
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn eight(x: &[f64]) -> Vec<(f64, f64)> {
+            let (s, c) = sin_cos(F64x8::from_fn(|l| x[l]));
+            (0..8).map(|l| (s.lane(l), c.lane(l))).collect()
+        }
+
+        /// Bits of a result, with every NaN the same.
+        fn bits(v: f64) -> u64 {
+            if v.is_nan() {
+                f64::NAN.to_bits()
+            } else {
+                v.to_bits()
+            }
+        }
+
+        fn special() -> Vec<f64> {
+            let mut xs = arguments();
+            xs.extend([
+                2e5,
+                -2e5,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+                1.0,
+                -3.0,
+                1e300,
+            ]);
+            xs
+        }
+
+        #[test]
+        fn lanes_agree_with_libm_to_an_ulp() {
+            if !crate::simd::lanes_supported() {
+                return;
+            }
+            let xs = arguments();
+            let mut got = Vec::with_capacity(xs.len());
+            for x in xs.chunks_exact(4) {
+                // SAFETY: AVX2 and FMA were detected.
+                got.extend(unsafe { four([x[0], x[1], x[2], x[3]]) });
+            }
+            let (worst, worst_abs) = {
+                let mut it = got.iter();
+                worst_error(&xs, |_| *it.next().unwrap())
+            };
+            eprintln!("lanes: worst error {worst} ulp, near zeros {worst_abs} ulp(1)");
+            assert!(worst <= 1.0, "worst error {worst} ulp");
+            assert!(worst_abs <= 0.01, "near zeros {worst_abs} ulp(1)");
+        }
+
+        /// Both lane widths and the scalar form give the same bits, lane by lane, including
+        /// groups that mix large, infinite and NaN arguments with ordinary ones.
+        #[test]
+        fn lanes_and_scalar_are_bit_identical() {
+            if !crate::simd::lanes_supported() {
+                return;
+            }
+            let mut xs = special();
+            // Mix the special values into otherwise ordinary groups.
+            let mut rng = crate::random::Rng::new(5);
+            for i in 0..xs.len() {
+                let j = (rng.range(0.0, xs.len() as f64) as usize).min(xs.len() - 1);
+                xs.swap(i, j);
+            }
+            xs.resize(xs.len().div_ceil(8) * 8, 0.25);
+            for x in xs.chunks_exact(8) {
+                // SAFETY: AVX2 and FMA were detected.
+                let (lo, hi, w8) = unsafe {
+                    (
+                        four([x[0], x[1], x[2], x[3]]),
+                        four([x[4], x[5], x[6], x[7]]),
+                        eight(x),
+                    )
+                };
+                for (l, &xl) in x.iter().enumerate() {
+                    let want = sin_cos_f64(xl);
+                    let w4 = if l < 4 { lo[l] } else { hi[l - 4] };
+                    for got in [w4, w8[l]] {
+                        assert_eq!(bits(got.0), bits(want.0), "sin {xl}");
+                        assert_eq!(bits(got.1), bits(want.1), "cos {xl}");
                     }
                 }
             }
         }
-        eprintln!("worst error {worst} ulp, near zeros {worst_abs} ulp(1)");
-        assert!(worst <= 1.0, "worst error {worst} ulp");
-        assert!(
-            worst_abs <= 0.01,
-            "worst error near zeros {worst_abs} ulp(1)"
-        );
-    }
 
-    #[test]
-    fn large_and_special_arguments_use_libm() {
-        if !crate::simd::lanes_supported() {
-            return;
+        #[test]
+        fn large_and_special_arguments_use_libm() {
+            if !crate::simd::lanes_supported() {
+                return;
+            }
+            // SAFETY: AVX2 and FMA were detected.
+            let got = unsafe { four([2e5, f64::INFINITY, f64::NAN, 1.0]) };
+            assert_eq!(got[0], (2e5f64.sin(), 2e5f64.cos()));
+            assert!(got[1].0.is_nan() && got[1].1.is_nan());
+            assert!(got[2].0.is_nan() && got[2].1.is_nan());
+            // The ordinary lane of a group with large ones keeps the polynomial.
+            assert_eq!(got[3], sin_cos_f64(1.0));
+            // NaN alone stays on the vector path and still gives NaN.
+            let got = unsafe { four([f64::NAN, 0.5, -0.5, 3.0]) };
+            assert!(got[0].0.is_nan() && got[0].1.is_nan());
         }
-        // SAFETY: AVX2 and FMA were detected.
-        let got = unsafe { four([2e5, f64::INFINITY, f64::NAN, 1.0]) };
-        assert_eq!(got[0], (2e5f64.sin(), 2e5f64.cos()));
-        assert!(got[1].0.is_nan() && got[1].1.is_nan());
-        assert!(got[2].0.is_nan() && got[2].1.is_nan());
-        assert_eq!(got[3], (1.0f64.sin(), 1.0f64.cos()));
-        // NaN alone stays on the vector path and still gives NaN.
-        let got = unsafe { four([f64::NAN, 0.5, -0.5, 3.0]) };
-        assert!(got[0].0.is_nan() && got[0].1.is_nan());
     }
 }
