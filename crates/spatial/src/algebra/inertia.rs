@@ -106,24 +106,18 @@ impl Inertia {
         ib: &Matrix3<f64>,
         r: &Vector3<f64>,
     ) -> Inertia {
-        // −[r]×[h']× − [h' + m r]×[r]× = −(h' rᵀ + r h'ᵀ) − m r rᵀ + (2 r·h' + m r·r) 1,
+        // −[r]×[h']× − [h' + m r]×[r]× = −(w rᵀ + r wᵀ) + 2 (r·w) 1 with w = h' + (m/2) r,
         // using [a]×[b]× = b aᵀ − (a·b) 1.
-        let d = 2.0 * r.dot(&hp) + m * r.dot(r);
-        let sym = |i: usize, j: usize| -> f64 {
-            let base = ib[(i, j)] - hp[i] * r[j] - r[i] * hp[j] - m * r[i] * r[j];
-            if i == j {
-                base + d
-            } else {
-                base
-            }
-        };
+        let w = hp + r * (0.5 * m);
+        let d = 2.0 * r.dot(&w);
+        let sym = |i: usize, j: usize| ib[(i, j)] - (w[i] * r[j] + r[i] * w[j]);
         let (a, b, c, dd, ee, f) = (
-            sym(0, 0),
+            sym(0, 0) + d,
             sym(0, 1),
             sym(0, 2),
-            sym(1, 1),
+            sym(1, 1) + d,
             sym(1, 2),
-            sym(2, 2),
+            sym(2, 2) + d,
         );
         Inertia::new(m, hp + r * m, Matrix3::new(a, b, c, b, dd, ee, c, ee, f))
     }

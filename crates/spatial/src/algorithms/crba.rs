@@ -8,13 +8,14 @@
 //!                 j = i; while λ(j) ≠ 0: F = X_up,jᵀ F, j = λ(j), H_ij = H_ji = S_jᵀ F
 //!                 I^c_λ(i) += X_up,iᵀ I^c_i X_up,i
 //! ```
-//! This implementation evaluates the same sums in world (root-frame) coordinates, where the
-//! transform chain `X_up,jᵀ … F` disappears: with `⁰T_i` the world pose of body i,
-//! `S_i` and `I_i` expressed in world coordinates, `I^c_i = Σ_{k ∈ subtree(i)} I_k` is a plain
-//! sum, and `H_kj = S_jᵀ (I^c_k S_k)` for every k in the subtree of j. Bodies are numbered depth
-//! first, so that subtree is the contiguous range `j..subtree_end(j)`: column j of H is one
-//! sweep of 6-term dot products over `F_k = I^c_k S_k` stored by component, which the compiler
-//! vectorises, instead of a chain of dependent transforms per entry.
+//! This implementation removes the transform chain `X_up,jᵀ … F`: the composite inertias are
+//! accumulated in body coordinates as in the table, but `F_k = I^c_k S_k` and every `S_j` are
+//! taken once to world (root-frame) coordinates, where `H_kj = S_jᵀ F_k` for k and each of its
+//! ancestors j is an independent 6-term dot product (`Model::ancestors`), not a dependent chain
+//! of transforms per entry. The body frames are the canonical ones of `CanonicalBody` (H does
+//! not depend on them): for HOAP-3 every joint is then a rotation about a coordinate axis with
+//! no placement rotation, so a child's world rotation turns two columns of its parent's and the
+//! inertia congruence `X_upᵀ I X_up` turns one plane (axis-specialised code below).
 //!
 //! Entries `H_ij` with neither of i, j an ancestor of the other are zero (branch-induced
 //! sparsity) and are never written.
@@ -196,41 +197,34 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
                 *data.composite.get_unchecked_mut(p) += up;
             }
         }
-        // H_kj = S_jᵀ F_k for k in the subtree of j (k = j..end, contiguous in depth-first
-        // order): column j of H below the diagonal, then mirrored into row j.
+        // H_kj = H_jk = S_jᵀ F_k for j = k and the ancestors of k (Model::ancestors).
         let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
         let [f0, f1, f2, f3, f4, f5] = &data.crba_force;
-        for j in 0..n {
-            let s = data.world_subspace.get_unchecked(j);
-            let end = *model.subtree_end.get_unchecked(j);
-            subspace_dot_forces(
-                h.get_unchecked_mut(j * n + j..j * n + end),
-                s,
-                [
-                    f0.get_unchecked(j..end),
-                    f1.get_unchecked(j..end),
-                    f2.get_unchecked(j..end),
-                    f3.get_unchecked(j..end),
-                    f4.get_unchecked(j..end),
-                    f5.get_unchecked(j..end),
-                ],
-            );
-            for k in j + 1..end {
-                *h.get_unchecked_mut(k * n + j) = *h.get_unchecked(j * n + k);
+        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
+        for k in 0..n {
+            let f = [
+                *f0.get_unchecked(k),
+                *f1.get_unchecked(k),
+                *f2.get_unchecked(k),
+                *f3.get_unchecked(k),
+                *f4.get_unchecked(k),
+                *f5.get_unchecked(k),
+            ];
+            let dot = |s: &crate::algebra::Motion| {
+                s.angular.x * f[0]
+                    + s.angular.y * f[1]
+                    + s.angular.z * f[2]
+                    + s.linear.x * f[3]
+                    + s.linear.y * f[4]
+                    + s.linear.z * f[5]
+            };
+            *h.get_unchecked_mut(k * n + k) = dot(data.world_subspace.get_unchecked(k));
+            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                let j = *anc.get_unchecked(u);
+                let v = dot(data.world_subspace.get_unchecked(j));
+                *h.get_unchecked_mut(j * n + k) = v;
+                *h.get_unchecked_mut(k * n + j) = v;
             }
         }
-    }
-}
-
-/// `out[k] = sᵀ F_k` for the forces stored by component (`forces[c][k]`), every slice of the
-/// same length: six multiply-adds per entry, four or eight entries per vector instruction.
-#[inline(always)]
-fn subspace_dot_forces(out: &mut [f64], s: &crate::algebra::Motion, forces: [&[f64]; 6]) {
-    let len = out.len();
-    let [f0, f1, f2, f3, f4, f5] = forces.map(|f| &f[..len]);
-    let (s0, s1, s2) = (s.angular.x, s.angular.y, s.angular.z);
-    let (s3, s4, s5) = (s.linear.x, s.linear.y, s.linear.z);
-    for k in 0..len {
-        out[k] = s0 * f0[k] + s1 * f1[k] + s2 * f2[k] + s3 * f3[k] + s4 * f4[k] + s5 * f5[k];
     }
 }
