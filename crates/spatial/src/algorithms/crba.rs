@@ -166,11 +166,13 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
         }
         // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
         // added; F_i = I^c_i S_i goes to world coordinates; then I^c_i moves to the parent.
+        let composite = data.composite.as_mut_ptr();
         for i in (0..n).rev() {
             let b = model.canonical.get_unchecked(i);
-            let ic = *data.composite.get_unchecked(i);
+            // A reference, not a copy: the only write below goes to the parent's entry (p < i).
+            let ic = &*composite.add(i);
             let local = match b.coordinate_revolute {
-                Some((k, sigma)) => by_axis!(k, times_subspace(&ic, sigma)),
+                Some((k, sigma)) => by_axis!(k, times_subspace(ic, sigma)),
                 None => ic.mul_motion(&b.joint.motion(1.0)),
             };
             let pose = data.crba_pose.get_unchecked(i);
@@ -186,7 +188,7 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
                 let (s, c) = *data.sin_cos.get_unchecked(i);
                 let r = &b.placement.translation;
                 let up = match b.coordinate_revolute {
-                    Some((k, sigma)) => by_axis!(k, to_parent(&ic, r, sigma * s, c)),
+                    Some((k, sigma)) => by_axis!(k, to_parent(ic, r, sigma * s, c)),
                     None => ic.transform_to_parent(&b.joint.transform_sin_cos(
                         *q.get_unchecked(i),
                         s,
@@ -194,7 +196,7 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
                         &b.placement,
                     )),
                 };
-                *data.composite.get_unchecked_mut(p) += up;
+                *composite.add(p) += up;
             }
         }
         // H_kj = H_jk = S_jᵀ F_k for j = k and the ancestors of k (Model::ancestors).
