@@ -12,7 +12,9 @@ use nalgebra::DMatrix;
 /// body coordinates unless said otherwise.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// `X_up[i] = ⁱX_λ(i)`: parent body frame → body frame at the last configuration.
+    /// `X_up[i] = ⁱX_λ(i)`: parent body frame → body frame, at the configuration of the last
+    /// call that computes it (RNEA and its variants, ABA, forward kinematics; the CRBA works on
+    /// its own canonical frames and leaves it alone).
     pub x_up: Vec<Transform>,
     /// Body spatial velocities `v_i` (body coordinates).
     pub v: Vec<Motion>,

@@ -286,3 +286,84 @@ fn jacobian_matches_finite_differences_of_kinematics() {
         }
     }
 }
+
+/// Trees whose placements mix the identity, signed axis permutations (exact and within
+/// rounding, as URDF quarter turns give) and general rotations, with ±x/±y/±z, general,
+/// revolute and prismatic joints: the CRBA's canonical body frames (which absorb the
+/// permutations) against H's columns from the RNEA, `H e_j = RNEA(q, 0, e_j) − RNEA(q, 0, 0)`.
+#[test]
+fn crba_on_quarter_turn_placements_matches_rnea_columns() {
+    use nalgebra::{Matrix3, Vector3};
+    use spatial::model::{rotation_about, BodySpec, ModelBuilder};
+    use spatial::random::random_inertia;
+    use spatial::{Joint, JointLimits, Transform};
+    let quarter = |rng: &mut Rng| {
+        // A random signed permutation from three quarter turns, with rounding as from rpy.
+        let mut r = Matrix3::identity();
+        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            let turns = rng.below(4) as f64;
+            r *= rotation_about(&axis, turns * core::f64::consts::FRAC_PI_2);
+        }
+        r
+    };
+    let mut worst = 0.0f64;
+    for seed in 0..60u64 {
+        let mut rng = Rng::new(1000 + seed);
+        let n = 2 + rng.below(20);
+        let mut builder = ModelBuilder::new("base").root_inertia(random_inertia(&mut rng));
+        for i in 0..n {
+            let parent = if i == 0 || rng.uniform() < 0.3 {
+                "base".to_string()
+            } else {
+                format!("b{}", rng.below(i))
+            };
+            let rotation = match rng.below(4) {
+                0 => Matrix3::identity(),
+                1 | 2 => quarter(&mut rng),
+                _ => rotation_about(&rng.vector3(1.0).normalize(), rng.range(-3.0, 3.0)),
+            };
+            let mut axis = Vector3::zeros();
+            if rng.uniform() < 0.8 {
+                axis[rng.below(3)] = if rng.uniform() < 0.5 { 1.0 } else { -1.0 };
+            } else {
+                axis = rng.vector3(1.0);
+            }
+            let joint = if rng.uniform() < 0.15 {
+                Joint::prismatic(axis).unwrap()
+            } else {
+                Joint::revolute(axis).unwrap()
+            };
+            builder.push_body(BodySpec {
+                name: format!("b{i}"),
+                joint_name: format!("j{i}"),
+                joint,
+                parent,
+                placement: Transform::from_pose(&rotation, &rng.vector3(0.3)),
+                inertia: random_inertia(&mut rng),
+                limits: JointLimits::default(),
+            });
+        }
+        let model = builder.build().unwrap();
+        let mut data = Data::new(&model);
+        let (q, _, _) = random_state(&mut rng, n);
+        let h = crba(&model, &mut data, &q).clone();
+        let zero = vec![0.0; n];
+        let bias = rnea(&model, &mut data, &q, &zero, &zero, None).to_vec();
+        let mut columns = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let mut e = zero.clone();
+            e[j] = 1.0;
+            let tau = rnea(&model, &mut data, &q, &zero, &e, None);
+            for i in 0..n {
+                columns[(i, j)] = tau[i] - bias[i];
+            }
+        }
+        let e = rel_err_mat(&h, &columns);
+        worst = worst.max(e);
+        assert!(
+            e < 1e-12,
+            "seed {seed}: CRBA differs from the RNEA columns by {e:e}"
+        );
+    }
+    eprintln!("worst CRBA vs RNEA columns on quarter-turn trees: {worst:e}");
+}
