@@ -1,5 +1,5 @@
 //! Rigid-body spatial inertia stored as (mass, first moment, rotational inertia).
-use super::{skew, Force, Motion, Pose, Transform};
+use super::{skew, Force, Motion, Transform};
 use core::ops::{Add, AddAssign};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -83,18 +83,6 @@ impl Inertia {
         let hp = e.tr_mul(&self.first_moment);
         let ib = congruence_sym(e, &self.rotational);
         Self::shifted(self.mass, hp, &ib, &x.translation)
-    }
-
-    /// The inertia in reference coordinates of a body whose frame sits at `pose` (e.g. the world
-    /// pose of a body, for the world-frame CRBA): with `R = pose.rotation`, `p =
-    /// pose.translation`, `h' = R h`, `Ī' = R Ī Rᵀ`, then the shift by `p` as in
-    /// [`Inertia::transform_to_parent`] (the same result as with `x = pose.to_transform()`).
-    #[inline(always)]
-    pub fn to_reference(&self, pose: &Pose) -> Inertia {
-        let rt = pose.rotation.transpose();
-        let hp = pose.rotation * self.first_moment;
-        let ib = congruence_sym(&rt, &self.rotational);
-        Self::shifted(self.mass, hp, &ib, &pose.translation)
     }
 
     /// `(m, h', Ī')` of a body whose origin is at `r` (rotated moments already), about the

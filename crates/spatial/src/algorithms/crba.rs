@@ -130,7 +130,7 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
             && data.sin_cos.len() == n
             && data.crba_pose.len() == n
             && data.world_subspace.len() == n
-            && data.crba_force.iter().all(|f| f.len() == n)
+            && data.crba_force.len() == n
             && data.mass_matrix.len() == n * n
             && model.parents.len() == n
             && model.subtree_end.len() == n
@@ -178,10 +178,7 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
             let pose = data.crba_pose.get_unchecked(i);
             let lin = pose.rotation * local.linear;
             let ang = pose.rotation * local.angular + pose.translation.cross(&lin);
-            let parts = [ang.x, ang.y, ang.z, lin.x, lin.y, lin.z];
-            for (column, value) in data.crba_force.iter_mut().zip(parts) {
-                *column.get_unchecked_mut(i) = value;
-            }
+            *data.crba_force.get_unchecked_mut(i) = Force::new(ang, lin);
             *data.world_subspace.get_unchecked_mut(i) = b.joint.subspace_at(pose);
             let p = *model.parents.get_unchecked(i);
             if p != NONE {
@@ -201,25 +198,10 @@ fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
         }
         // H_kj = H_jk = S_jᵀ F_k for j = k and the ancestors of k (Model::ancestors).
         let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
-        let [f0, f1, f2, f3, f4, f5] = &data.crba_force;
         let (anc, off) = (&model.ancestors, &model.ancestor_offset);
         for k in 0..n {
-            let f = [
-                *f0.get_unchecked(k),
-                *f1.get_unchecked(k),
-                *f2.get_unchecked(k),
-                *f3.get_unchecked(k),
-                *f4.get_unchecked(k),
-                *f5.get_unchecked(k),
-            ];
-            let dot = |s: &crate::algebra::Motion| {
-                s.angular.x * f[0]
-                    + s.angular.y * f[1]
-                    + s.angular.z * f[2]
-                    + s.linear.x * f[3]
-                    + s.linear.y * f[4]
-                    + s.linear.z * f[5]
-            };
+            let f = data.crba_force.get_unchecked(k);
+            let dot = |s: &crate::algebra::Motion| s.dot(f);
             *h.get_unchecked_mut(k * n + k) = dot(data.world_subspace.get_unchecked(k));
             for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
                 let j = *anc.get_unchecked(u);

@@ -179,19 +179,17 @@ impl Joint {
         }
     }
 
-    /// For a revolute joint about ±x, ±y or ±z: `(k, a, b, σ)` with the axis `σ e_k`, and
-    /// `(a, b)` the plane its rotation turns, ordered so that the joint rotation `E_J` (parent
-    /// side → body coordinates) satisfies `(E_Jᵀ v)_a = c v_a − s v_b`, `(E_Jᵀ v)_b = s v_a +
-    /// c v_b` with `s = σ sin q`, `c = cos q` (the structured CRBA rotates only these two rows).
+    /// For a revolute joint about ±x, ±y or ±z: `(k, σ)` with the axis `σ e_k` (the CRBA's
+    /// axis-specialised fast path).
     #[inline(always)]
-    pub(crate) fn coordinate_axis(&self) -> Option<(usize, usize, usize, f64)> {
+    pub(crate) fn coordinate_axis(&self) -> Option<(usize, f64)> {
         if self.kind != JointKind::Revolute {
             return None;
         }
         match self.axis_kind {
-            AxisKind::X => Some((0, 1, 2, self.sign)),
-            AxisKind::Y => Some((1, 2, 0, self.sign)),
-            AxisKind::Z => Some((2, 0, 1, self.sign)),
+            AxisKind::X => Some((0, self.sign)),
+            AxisKind::Y => Some((1, self.sign)),
+            AxisKind::Z => Some((2, self.sign)),
             AxisKind::General => None,
         }
     }

@@ -156,10 +156,7 @@ impl CanonicalBody {
             ),
             unrotated,
             inertia,
-            coordinate_revolute: unrotated
-                .then(|| joint.coordinate_axis())
-                .flatten()
-                .map(|(k, _, _, sigma)| (k, sigma)),
+            coordinate_revolute: unrotated.then(|| joint.coordinate_axis()).flatten(),
         }
     }
 }
