@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, Vector3};
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     check_len(model, "q", q.len());
     update_sin_cos(data, q);
-    crba_from_transforms(model, data, q);
+    crba_with_sin_cos(model, data, q);
     &data.mass_matrix
 }
 
@@ -41,11 +41,12 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> DMatrix<f64> {
 
 multiversion!(
     /// CRBA at `q` with `data.sin_cos` already computed for it.
-    pub(crate) fn crba_from_transforms => crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64])
+    pub(crate) fn crba_with_sin_cos => crba_with_sin_cos_impl(model: &Model, data: &mut Data, q: &[f64])
 );
 
-/// The turned plane `(a, b)` of a rotation about coordinate axis k (cyclic: k → a → b), with
-/// `(E_Jᵀ v)_a = c v_a − s v_b`, `(E_Jᵀ v)_b = s v_a + c v_b` (see `Joint::coordinate_axis`).
+/// The turned plane `(a, b)` of a rotation about coordinate axis k, cyclic: `(k, a, b)` =
+/// (0, 1, 2), (1, 2, 0) or (2, 0, 1), with `(E_Jᵀ v)_a = c v_a − s v_b`, `(E_Jᵀ v)_b = s v_a +
+/// c v_b` for the joint rotation `E_J` of `Joint::transform_sin_cos` (`s = σ sin q`).
 /// Every function below is instantiated per axis so that all indices are constants.
 ///
 /// World pose of a child: `R_i = R_λ E_Jᵀ` (two columns turned), `p_i = p_λ + R_λ r`.
@@ -123,7 +124,7 @@ macro_rules! by_axis {
 }
 
 #[inline(always)]
-fn crba_from_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
+fn crba_with_sin_cos_impl(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     assert!(
         data.composite.len() == n

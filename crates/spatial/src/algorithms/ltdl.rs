@@ -6,8 +6,7 @@
 //! ancestors of k. The factorisation works only on those entries, in O(Σ depth²) time, and
 //! the solves in O(Σ depth).
 use super::{
-    check_len, crba::crba_from_transforms, multiversion, rnea::rnea_general, singular,
-    DynamicsError,
+    check_len, crba::crba_with_sin_cos, multiversion, rnea::rnea_general, singular, DynamicsError,
 };
 use crate::algebra::Force;
 use crate::data::Data;
@@ -144,7 +143,7 @@ pub fn forward_dynamics_crba<'d>(
     for i in 0..model.dof() {
         data.qdd[i] = tau[i] - data.tau[i];
     }
-    crba_from_transforms(model, data, q);
+    crba_with_sin_cos(model, data, q);
     ltdl(model, data)?;
     let mut qdd = core::mem::take(&mut data.qdd);
     ltdl_solve(model, data, &mut qdd);
