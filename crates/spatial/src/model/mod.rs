@@ -123,8 +123,6 @@ pub(crate) struct CanonicalBody {
     pub(crate) joint: Joint,
     /// `X_tree′`: parent B′ → this B′ at q = 0.
     pub(crate) placement: Transform,
-    /// The placement rotation is exactly the identity.
-    pub(crate) unrotated: bool,
     /// The inertia in B′.
     pub(crate) inertia: Inertia,
     /// `Some((k, σ))` for the fast case of the CRBA: a revolute joint about `σ e_k` (in B′)
@@ -154,7 +152,6 @@ impl CanonicalBody {
                 rotation,
                 frame_of_parent.tr_mul(&body.placement.translation),
             ),
-            unrotated,
             inertia,
             coordinate_revolute: unrotated.then(|| joint.coordinate_axis()).flatten(),
         }
