@@ -41,8 +41,6 @@ pub struct Data {
     pub(crate) crba_pose: Vec<Pose>,
     /// Joint motion subspaces `S_i` in world coordinates (CRBA).
     pub(crate) world_subspace: Vec<Motion>,
-    /// `F_i = I^c_i S_i` in world coordinates (CRBA).
-    pub(crate) crba_force: Vec<Force>,
     /// Articulated-body inertias `I^A_i` (ABA).
     pub articulated: Vec<ArticulatedInertia>,
     /// Articulated bias forces `p^A_i` (ABA).
@@ -80,7 +78,6 @@ impl Data {
             composite: vec![Inertia::ZERO; n],
             crba_pose: vec![Pose::IDENTITY; n],
             world_subspace: vec![Motion::ZERO; n],
-            crba_force: vec![Force::ZERO; n],
             articulated: vec![ArticulatedInertia::default(); n],
             bias_force: vec![Force::ZERO; n],
             bias_acceleration: vec![Motion::ZERO; n],

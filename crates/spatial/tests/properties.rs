@@ -328,6 +328,12 @@ fn crba_on_quarter_turn_placements_matches_rnea_columns() {
             } else {
                 axis = rng.vector3(1.0);
             }
+            // A third of the joints at the parent's origin (the CRBA's zero-offset fast path).
+            let offset = if rng.uniform() < 0.33 {
+                Vector3::zeros()
+            } else {
+                rng.vector3(0.3)
+            };
             let joint = if rng.uniform() < 0.15 {
                 Joint::prismatic(axis).unwrap()
             } else {
@@ -338,7 +344,7 @@ fn crba_on_quarter_turn_placements_matches_rnea_columns() {
                 joint_name: format!("j{i}"),
                 joint,
                 parent,
-                placement: Transform::from_pose(&rotation, &rng.vector3(0.3)),
+                placement: Transform::from_pose(&rotation, &offset),
                 inertia: random_inertia(&mut rng),
                 limits: JointLimits::default(),
             });

@@ -20,9 +20,9 @@
 //! Entries `H_ij` with neither of i, j an ancestor of the other are zero (branch-induced
 //! sparsity) and are never written.
 use super::{check_len, multiversion, update_sin_cos};
-use crate::algebra::{Force, Inertia, Pose};
+use crate::algebra::{Force, Inertia, Motion, Pose};
 use crate::data::Data;
-use crate::model::Model;
+use crate::model::{CanonicalBody, CrbaCase, Model};
 use nalgebra::{DMatrix, Vector3};
 
 /// CRBA: the joint-space inertia matrix `H(q)` into `data.mass_matrix` (full symmetric).
@@ -49,9 +49,12 @@ multiversion!(
 /// c v_b` for the joint rotation `E_J` of `Joint::transform_sin_cos` (`s = σ sin q`).
 /// Every function below is instantiated per axis so that all indices are constants.
 ///
+/// `Z`: the placement translation r is zero (the joint sits at the parent's origin), so every
+/// term with r is left out.
+///
 /// World pose of a child: `R_i = R_λ E_Jᵀ` (two columns turned), `p_i = p_λ + R_λ r`.
 #[inline(always)]
-fn child_pose<const K: usize, const A: usize, const B: usize>(
+fn child_pose<const K: usize, const A: usize, const B: usize, const Z: bool>(
     parent: &Pose,
     r: &Vector3<f64>,
     s: f64,
@@ -62,13 +65,17 @@ fn child_pose<const K: usize, const A: usize, const B: usize>(
     let mut rot = *pr;
     rot.set_column(A, &(ca * c + cb * s));
     rot.set_column(B, &(cb * c - ca * s));
-    Pose::new(rot, parent.translation + pr * r)
+    if Z {
+        Pose::new(rot, parent.translation)
+    } else {
+        Pose::new(rot, parent.translation + pr * r)
+    }
 }
 
 /// `X_upᵀ I X_up` for `X_up = E_J(q) xlt(r)`: `E_Jᵀ Ī E_J` and `E_Jᵀ h` turn only the (a, b)
 /// plane; then the shift by r.
 #[inline(always)]
-fn to_parent<const K: usize, const A: usize, const B: usize>(
+fn to_parent<const K: usize, const A: usize, const B: usize, const Z: bool>(
     inertia: &Inertia,
     r: &Vector3<f64>,
     s: f64,
@@ -96,29 +103,103 @@ fn to_parent<const K: usize, const A: usize, const B: usize>(
     ib[(B, B)] = bb;
     ib[(A, B)] = ab;
     ib[(B, A)] = ab;
-    Inertia::shifted(inertia.mass, hp, &ib, r)
+    if Z {
+        Inertia::new(inertia.mass, hp, ib)
+    } else {
+        Inertia::shifted(inertia.mass, hp, &ib, r)
+    }
 }
 
-/// `I S` for `S = σ [e_k; 0]`: `[σ Ī e_k; σ e_k × h]`.
+/// `F = I S` for `S = σ [e_k; 0]` in world coordinates, for a body with world pose `pose`:
+/// in body coordinates `I S = σ [Ī e_k; e_k × h]`, whose linear part has no k component.
 #[inline(always)]
-fn times_subspace<const K: usize, const A: usize, const B: usize>(
+fn world_force<const K: usize, const A: usize, const B: usize>(
+    pose: &Pose,
     inertia: &Inertia,
     sigma: f64,
 ) -> Force {
     let h = &inertia.first_moment;
-    let mut f = Vector3::zeros();
-    f[A] = -sigma * h[B];
-    f[B] = sigma * h[A];
-    Force::new(inertia.rotational.column(K) * sigma, f)
+    let r = &pose.rotation;
+    let lin = r.column(B) * (sigma * h[A]) - r.column(A) * (sigma * h[B]);
+    let ang = r * (inertia.rotational.column(K) * sigma) + pose.translation.cross(&lin);
+    Force::new(ang, lin)
 }
 
-/// Calls the axis instance of `$f` for coordinate axis `$k` (0, 1, 2).
-macro_rules! by_axis {
-    ($k:expr, $f:ident ( $($arg:expr),* )) => {
-        match $k {
-            0 => $f::<0, 1, 2>($($arg),*),
-            1 => $f::<1, 2, 0>($($arg),*),
-            _ => $f::<2, 0, 1>($($arg),*),
+/// Root to leaves, one body of a fast case: its world pose and its joint subspace in world
+/// coordinates, `S = σ [a; p × a]` with `a = R e_k`.
+#[inline(always)]
+fn outward<const K: usize, const A: usize, const B: usize, const Z: bool>(
+    parent: &Pose,
+    b: &CanonicalBody,
+    s: f64,
+    c: f64,
+) -> (Pose, Motion) {
+    let pose = child_pose::<K, A, B, Z>(parent, &b.placement.translation, b.sigma * s, c);
+    let a = pose.rotation.column(K) * b.sigma;
+    let subspace = Motion::new(a, pose.translation.cross(&a));
+    (pose, subspace)
+}
+
+/// [`outward`] for [`CrbaCase::General`].
+#[inline(always)]
+fn outward_general(parent: &Pose, b: &CanonicalBody, q: f64, s: f64, c: f64) -> (Pose, Motion) {
+    let x = b.joint.transform_sin_cos(q, s, c, &b.placement);
+    let pose = parent.compose(&x.to_pose());
+    (pose, b.joint.subspace_at(&pose))
+}
+
+/// Leaves to root, one body of a fast case: `F = I^c S` in world coordinates, and
+/// `X_upᵀ I^c X_up` added to the parent's composite inertia if there is a parent.
+///
+/// # Safety
+/// `parent` is null or points to an inertia other than `composite`.
+#[inline(always)]
+unsafe fn inward<const K: usize, const A: usize, const B: usize, const Z: bool>(
+    pose: &Pose,
+    composite: &Inertia,
+    b: &CanonicalBody,
+    s: f64,
+    c: f64,
+    parent: *mut Inertia,
+) -> Force {
+    if !parent.is_null() {
+        *parent += to_parent::<K, A, B, Z>(composite, &b.placement.translation, b.sigma * s, c);
+    }
+    world_force::<K, A, B>(pose, composite, b.sigma)
+}
+
+/// [`inward`] for [`CrbaCase::General`].
+///
+/// # Safety
+/// As for [`inward`].
+#[inline(always)]
+unsafe fn inward_general(
+    pose: &Pose,
+    composite: &Inertia,
+    b: &CanonicalBody,
+    (q, s, c): (f64, f64, f64),
+    parent: *mut Inertia,
+) -> Force {
+    if !parent.is_null() {
+        *parent += composite.transform_to_parent(&b.joint.transform_sin_cos(q, s, c, &b.placement));
+    }
+    let local = composite.mul_motion(&b.joint.motion(1.0));
+    let lin = pose.rotation * local.linear;
+    let ang = pose.rotation * local.angular + pose.translation.cross(&lin);
+    Force::new(ang, lin)
+}
+
+/// Calls the instance of `$f` for the case of a fast body, `$general` for the others.
+macro_rules! by_case {
+    ($case:expr, $f:ident ( $($arg:expr),* ), $general:expr) => {
+        match $case {
+            CrbaCase::X => $f::<0, 1, 2, false>($($arg),*),
+            CrbaCase::Y => $f::<1, 2, 0, false>($($arg),*),
+            CrbaCase::Z => $f::<2, 0, 1, false>($($arg),*),
+            CrbaCase::XAtOrigin => $f::<0, 1, 2, true>($($arg),*),
+            CrbaCase::YAtOrigin => $f::<1, 2, 0, true>($($arg),*),
+            CrbaCase::ZAtOrigin => $f::<2, 0, 1, true>($($arg),*),
+            CrbaCase::General => $general,
         }
     };
 }
@@ -131,84 +212,61 @@ fn crba_with_sin_cos_impl(model: &Model, data: &mut Data, q: &[f64]) {
             && data.sin_cos.len() == n
             && data.crba_pose.len() == n
             && data.world_subspace.len() == n
-            && data.crba_force.len() == n
             && data.mass_matrix.len() == n * n
             && model.parents.len() == n
-            && model.subtree_end.len() == n
+            && model.ancestor_offset.len() == n + 1
             && model.canonical.len() == n
     );
     const NONE: usize = crate::model::NO_PARENT;
     assert!(q.len() == n);
-    // SAFETY (unchecked accesses, all three passes): i, j, k < n and every buffer has n (or n²)
-    // entries (asserted above); parents satisfy p < i and subtree ends j < end ≤ n.
+    // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
+    // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
     unsafe {
-        // Root to leaves: world poses of the canonical body frames (`CanonicalBody`).
+        // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
+        // joint subspaces in world coordinates.
         for i in 0..n {
             let b = model.canonical.get_unchecked(i);
             let (s, c) = *data.sin_cos.get_unchecked(i);
-            let parent = *model.parents.get_unchecked(i);
-            let pose = match (b.coordinate_revolute, parent) {
-                (Some((k, sigma)), p) if p != NONE => {
-                    let pp = data.crba_pose.get_unchecked(p);
-                    by_axis!(k, child_pose(pp, &b.placement.translation, sigma * s, c))
-                }
-                _ => {
-                    let x = b
-                        .joint
-                        .transform_sin_cos(*q.get_unchecked(i), s, c, &b.placement);
-                    match parent {
-                        NONE => x.to_pose(),
-                        p => data.crba_pose.get_unchecked(p).compose(&x.to_pose()),
-                    }
-                }
+            let parent = match *model.parents.get_unchecked(i) {
+                NONE => &Pose::IDENTITY,
+                p => data.crba_pose.get_unchecked(p),
             };
+            let (pose, subspace) = by_case!(
+                b.case,
+                outward(parent, b, s, c),
+                outward_general(parent, b, *q.get_unchecked(i), s, c)
+            );
+            *data.world_subspace.get_unchecked_mut(i) = subspace;
             *data.crba_pose.get_unchecked_mut(i) = pose;
             *data.composite.get_unchecked_mut(i) = b.inertia;
         }
         // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
-        // added; F_i = I^c_i S_i goes to world coordinates; then I^c_i moves to the parent.
+        // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
+        // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
+        let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
+        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
         let composite = data.composite.as_mut_ptr();
         for i in (0..n).rev() {
             let b = model.canonical.get_unchecked(i);
-            // A reference, not a copy: the only write below goes to the parent's entry (p < i).
-            let ic = &*composite.add(i);
-            let local = match b.coordinate_revolute {
-                Some((k, sigma)) => by_axis!(k, times_subspace(ic, sigma)),
-                None => ic.mul_motion(&b.joint.motion(1.0)),
+            let (s, c) = *data.sin_cos.get_unchecked(i);
+            let parent = match *model.parents.get_unchecked(i) {
+                NONE => core::ptr::null_mut(),
+                p => composite.add(p),
             };
+            // A reference, not a copy: the only write goes to the parent's entry (p < i).
+            let ic = &*composite.add(i);
             let pose = data.crba_pose.get_unchecked(i);
-            let lin = pose.rotation * local.linear;
-            let ang = pose.rotation * local.angular + pose.translation.cross(&lin);
-            *data.crba_force.get_unchecked_mut(i) = Force::new(ang, lin);
-            *data.world_subspace.get_unchecked_mut(i) = b.joint.subspace_at(pose);
-            let p = *model.parents.get_unchecked(i);
-            if p != NONE {
-                let (s, c) = *data.sin_cos.get_unchecked(i);
-                let r = &b.placement.translation;
-                let up = match b.coordinate_revolute {
-                    Some((k, sigma)) => by_axis!(k, to_parent(ic, r, sigma * s, c)),
-                    None => ic.transform_to_parent(&b.joint.transform_sin_cos(
-                        *q.get_unchecked(i),
-                        s,
-                        c,
-                        &b.placement,
-                    )),
-                };
-                *composite.add(p) += up;
-            }
-        }
-        // H_kj = H_jk = S_jᵀ F_k for j = k and the ancestors of k (Model::ancestors).
-        let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
-        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
-        for k in 0..n {
-            let f = data.crba_force.get_unchecked(k);
-            let dot = |s: &crate::algebra::Motion| s.dot(f);
-            *h.get_unchecked_mut(k * n + k) = dot(data.world_subspace.get_unchecked(k));
-            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+            let f = by_case!(
+                b.case,
+                inward(pose, ic, b, s, c, parent),
+                inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
+            );
+            *h.get_unchecked_mut(i * n + i) = data.world_subspace.get_unchecked(i).dot(&f);
+            for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
                 let j = *anc.get_unchecked(u);
-                let v = dot(data.world_subspace.get_unchecked(j));
-                *h.get_unchecked_mut(j * n + k) = v;
-                *h.get_unchecked_mut(k * n + j) = v;
+                let v = data.world_subspace.get_unchecked(j).dot(&f);
+                *h.get_unchecked_mut(j * n + i) = v;
+                *h.get_unchecked_mut(i * n + j) = v;
             }
         }
     }

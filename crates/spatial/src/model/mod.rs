@@ -125,9 +125,24 @@ pub(crate) struct CanonicalBody {
     pub(crate) placement: Transform,
     /// The inertia in B′.
     pub(crate) inertia: Inertia,
-    /// `Some((k, σ))` for the fast case of the CRBA: a revolute joint about `σ e_k` (in B′)
-    /// with no placement rotation.
-    pub(crate) coordinate_revolute: Option<(usize, f64)>,
+    /// How the CRBA handles the body (its axis-specialised fast cases).
+    pub(crate) case: CrbaCase,
+    /// σ = ±1 of a fast case's axis `σ e_k` (1 for [`CrbaCase::General`]).
+    pub(crate) sigma: f64,
+}
+
+/// The CRBA's cases of a [`CanonicalBody`]: a revolute joint about `σ e_k` (k = x, y, z) with no
+/// placement rotation, optionally at the parent's origin (zero placement translation), or
+/// anything else.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum CrbaCase {
+    X,
+    Y,
+    Z,
+    XAtOrigin,
+    YAtOrigin,
+    ZAtOrigin,
+    General,
 }
 
 impl CanonicalBody {
@@ -144,16 +159,33 @@ impl CanonicalBody {
             frame.tr_mul(&body.inertia.first_moment),
             crate::algebra::congruence_sym(&frame, &body.inertia.rotational),
         );
-        let unrotated = rotation == Matrix3::identity();
+        let translation = frame_of_parent.tr_mul(&body.placement.translation);
+        let axis = (rotation == Matrix3::identity())
+            .then(|| joint.coordinate_axis())
+            .flatten();
+        let at_origin = translation == Vector3::zeros();
+        let (case, sigma) = match axis {
+            Some((k, sigma)) => {
+                let cases = if at_origin {
+                    [
+                        CrbaCase::XAtOrigin,
+                        CrbaCase::YAtOrigin,
+                        CrbaCase::ZAtOrigin,
+                    ]
+                } else {
+                    [CrbaCase::X, CrbaCase::Y, CrbaCase::Z]
+                };
+                (cases[k], sigma)
+            }
+            None => (CrbaCase::General, 1.0),
+        };
         CanonicalBody {
             frame,
             joint,
-            placement: Transform::new(
-                rotation,
-                frame_of_parent.tr_mul(&body.placement.translation),
-            ),
+            placement: Transform::new(rotation, translation),
             inertia,
-            coordinate_revolute: unrotated.then(|| joint.coordinate_axis()).flatten(),
+            case,
+            sigma,
         }
     }
 }
