@@ -22,7 +22,7 @@
 use super::{check_len, multiversion, update_sin_cos};
 use crate::algebra::{Force, Inertia, Motion, Pose};
 use crate::data::Data;
-use crate::model::{CanonicalBody, CrbaCase, Model};
+use crate::model::{AxisCase, CanonicalBody, Model};
 use nalgebra::{DMatrix, Vector3};
 
 /// CRBA: the joint-space inertia matrix `H(q)` into `data.mass_matrix` (full symmetric).
@@ -140,7 +140,7 @@ fn outward<const K: usize, const A: usize, const B: usize, const Z: bool>(
     (pose, subspace)
 }
 
-/// [`outward`] for [`CrbaCase::General`].
+/// [`outward`] for [`AxisCase::General`].
 #[inline(always)]
 fn outward_general(parent: &Pose, b: &CanonicalBody, q: f64, s: f64, c: f64) -> (Pose, Motion) {
     let x = b.joint.transform_sin_cos(q, s, c, &b.placement);
@@ -168,7 +168,7 @@ unsafe fn inward<const K: usize, const A: usize, const B: usize, const Z: bool>(
     world_force::<K, A, B>(pose, composite, b.sigma)
 }
 
-/// [`inward`] for [`CrbaCase::General`].
+/// [`inward`] for [`AxisCase::General`].
 ///
 /// # Safety
 /// As for [`inward`].
@@ -193,13 +193,13 @@ unsafe fn inward_general(
 macro_rules! by_case {
     ($case:expr, $f:ident ( $($arg:expr),* ), $general:expr) => {
         match $case {
-            CrbaCase::X => $f::<0, 1, 2, false>($($arg),*),
-            CrbaCase::Y => $f::<1, 2, 0, false>($($arg),*),
-            CrbaCase::Z => $f::<2, 0, 1, false>($($arg),*),
-            CrbaCase::XAtOrigin => $f::<0, 1, 2, true>($($arg),*),
-            CrbaCase::YAtOrigin => $f::<1, 2, 0, true>($($arg),*),
-            CrbaCase::ZAtOrigin => $f::<2, 0, 1, true>($($arg),*),
-            CrbaCase::General => $general,
+            AxisCase::X => $f::<0, 1, 2, false>($($arg),*),
+            AxisCase::Y => $f::<1, 2, 0, false>($($arg),*),
+            AxisCase::Z => $f::<2, 0, 1, false>($($arg),*),
+            AxisCase::XAtOrigin => $f::<0, 1, 2, true>($($arg),*),
+            AxisCase::YAtOrigin => $f::<1, 2, 0, true>($($arg),*),
+            AxisCase::ZAtOrigin => $f::<2, 0, 1, true>($($arg),*),
+            AxisCase::General => $general,
         }
     };
 }

@@ -125,17 +125,17 @@ pub(crate) struct CanonicalBody {
     pub(crate) placement: Transform,
     /// The inertia in B′.
     pub(crate) inertia: Inertia,
-    /// How the CRBA handles the body (its axis-specialised fast cases).
-    pub(crate) case: CrbaCase,
-    /// σ = ±1 of a fast case's axis `σ e_k` (1 for [`CrbaCase::General`]).
+    /// Its case for the axis-specialised CRBA.
+    pub(crate) case: AxisCase,
+    /// σ = ±1 of the axis `σ e_k` of a fast case (unused for [`AxisCase::General`]).
     pub(crate) sigma: f64,
 }
 
-/// The CRBA's cases of a [`CanonicalBody`]: a revolute joint about `σ e_k` (k = x, y, z) with no
-/// placement rotation, optionally at the parent's origin (zero placement translation), or
-/// anything else.
+/// The axis-specialised cases of a body for the CRBA's fast paths: a revolute joint about
+/// `σ e_k` (k = x, y, z) with no placement rotation, optionally at the parent's origin (zero
+/// placement translation), or anything else (`General`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum CrbaCase {
+pub(crate) enum AxisCase {
     X,
     Y,
     Z,
@@ -143,6 +143,25 @@ pub(crate) enum CrbaCase {
     YAtOrigin,
     ZAtOrigin,
     General,
+}
+
+impl AxisCase {
+    /// The case of `joint` placed by `placement`.
+    pub(crate) fn of(joint: &Joint, placement: &Transform) -> AxisCase {
+        let axis = (placement.rotation == Matrix3::identity())
+            .then(|| joint.coordinate_axis())
+            .flatten();
+        let at_origin = placement.translation == Vector3::zeros();
+        match (axis, at_origin) {
+            (Some((0, _)), false) => AxisCase::X,
+            (Some((1, _)), false) => AxisCase::Y,
+            (Some(_), false) => AxisCase::Z,
+            (Some((0, _)), true) => AxisCase::XAtOrigin,
+            (Some((1, _)), true) => AxisCase::YAtOrigin,
+            (Some(_), true) => AxisCase::ZAtOrigin,
+            (None, _) => AxisCase::General,
+        }
+    }
 }
 
 impl CanonicalBody {
@@ -159,33 +178,17 @@ impl CanonicalBody {
             frame.tr_mul(&body.inertia.first_moment),
             crate::algebra::congruence_sym(&frame, &body.inertia.rotational),
         );
-        let translation = frame_of_parent.tr_mul(&body.placement.translation);
-        let axis = (rotation == Matrix3::identity())
-            .then(|| joint.coordinate_axis())
-            .flatten();
-        let at_origin = translation == Vector3::zeros();
-        let (case, sigma) = match axis {
-            Some((k, sigma)) => {
-                let cases = if at_origin {
-                    [
-                        CrbaCase::XAtOrigin,
-                        CrbaCase::YAtOrigin,
-                        CrbaCase::ZAtOrigin,
-                    ]
-                } else {
-                    [CrbaCase::X, CrbaCase::Y, CrbaCase::Z]
-                };
-                (cases[k], sigma)
-            }
-            None => (CrbaCase::General, 1.0),
-        };
+        let placement = Transform::new(
+            rotation,
+            frame_of_parent.tr_mul(&body.placement.translation),
+        );
         CanonicalBody {
             frame,
             joint,
-            placement: Transform::new(rotation, translation),
+            placement,
             inertia,
-            case,
-            sigma,
+            case: AxisCase::of(&joint, &placement),
+            sigma: joint.coordinate_axis().map_or(1.0, |(_, sigma)| sigma),
         }
     }
 }
