@@ -1,10 +1,12 @@
 //! Per-sample time of the batch path on the 23-DoF humanoid, N = 10,000 states: scalar loop vs
 //! SIMD lanes (4 and 8 wide), on 1 and 2 threads, for RNEA, CRBA (mass matrix), FD through
-//! CRBA + LᵀDL and ABA. Rounds are interleaved across backends (the machine may be loaded by
-//! other work); the tables show the median round, as wall-clock time per sample and, on Linux,
-//! as CPU time per sample (the on-CPU time of all the process's threads from
-//! `/proc/self/task/*/schedstat`, which leaves out the time the threads waited for a core on
-//! a loaded machine; for 2 threads it is the sum over both).
+//! CRBA + LᵀDL and ABA. One algorithm at a time (its data stay warm in the caches, as for a
+//! caller that evaluates one function repeatedly); within it, rounds are interleaved across
+//! thread counts and backends (the machine may be loaded by other work). The tables show the
+//! median round, as wall-clock time per sample and, on Linux, as CPU time per sample (the
+//! on-CPU time of all the process's threads from `/proc/self/task/*/schedstat`, which leaves
+//! out the time the threads waited for a core on a loaded machine; for 2 threads it is the sum
+//! over both), then the 2-thread wall-clock speed-up.
 //!
 //! Every output buffer is allocated once and reused by every round (warm: the caller of the
 //! batch API that owns its output). `crba-fresh` is the mass matrix into a newly allocated
@@ -78,18 +80,27 @@ fn main() {
         println!("load average before: {}", load.trim());
     }
     let algos = ["rnea", "crba", "fd-crba", "aba", "crba-fresh"];
-    for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        // times[algo][backend] = per-round ns per sample (wall, cpu)
-        let mut times = vec![vec![Vec::new(); backends.len()]; algos.len()];
-        let mut cpu = vec![vec![Vec::new(); backends.len()]; algos.len()];
+    let thread_counts = [1usize, 2];
+    let pools: Vec<rayon::ThreadPool> = thread_counts
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+        })
+        .collect();
+    // times[threads][algo][backend] = per-round ns per sample, wall-clock and CPU.
+    let cells = || vec![vec![vec![Vec::new(); backends.len()]; algos.len()]; thread_counts.len()];
+    let (mut times, mut cpu) = (cells(), cells());
+    // One algorithm at a time (its inputs and outputs stay warm, as for a caller that evaluates
+    // one function repeatedly); within it, rounds interleave thread counts and backends so that
+    // a change of machine load affects them alike.
+    for (ai, algo) in algos.iter().enumerate() {
         for round in 0..=rounds {
-            for (bi, &b) in backends.iter().enumerate() {
-                force_backend(b);
-                for (ai, algo) in algos.iter().enumerate() {
+            for (ti, pool) in pools.iter().enumerate() {
+                for (bi, &b) in backends.iter().enumerate() {
+                    force_backend(b);
                     let c0 = cpu_ns();
                     let t = Instant::now();
                     pool.install(|| match *algo {
@@ -123,16 +134,18 @@ fn main() {
                     let ns = t.elapsed().as_nanos() as f64 / N as f64;
                     if round > 0 {
                         // round 0 warms up
-                        times[ai][bi].push(ns);
+                        times[ti][ai][bi].push(ns);
                         if let (Some(a), Some(b)) = (c0, cpu_ns()) {
-                            cpu[ai][bi].push((b - a) as f64 / N as f64);
+                            cpu[ti][ai][bi].push((b - a) as f64 / N as f64);
                         }
                     }
                 }
             }
         }
-        force_backend(Backend::Auto);
-        for (what, t) in [("wall-clock", &times), ("CPU", &cpu)] {
+    }
+    force_backend(Backend::Auto);
+    for (ti, threads) in thread_counts.iter().enumerate() {
+        for (what, t) in [("wall-clock", &times[ti]), ("CPU", &cpu[ti])] {
             if t[0][0].is_empty() {
                 continue;
             }
@@ -158,5 +171,21 @@ fn main() {
                 println!();
             }
         }
+    }
+    // Wall-clock speed-up of 2 threads over 1, per backend (medians of the rounds above).
+    println!("\n2-thread scaling (wall-clock, 1-thread median / 2-thread median):");
+    print!("{:>10}", "");
+    for b in &backends {
+        print!("{:>12}", format!("{b:?}"));
+    }
+    println!();
+    for (ai, algo) in algos.iter().enumerate() {
+        print!("{algo:>10}");
+        for bi in 0..backends.len() {
+            let one = median(times[0][ai][bi].clone());
+            let two = median(times[1][ai][bi].clone());
+            print!("{:>11.2}×", one / two);
+        }
+        println!();
     }
 }

@@ -25,6 +25,63 @@ const BLOCK: usize = 64;
 /// The workspaces of one task: scalar (single calls, tails) and lanes.
 type Work = (Data, Workspace);
 
+/// The workspaces of one batch call. Rayon runs the blocks as a number of split tasks that
+/// grows with the thread count (about 10 for 10,000 samples on 2 threads), each needing a
+/// workspace; a task leases one from here and gives it back when it ends, so a call builds
+/// about one per thread instead of one per task (each is ≈ 100 KB of lane buffers to clear).
+#[cfg(feature = "parallel")]
+struct Pool<'m> {
+    model: &'m Model,
+    backend: simd::Backend,
+    free: std::sync::Mutex<Vec<Work>>,
+}
+
+#[cfg(feature = "parallel")]
+impl Pool<'_> {
+    fn lease(&self) -> Lease<'_, '_> {
+        let reused = self.free.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        let work = reused.unwrap_or_else(|| {
+            (
+                Data::new(self.model),
+                Workspace::new(self.model, self.backend),
+            )
+        });
+        Lease {
+            pool: self,
+            work: Some(work),
+        }
+    }
+}
+
+/// A workspace of a [`Pool`], returned to it on drop.
+#[cfg(feature = "parallel")]
+struct Lease<'p, 'm> {
+    pool: &'p Pool<'m>,
+    work: Option<Work>,
+}
+
+#[cfg(feature = "parallel")]
+impl Lease<'_, '_> {
+    fn work(&mut self) -> &mut Work {
+        self.work
+            .as_mut()
+            .expect("a lease holds its workspace until dropped")
+    }
+}
+
+#[cfg(feature = "parallel")]
+impl Drop for Lease<'_, '_> {
+    fn drop(&mut self) {
+        if let Some(w) = self.work.take() {
+            self.pool
+                .free
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(w);
+        }
+    }
+}
+
 /// A failure of one sample in a batch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BatchError {
@@ -91,15 +148,19 @@ where
         }
         Ok(())
     };
-    let work = || (Data::new(model), Workspace::new(model, backend));
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
         if samples > BLOCK {
+            let pool = Pool {
+                model,
+                backend,
+                free: std::sync::Mutex::new(Vec::new()),
+            };
             let results: Vec<Result<(), BatchError>> = out
                 .par_chunks_mut(BLOCK * n_out)
                 .enumerate()
-                .map_init(work, |w, (b, chunk)| block(w, b, chunk))
+                .map_init(|| pool.lease(), |w, (b, chunk)| block(w.work(), b, chunk))
                 .collect();
             return results.into_iter().collect();
         }
@@ -107,7 +168,7 @@ where
     if samples == 0 {
         return Ok(());
     }
-    let mut w = work();
+    let mut w = (Data::new(model), Workspace::new(model, backend));
     for (b, chunk) in out.chunks_mut(BLOCK * n_out).enumerate() {
         block(&mut w, b, chunk)?;
     }
