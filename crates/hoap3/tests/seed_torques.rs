@@ -1,7 +1,8 @@
 //! The authors' recorded trajectories give torques of plausible size: the inverse dynamics of
 //! `data/seed_circles.csv` (upper body) and `data/seed_walk_m03.csv` (whole body; the recording
-//! does not say which foot supports, so each sample uses the single-support model of the lower
-//! sole) stay within a stated factor of the effort limits; the peak per joint is printed.
+//! does not say which foot supports, so a sample counts as single support on one sole when the
+//! other is lifted by at least half its peak swing height, and uses that sole's model) stay
+//! within a stated factor of the effort limits; the peak per joint is printed.
 use hoap3::models::builtin;
 use spatial::{forward_kinematics, pose_of, rnea, Data, Model};
 
@@ -103,15 +104,30 @@ fn seed_walk_torques_are_plausible() {
         }
         o
     };
+    // Height of the left sole above the right one (right-support model, z up).
+    let dz: Vec<f64> = rows
+        .iter()
+        .map(|[q, _, _]| {
+            forward_kinematics(&right, &mut data, q);
+            pose_of(&right, &data, left_foot).translation.z
+        })
+        .collect();
+    // Single support: the other sole lifted by at least half its peak swing height (17.8 mm
+    // for the left, 25.3 mm for the right). With a fixed 5 mm instead, left support would take
+    // in samples with the right sole 5–12.7 mm up, during the weight transfer (double support,
+    // statically indeterminate, not what these models describe): there the left-stance torques
+    // reached 3.05× the effort limits, against 1.02× for the right stance.
+    let lift_left = dz.iter().cloned().fold(0.0, f64::max);
+    let lift_right = -dz.iter().cloned().fold(0.0, f64::min);
+    assert!(
+        lift_left > 0.01 && lift_right > 0.01,
+        "each foot swings at least 1 cm"
+    );
     let (mut on_right, mut on_left) = (Vec::new(), Vec::new());
-    for [q, qd, qdd] in &rows {
-        forward_kinematics(&right, &mut data, q);
-        // Single support only: the other sole at least 5 mm above (double support is
-        // statically indeterminate and not what these models describe).
-        let dz = pose_of(&right, &data, left_foot).translation.z;
-        if dz < -0.005 {
+    for ([q, qd, qdd], &h) in rows.iter().zip(&dz) {
+        if h <= -0.5 * lift_right {
             on_left.push([to_left(q), to_left(qd), to_left(qdd)]);
-        } else if dz > 0.005 {
+        } else if h >= 0.5 * lift_left {
             on_right.push([q.clone(), qd.clone(), qdd.clone()]);
         }
     }
@@ -128,15 +144,12 @@ fn seed_walk_torques_are_plausible() {
     let (peak_l, worst_l) = peaks(&left, &on_left);
     report("walk, right sole", &right, &peak_r);
     report("walk, left sole", &left, &peak_l);
-    // Right single support: within 1.5× the effort limits (peak 1.02×). Left single
-    // support peaks at about 3× the limits (left knee 13.7 N·m, left ankle roll 8.7 N·m) while
-    // the mirrored right-support samples stay within them: an asymmetry the mirrored robot
-    // should not show, so a left-leg sign in the recording's mapping (data/README.md) is
-    // suspect. The bound below records today's figure (factor 3.5) until that is settled.
+    // Both single supports stay within the effort limits up to 10 % (peaks 1.02× on the right
+    // sole, at the right hip roll, and 0.97× on the left): the mirrored phases agree.
     println!("largest |τ|/limit: right support {worst_r:.3}, left support {worst_l:.3}");
     assert!(
-        worst_r < 1.5,
+        worst_r < 1.1,
         "right support: largest |τ|/limit = {worst_r}"
     );
-    assert!(worst_l < 3.5, "left support: largest |τ|/limit = {worst_l}");
+    assert!(worst_l < 1.1, "left support: largest |τ|/limit = {worst_l}");
 }
