@@ -13,11 +13,12 @@
 //! factorisation works in place on it (row `k` from the position of ancestor `ii` on lines up
 //! with row `ii` from its start, so Table 6.3's inner loop is a contiguous update).
 use super::lane::Lane;
-use super::spatial::{cmul, cmul_x, AbL, Form, InL, Shape, M3, S3, S6, V3, XL};
+use super::spatial::{cmul, cmul_x, AbL, Form, InL, PoseL, Shape, M3, S3, S6, V3, XL};
 use super::trig::sin_cos;
 use super::Scalar;
+use crate::algebra::{Inertia, Transform};
 use crate::batch::BatchError;
-use crate::model::{JointKind, Model};
+use crate::model::{Joint, JointKind, Model};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -50,22 +51,54 @@ pub(crate) struct BodyK {
     /// Offset of row i in the compact H / LᵀDL storage, and its length `depth(i)`.
     row: usize,
     depth: usize,
-    /// One past the last body of the subtree.
-    end: usize,
-    /// For an aligned axis, the component of a spatial vector that `Sᵀ` picks (0–2 angular,
-    /// 3–5 linear); [`GENERAL`] otherwise.
-    k6: usize,
+}
+
+/// [`CanonK::case`] of a body that takes the general path.
+const GENERAL_CASE: usize = 15;
+/// The kinds of placement translation `r` of the fast path (the O of `5 K + O`): 0, 1, 2 for
+/// `r = r_m e_m` along that axis, and these two.
+const OFFSET_ZERO: usize = 3;
+const OFFSET_GENERAL: usize = 4;
+
+/// The per-body constants of the lane CRBA: the body in its canonical frame
+/// ([`crate::model::CanonicalBody`]).
+#[derive(Clone, Debug)]
+pub(crate) struct CanonK {
+    /// The canonical joint, placement and inertia (and the body's topology, as in `bodies`).
+    b: BodyK,
+    /// `5 K + O` for a revolute joint about `σ e_K` with no placement rotation
+    /// (`CanonicalBody::coordinate_revolute`, the fast path) with a placement translation of
+    /// kind O (`OFFSET_*`, or the axis m of `r = r_m e_m`); [`GENERAL_CASE`] otherwise.
+    case: usize,
+    /// σ = −1 (fast path).
+    neg: bool,
+    /// No children: the composite inertia is the body's own.
+    leaf: bool,
+    /// For the last child of a parent, the first that the CRBA's leaves-to-root pass reaches,
+    /// the parent's own inertia (mass, first moment, rotational rows), which it adds its share
+    /// to; `None` for the other bodies.
+    first: Option<InertiaK>,
+}
+
+/// A constant rigid-body inertia (mass, first moment, rotational inertia rows).
+#[derive(Clone, Debug)]
+struct InertiaK {
+    mass: f64,
+    h: [f64; 3],
+    rot: [[f64; 3]; 3],
 }
 
 /// What the lane algorithms read from a [`Model`].
 #[derive(Clone, Debug)]
 pub(crate) struct ModelK {
     bodies: Vec<BodyK>,
+    /// The same bodies in their canonical frames (the CRBA).
+    canon: Vec<CanonK>,
     gravity: [f64; 3],
     /// For every entry of the compact H, its column (the ancestor index).
     col: Vec<usize>,
     /// For every body, one past the end of its row in the compact H (`row + depth`), in a
-    /// dense array for the CRBA's inner loop.
+    /// dense array for the LᵀDL's inner loop.
     row_end: Vec<usize>,
 }
 
@@ -115,70 +148,124 @@ fn rows(m: &nalgebra::Matrix3<f64>) -> [[f64; 3]; 3] {
     ]
 }
 
+impl BodyK {
+    /// Body `i` of `model` with this joint, placement and inertia (its own or the canonical
+    /// ones) and its row `row..row + depth` of the compact H.
+    fn new(
+        model: &Model,
+        i: usize,
+        (joint, placement, inertia): (&Joint, &Transform, &Inertia),
+        row: usize,
+        depth: usize,
+    ) -> BodyK {
+        let u = joint.axis();
+        // The same test as the joint's own fast-path detection.
+        let (axis, sign) = match (u.x, u.y, u.z) {
+            (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => (0, x),
+            (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => (1, y),
+            (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => (2, z),
+            _ => (GENERAL, 1.0),
+        };
+        let revolute = joint.kind() == JointKind::Revolute;
+        let plain = placement.rotation == nalgebra::Matrix3::identity();
+        let shape = match (revolute, plain, axis) {
+            (true, true, 0) => Shape::X,
+            (true, true, 1) => Shape::Y,
+            (true, true, 2) => Shape::Z,
+            (false, true, _) => Shape::Identity,
+            _ => Shape::Full,
+        };
+        let t = &placement.translation;
+        let h = &inertia.first_moment;
+        BodyK {
+            parent: model.parents[i],
+            revolute,
+            axis,
+            sign,
+            u: [u.x, u.y, u.z],
+            shape,
+            form: Form {
+                rot: shape,
+                r0: revolute && *t == nalgebra::Vector3::zeros(),
+            },
+            tree_e: rows(&placement.rotation),
+            tree_r: [t.x, t.y, t.z],
+            mass: inertia.mass,
+            h: [h.x, h.y, h.z],
+            rot: rows(&inertia.rotational),
+            tol: model.pivot_tolerance(i),
+            row,
+            depth,
+        }
+    }
+}
+
 impl ModelK {
     pub(crate) fn new(model: &Model) -> ModelK {
-        let mut bodies = Vec::with_capacity(model.dof());
+        let n = model.dof();
+        let mut bodies = Vec::with_capacity(n);
+        let mut canon = Vec::with_capacity(n);
         let mut col = Vec::new();
-        for (i, b) in model.bodies.iter().enumerate() {
-            let u = b.joint.axis();
-            // The same test as the joint's own fast-path detection.
-            let (axis, sign) = match (u.x, u.y, u.z) {
-                (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => (0, x),
-                (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => (1, y),
-                (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => (2, z),
-                _ => (GENERAL, 1.0),
-            };
-            let revolute = b.joint.kind() == JointKind::Revolute;
-            let plain = b.placement.rotation == nalgebra::Matrix3::identity();
-            let shape = match (revolute, plain, axis) {
-                (true, true, 0) => Shape::X,
-                (true, true, 1) => Shape::Y,
-                (true, true, 2) => Shape::Z,
-                (false, true, _) => Shape::Identity,
-                _ => Shape::Full,
-            };
-            let t = &b.placement.translation;
+        for (i, (b, c)) in model.bodies.iter().zip(&model.canonical).enumerate() {
+            // Row i: i, then its ancestors nearest first (`Model::ancestors`).
             let row = col.len();
-            let mut j = i;
-            loop {
-                col.push(j);
-                match model.parent(j) {
-                    Some(p) => j = p,
-                    None => break,
+            col.push(i);
+            let anc = &model.ancestors[model.ancestor_offset[i]..model.ancestor_offset[i + 1]];
+            col.extend_from_slice(anc);
+            let depth = col.len() - row;
+            debug_assert_eq!(depth, model.depth(i));
+            bodies.push(BodyK::new(
+                model,
+                i,
+                (&b.joint, &b.placement, &b.inertia),
+                row,
+                depth,
+            ));
+            let cb = BodyK::new(model, i, (&c.joint, &c.placement, &c.inertia), row, depth);
+            // The lane fast path is the scalar one (`CanonicalBody::coordinate_revolute`).
+            debug_assert_eq!(
+                c.coordinate_revolute.is_some(),
+                matches!(cb.shape, Shape::X | Shape::Y | Shape::Z)
+            );
+            let r = &cb.tree_r;
+            let offset = match (r[0] != 0.0, r[1] != 0.0, r[2] != 0.0) {
+                (false, false, false) => OFFSET_ZERO,
+                (true, false, false) => 0,
+                (false, true, false) => 1,
+                (false, false, true) => 2,
+                _ => OFFSET_GENERAL,
+            };
+            let (case, neg) = match c.coordinate_revolute {
+                Some((axis, sigma)) => (5 * axis + offset, sigma < 0.0),
+                None => (GENERAL_CASE, false),
+            };
+            canon.push(CanonK {
+                b: cb,
+                case,
+                neg,
+                leaf: true,
+                first: None,
+            });
+        }
+        // Children come after their parent: the last one to claim a parent is its last child.
+        for i in (0..n).rev() {
+            if let Some(p) = model.parent(i) {
+                if canon[p].leaf {
+                    canon[p].leaf = false;
+                    let bp = &canon[p].b;
+                    canon[i].first = Some(InertiaK {
+                        mass: bp.mass,
+                        h: bp.h,
+                        rot: bp.rot,
+                    });
                 }
             }
-            let h = &b.inertia.first_moment;
-            bodies.push(BodyK {
-                parent: model.parents[i],
-                revolute,
-                axis,
-                sign,
-                u: [u.x, u.y, u.z],
-                shape,
-                form: Form {
-                    rot: shape,
-                    r0: revolute && *t == nalgebra::Vector3::zeros(),
-                },
-                tree_e: rows(&b.placement.rotation),
-                tree_r: [t.x, t.y, t.z],
-                mass: b.inertia.mass,
-                h: [h.x, h.y, h.z],
-                rot: rows(&b.inertia.rotational),
-                tol: model.pivot_tolerance(i),
-                row,
-                depth: col.len() - row,
-                end: model.subtree_end(i),
-                k6: match (axis, revolute) {
-                    (GENERAL, _) => GENERAL,
-                    (a, true) => a,
-                    (a, false) => a + 3,
-                },
-            });
         }
         let g = model.gravity;
         let row_end = bodies.iter().map(|b| b.row + b.depth).collect();
         ModelK {
             bodies,
+            canon,
             gravity: [g.x, g.y, g.z],
             col,
             row_end,
@@ -214,6 +301,8 @@ pub(crate) struct Lanes<L> {
     q: Vec<L>,
     qd: Vec<L>,
     q3: Vec<L>,
+    /// `(sin q, cos q)` of every joint (see `sin_cos_all`).
+    sc: Vec<(L, L)>,
     x: Vec<XL<L>>,
     v: Vec<S6<L>>,
     a: Vec<S6<L>>,
@@ -223,6 +312,9 @@ pub(crate) struct Lanes<L> {
     /// Where the dense mass-matrix output takes its entries from.
     dense: DenseMap,
     comp: Vec<InL<L>>,
+    /// The CRBA's world poses of the canonical body frames and world motion subspaces.
+    pose: Vec<PoseL<L>>,
+    sw: Vec<S6<L>>,
     art: Vec<AbL<L>>,
     pa: Vec<S6<L>>,
     c: Vec<S6<L>>,
@@ -249,6 +341,7 @@ impl<L: Lane> Lanes<L> {
             q: vec![zeroed(); n],
             qd: vec![zeroed(); n],
             q3: vec![zeroed(); n],
+            sc: vec![zeroed(); n],
             x: vec![zeroed(); n],
             v: vec![zeroed(); n],
             a: vec![zeroed(); n],
@@ -258,6 +351,8 @@ impl<L: Lane> Lanes<L> {
             h: vec![zeroed(); nh + 1],
             dense,
             comp: vec![zeroed(); n],
+            pose: vec![zeroed(); n],
+            sw: vec![zeroed(); n],
             art: vec![zeroed(); n],
             pa: vec![zeroed(); n],
             c: vec![zeroed(); n],
@@ -276,6 +371,13 @@ impl<L: Lane> Lanes<L> {
 /// are exact zeros and ones.
 #[inline(always)]
 fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
+    joint_transform_with(b, q, None, x);
+}
+
+/// [`joint_transform`] with `(sin q, cos q)` given, or computed (`None`) if the joint is
+/// revolute.
+#[inline(always)]
+fn joint_transform_with<L: Lane>(b: &BodyK, q: L, sc: Option<(L, L)>, x: &mut XL<L>) {
     let c = L::splat;
     if !b.revolute {
         // r = r_tree + E_treeᵀ (u q).
@@ -292,7 +394,10 @@ fn joint_transform<L: Lane>(b: &BodyK, q: L, x: &mut XL<L>) {
         return;
     }
     x.r = V3::splat(&b.tree_r);
-    let (s, co) = sin_cos(q);
+    let (s, co) = match sc {
+        Some(sc) => sc,
+        None => sin_cos(q),
+    };
     // The scalar joint multiplies sin by the axis sign (1 for a general axis).
     let s = c(b.sign) * s;
     if b.axis == GENERAL {
@@ -521,41 +626,6 @@ fn body_mul<L: Lane, const X: bool>(b: &BodyK, m: &S6<L>) -> S6<L> {
     }
 }
 
-/// `I S` for a composite inertia.
-#[inline(always)]
-fn composite_s<L: Lane>(b: &BodyK, c: &InL<L>) -> S6<L> {
-    if b.revolute && b.axis != GENERAL {
-        // I [σ e_k; 0] = σ [Ī e_k; e_k × h].
-        let k = b.axis;
-        let h = &c.h;
-        let z = L::zero();
-        let ekh = match k {
-            0 => V3 {
-                x: z,
-                y: -h.z,
-                z: h.y,
-            },
-            1 => V3 {
-                x: h.z,
-                y: z,
-                z: -h.x,
-            },
-            _ => V3 { x: -h.y, y: h.x, z },
-        };
-        let f = S6 {
-            ang: c.i.row(k),
-            lin: ekh,
-        };
-        if b.sign > 0.0 {
-            f
-        } else {
-            f.scale(L::splat(-1.0))
-        }
-    } else {
-        c.mul_motion(&motion(b, L::splat(1.0)))
-    }
-}
-
 /// `I^A S` for an articulated inertia.
 #[inline(always)]
 fn articulated_s<L: Lane>(b: &BodyK, ia: &AbL<L>) -> S6<L> {
@@ -600,7 +670,12 @@ fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool
     };
     for i in 0..n {
         let b = &k.bodies[i];
-        joint_transform(b, ws.q[i], &mut ws.x[i]);
+        if X {
+            joint_transform(b, ws.q[i], &mut ws.x[i]);
+        } else {
+            // The fused RNEA is the CRBA forward dynamics' bias: `sin_cos_all` has run.
+            joint_transform_with(b, ws.q[i], Some(ws.sc[i]), &mut ws.x[i]);
+        }
         let x = ws.x[i];
         let sh = b.form;
         let (v, a) = if b.parent != NONE {
@@ -657,101 +732,370 @@ fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool
     }
 }
 
-/// The transforms alone (for the CRBA on its own).
+/// Calls the instance `$f::<L, K, A, B, O>` of a fast-path [`CanonK::case`] `5 K + O`, or
+/// evaluates `$general` for [`GENERAL_CASE`]. The turned plane `(A, B)` is cyclic after K, as
+/// in the scalar CRBA's `by_axis!`.
+macro_rules! by_case {
+    ($case:expr, $f:ident :: <$l:ty> ( $($arg:expr),* ), $general:expr) => {
+        match $case {
+            0 => $f::<$l, 0, 1, 2, 0>($($arg),*),
+            1 => $f::<$l, 0, 1, 2, 1>($($arg),*),
+            2 => $f::<$l, 0, 1, 2, 2>($($arg),*),
+            3 => $f::<$l, 0, 1, 2, 3>($($arg),*),
+            4 => $f::<$l, 0, 1, 2, 4>($($arg),*),
+            5 => $f::<$l, 1, 2, 0, 0>($($arg),*),
+            6 => $f::<$l, 1, 2, 0, 1>($($arg),*),
+            7 => $f::<$l, 1, 2, 0, 2>($($arg),*),
+            8 => $f::<$l, 1, 2, 0, 3>($($arg),*),
+            9 => $f::<$l, 1, 2, 0, 4>($($arg),*),
+            10 => $f::<$l, 2, 0, 1, 0>($($arg),*),
+            11 => $f::<$l, 2, 0, 1, 1>($($arg),*),
+            12 => $f::<$l, 2, 0, 1, 2>($($arg),*),
+            13 => $f::<$l, 2, 0, 1, 3>($($arg),*),
+            14 => $f::<$l, 2, 0, 1, 4>($($arg),*),
+            _ => $general,
+        }
+    };
+}
+
+/// `-v`.
 #[inline(always)]
-fn transforms<L: Lane>(ws: &mut Lanes<L>) {
-    for (i, b) in ws.k.bodies.iter().enumerate() {
-        joint_transform(b, ws.q[i], &mut ws.x[i]);
+fn neg3<L: Lane>(v: &V3<L>) -> V3<L> {
+    V3 {
+        x: -v.x,
+        y: -v.y,
+        z: -v.z,
     }
 }
 
-/// CRBA (Table 6.2) on `ws.x`, into the compact `ws.h`.
-///
-/// Table 6.2 carries `F = I^c_i S_i` of body i up its chain of ancestors, one transform per
-/// step, for each i in turn. Here the same transforms are applied in another order: when body
-/// c is reached (descending), `F_i ← X_cᵀ F_i` for every i of its subtree (a contiguous range)
-/// and `H_{i,λ(c)} = S_λ(c)ᵀ F_i`. Each `F_i` still sees its ancestors' transforms in the
-/// same order, so the arithmetic is the same, but the inner loop runs with one transform,
-/// one shape and one projection, which compiles to a tight loop per shape.
+/// Pass 1 of the CRBA for a fast-path body (revolute about `σ e_K`, placement translation
+/// of kind O): the world pose `R = R_λ E_Jᵀ` (the columns A and B of the parent's turned by
+/// `(cos q, σ sin q)`, as the scalar `child_pose`), `p = p_λ + R_λ r`, and the world subspace
+/// `S = σ [a; p × a]` with `a = R e_K` (the parent's column K).
 #[inline(always)]
-fn crba<L: Lane>(ws: &mut Lanes<L>) {
-    let k = &ws.k;
-    let n = k.dof();
-    for (c, b) in ws.comp.iter_mut().zip(&k.bodies) {
-        *c = InL {
-            m: L::splat(b.mass),
-            h: V3::splat(&b.h),
-            i: S3::splat(&b.rot),
-        };
-    }
-    for c in (0..n).rev() {
-        let b = &k.bodies[c];
-        let ci = ws.comp[c];
-        let f = composite_s(b, &ci);
-        ws.h[b.row] = project::<L, true>(b, &f);
-        ws.f[c] = f;
-        if b.parent == NONE {
-            continue;
-        }
-        let x = ws.x[c];
-        let bj = &k.bodies[b.parent];
-        let (fs, h) = (&mut ws.f[c..b.end], &mut ws.h[..]);
-        let ends = &k.row_end[c..b.end];
-        // One specialised loop per form.
-        macro_rules! lift_as {
-            ($($rot:ident),*) => {
-                match b.form {
-                    $(
-                        Form { rot: Shape::$rot, r0: true } => {
-                            lift(Form { rot: Shape::$rot, r0: true }, &x, bj, ends, fs, h)
-                        }
-                        Form { rot: Shape::$rot, r0: false } => {
-                            lift(Form { rot: Shape::$rot, r0: false }, &x, bj, ends, fs, h)
-                        }
-                    )*
-                }
-            };
-        }
-        lift_as!(Identity, X, Y, Z, Full);
-        let cp = ci.transform_to_parent(b.form, &x);
-        ws.comp[b.parent].add_assign(&cp);
-    }
-}
-
-/// `F_i ← Xᵀ F_i` and `H_ij = S_jᵀ F_i` for the bodies i of a subtree (their `row_end` and
-/// `fs`), with `j = bj` the subtree root's parent.
-#[inline(always)]
-fn lift<L: Lane>(
-    sh: Form,
-    x: &XL<L>,
-    bj: &BodyK,
-    row_end: &[usize],
-    fs: &mut [S6<L>],
-    h: &mut [L],
+fn pose_axis<L: Lane, const K: usize, const A: usize, const B: usize, const O: usize>(
+    cb: &CanonK,
+    (sn, c): (L, L),
+    pp: &PoseL<L>,
+    pi: &mut PoseL<L>,
+    si: &mut S6<L>,
 ) {
-    // H_ij is entry depth(i) − depth(j) of row i: row_end(i) − depth(j).
-    let dj = bj.depth;
-    if bj.k6 == GENERAL {
-        for (f, &e) in fs.iter_mut().zip(row_end) {
-            let g = x.transpose_apply_force(sh, f);
-            *f = g;
-            h[e - dj] = project::<L, true>(bj, &g);
-        }
-    } else if bj.sign > 0.0 {
-        // Sᵀ F = F[k]: read back from the stored F (a load at a fixed offset rather than a
-        // selection among six registers).
-        let k6 = bj.k6;
-        for (f, &e) in fs.iter_mut().zip(row_end) {
-            *f = x.transpose_apply_force(sh, f);
-            h[e - dj] = f.component_in_memory(k6);
+    let s = if cb.neg { -sn } else { sn };
+    let (ca, cb_) = (&pp.c[A], &pp.c[B]);
+    pi.c[A] = ca.scale(c).add_scaled(cb_, s);
+    pi.c[B] = cb_.scale(c).sub_scaled(ca, s);
+    pi.c[K] = pp.c[K];
+    let r = &cb.b.tree_r;
+    pi.p = match O {
+        OFFSET_ZERO => pp.p,
+        OFFSET_GENERAL => pp.p + pp.rotate(&V3::splat(r)),
+        m => pp.p.add_scaled(&pp.c[m % 3], L::splat(r[m % 3])),
+    };
+    let a = pp.c[K];
+    let l = pi.p.cross(&a);
+    *si = if cb.neg {
+        S6 {
+            ang: neg3(&a),
+            lin: neg3(&l),
         }
     } else {
-        let k6 = bj.k6;
-        for (f, &e) in fs.iter_mut().zip(row_end) {
-            *f = x.transpose_apply_force(sh, f);
-            h[e - dj] = -f.component_in_memory(k6);
+        S6 { ang: a, lin: l }
+    };
+}
+
+/// Pass 1 for a general body: `X_J X_tree` (canonical) into `x`, `R = R_λ Eᵀ` (column j is
+/// `R_λ` times row j of E), `p = p_λ + R_λ r`, `S = [a; p × a]` (revolute) or `[0; a]` with
+/// `a = R u`.
+#[inline(always)]
+fn pose_general<L: Lane>(
+    b: &BodyK,
+    q: L,
+    sc: (L, L),
+    pp: &PoseL<L>,
+    pi: &mut PoseL<L>,
+    si: &mut S6<L>,
+    xi: &mut XL<L>,
+) {
+    joint_transform_with(b, q, Some(sc), xi);
+    pi.c = if b.shape == Shape::Identity {
+        pp.c
+    } else {
+        [0, 1, 2].map(|j| pp.rotate(&xi.e.row(j)))
+    };
+    pi.p = pp.p + pp.rotate(&xi.r);
+    let a = pi.rotate(&V3::splat(&b.u));
+    *si = if b.revolute {
+        S6 {
+            ang: a,
+            lin: pi.p.cross(&a),
+        }
+    } else {
+        S6 {
+            ang: V3::zero(),
+            lin: a,
+        }
+    };
+}
+
+/// `F = I^c S` in world coordinates for `S = σ [e_K; 0]` (body coordinates): `I^c S =
+/// σ [Ī e_K; e_K × h]`, whose linear part has only the components A and B, taken to world
+/// coordinates as `[R n + p × R f; R f]`.
+#[inline(always)]
+fn force_axis<L: Lane, const K: usize, const A: usize, const B: usize>(
+    ic: &InL<L>,
+    pose: &PoseL<L>,
+    neg: bool,
+) -> S6<L> {
+    let c = &pose.c;
+    // R (e_K × h) = h_A c_B − h_B c_A; R Ī e_K = Σ_m Ī_Km c_m.
+    let lin = c[B].scale(ic.h.get(A)).sub_scaled(&c[A], ic.h.get(B));
+    let ang = c[0]
+        .scale(ic.i.at(K, 0))
+        .add_scaled(&c[1], ic.i.at(K, 1))
+        .add_scaled(&c[2], ic.i.at(K, 2))
+        .add_cross(&pose.p, &lin);
+    if neg {
+        S6 {
+            ang: neg3(&ang),
+            lin: neg3(&lin),
+        }
+    } else {
+        S6 { ang, lin }
+    }
+}
+
+/// `F = I^c S` in world coordinates for a general body.
+#[inline(always)]
+fn force_general<L: Lane>(b: &BodyK, ic: &InL<L>, pose: &PoseL<L>) -> S6<L> {
+    let mut s = S6::zero();
+    add_motion::<L, false>(b, &mut s, L::splat(1.0));
+    let fl = ic.mul_motion(&s);
+    let lin = pose.rotate(&fl.lin);
+    S6 {
+        ang: pose.rotate(&fl.ang).add_cross(&pose.p, &lin),
+        lin,
+    }
+}
+
+/// `X_upᵀ I^c X_up` for a fast-path body (`X_up = E_J(q) xlt(r)`, `s = σ sin q`): `E_Jᵀ h`
+/// and `E_Jᵀ Ī E_J` turn the (A, B) plane only (the scalar `to_parent`); then the shift by r
+/// (see [`crate::Inertia`]; with `w = h' + (m/2) r`, `Ī = Ī' − (w rᵀ + r wᵀ) + 2 (r·w) 1`),
+/// which for `r = ρ e_M` (O = M) changes only `h_M`, the two diagonal entries other than M
+/// (by `d = ρ (2 h'_M + m ρ)`) and the entries (N, M), N ≠ M (by `−ρ h'_N`).
+#[inline(always)]
+fn up_axis<L: Lane, const K: usize, const A: usize, const B: usize, const O: usize>(
+    cb: &CanonK,
+    ic: &InL<L>,
+    (sn, c): (L, L),
+    dst: &mut InL<L>,
+) {
+    let s = if cb.neg { -sn } else { sn };
+    let (h, m) = (&ic.h, &ic.i);
+    let mut up = *ic;
+    let (ha, hb) = (h.get(A), h.get(B));
+    *up.h.get_mut(A) = c.mul_sub(ha, s * hb);
+    *up.h.get_mut(B) = s.mul_add(ha, c * hb);
+    let (iaa, ibb, iab) = (m.at(A, A), m.at(B, B), m.at(A, B));
+    let (ika, ikb) = (m.at(K, A), m.at(K, B));
+    *up.i.at_mut(K, A) = c.mul_sub(ika, s * ikb);
+    *up.i.at_mut(K, B) = s.mul_add(ika, c * ikb);
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    let cs2 = cs + cs;
+    *up.i.at_mut(A, A) = ss.mul_add(ibb, cs2.neg_mul_add(iab, cc * iaa));
+    *up.i.at_mut(B, B) = cc.mul_add(ibb, cs2.mul_add(iab, ss * iaa));
+    *up.i.at_mut(A, B) = (cc - ss).mul_add(iab, cs * (iaa - ibb));
+    let r = &cb.b.tree_r;
+    match O {
+        OFFSET_ZERO => {}
+        OFFSET_GENERAL => shift_general(&mut up, r),
+        o => {
+            let (mm, n1, n2) = (o % 3, (o + 1) % 3, (o + 2) % 3);
+            let rho = r[mm];
+            let hm = up.h.get(mm);
+            let d = hm.mul_add(L::splat(2.0 * rho), up.m * L::splat(rho * rho));
+            let rl = L::splat(rho);
+            *up.i.at_mut(n1, n1) += d;
+            *up.i.at_mut(n2, n2) += d;
+            let (h1, h2) = (up.h.get(n1), up.h.get(n2));
+            let (e1, e2) = (up.i.at(n1, mm), up.i.at(n2, mm));
+            *up.i.at_mut(n1, mm) = h1.neg_mul_add(rl, e1);
+            *up.i.at_mut(n2, mm) = h2.neg_mul_add(rl, e2);
+            *up.h.get_mut(mm) = up.m.mul_add(rl, hm);
         }
     }
+    add_up(cb, &up, dst);
+}
+
+/// `I^c_λ += up`, where the first child to arrive ([`CanonK::first`]) starts from the
+/// parent's own inertia.
+#[inline(always)]
+fn add_up<L: Lane>(cb: &CanonK, up: &InL<L>, dst: &mut InL<L>) {
+    match &cb.first {
+        Some(p) => {
+            let mut c = InL::splat(p.mass, &p.h, &p.rot);
+            c.add_assign(up);
+            *dst = c;
+        }
+        None => dst.add_assign(up),
+    }
+}
+
+/// The shift of [`up_axis`] for a general `r`.
+#[inline(always)]
+fn shift_general<L: Lane>(i: &mut InL<L>, r: &[f64; 3]) {
+    let r = V3::splat(r);
+    let w = i.h.add_scaled(&r, i.m * L::splat(0.5));
+    let d = r.dot(&w);
+    let d = d + d;
+    let sym = |a: L, wi: L, rj: L, ri: L, wj: L| a - wi.mul_add(rj, ri * wj);
+    let t = &i.i;
+    let out = S3 {
+        xx: sym(t.xx, w.x, r.x, r.x, w.x) + d,
+        xy: sym(t.xy, w.x, r.y, r.x, w.y),
+        xz: sym(t.xz, w.x, r.z, r.x, w.z),
+        yy: sym(t.yy, w.y, r.y, r.y, w.y) + d,
+        yz: sym(t.yz, w.y, r.z, r.y, w.z),
+        zz: sym(t.zz, w.z, r.z, r.z, w.z) + d,
+    };
+    i.i = out;
+    i.h = i.h.add_scaled(&r, i.m);
+}
+
+/// `ws.sc[i] = (sin q_i, cos q_i)` for every joint (for the CRBA and the fused RNEA).
+#[inline(always)]
+fn sin_cos_all<L: Lane>(ws: &mut Lanes<L>) {
+    for (sc, &q) in ws.sc.iter_mut().zip(&ws.q) {
+        *sc = sin_cos(q);
+    }
+}
+
+/// CRBA (Table 6.2) on the gathered q and `ws.sc`, into the compact `ws.h`, as the scalar
+/// [`crate::crba`]: on the canonical body frames ([`CanonK`]), (1) root to leaves, the world
+/// poses (a child about a coordinate axis turns two columns of its parent's rotation) and the
+/// world subspaces `S_i`; (2) leaves to root, the composite inertias in body coordinates (the
+/// one-plane congruence to the parent), `F_i = I^c_i S_i` in world coordinates and, straight
+/// away, row i of the compact H: `H_ij = S_jᵀ F_i` for `j = i, λ(i), …`, independent 6-term
+/// dot products (no transform chains; `H_ii` of the fast path in body coordinates). One case
+/// dispatch per body and pass (joint axis × kind of placement offset, or general), everything
+/// inside it constant; the general path keeps its joint transform in `ws.x` between the
+/// passes.
+#[inline(always)]
+fn crba<L: Lane>(ws: &mut Lanes<L>) {
+    let Lanes {
+        k,
+        q,
+        sc,
+        x,
+        h,
+        comp,
+        pose,
+        sw,
+        ..
+    } = ws;
+    let n = k.dof();
+    let (canon, col) = (&k.canon[..n], &k.col[..]);
+    let (q, sc, x, comp, pose, sw) = (
+        &q[..n],
+        &sc[..n],
+        &mut x[..n],
+        &mut comp[..n],
+        &mut pose[..n],
+        &mut sw[..n],
+    );
+    let root = PoseL::identity();
+    for (i, cb) in canon.iter().enumerate() {
+        let b = &cb.b;
+        // Parents come first: the parent's pose is in `done`.
+        let (done, rest) = pose.split_at_mut(i);
+        let pp = if b.parent == NONE {
+            &root
+        } else {
+            &done[b.parent]
+        };
+        let (pi, si, xi) = (&mut rest[0], &mut sw[i], &mut x[i]);
+        by_case!(
+            cb.case,
+            pose_axis::<L>(cb, sc[i], pp, pi, si),
+            pose_general(b, q[i], sc[i], pp, pi, si, xi)
+        );
+    }
+    for (i, cb) in canon.iter().enumerate().rev() {
+        let b = &cb.b;
+        // Children come after: the parent's composite inertia is in `done`.
+        let (done, rest) = comp.split_at_mut(i);
+        let dst = if b.parent == NONE {
+            None
+        } else {
+            Some(&mut done[b.parent])
+        };
+        let row = b.row..b.row + b.depth;
+        // A leaf's composite inertia is its own; the others' were set by their first child.
+        let leaf;
+        let ic = if cb.leaf {
+            leaf = InL::splat(b.mass, &b.h, &b.rot);
+            &leaf
+        } else {
+            &rest[0]
+        };
+        let (pi, xi, hrow, crow) = (&pose[i], &x[i], &mut h[row.clone()], &col[row]);
+        by_case!(
+            cb.case,
+            inward_axis::<L>(cb, ic, pi, sc[i], dst, hrow, crow, sw),
+            inward_general(cb, ic, pi, xi, dst, hrow, crow, sw)
+        );
+    }
+}
+
+/// Row i of the compact H: `H_ij = S_jᵀ F` for the bodies j of `crow` (i and its ancestors).
+#[inline(always)]
+fn h_row<L: Lane>(f: &S6<L>, hrow: &mut [L], crow: &[usize], sw: &[S6<L>]) {
+    for (hij, &j) in hrow.iter_mut().zip(crow) {
+        *hij = sw[j].dot(f);
+    }
+}
+
+/// Pass 2 of the CRBA for a fast-path body: its composite inertia `ic` (complete) to the
+/// parent's (`dst`), then `F = I^c S` and row i of H. (In this order, so that the row loop
+/// ends the case's code and `F` lives only for it.)
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn inward_axis<L: Lane, const K: usize, const A: usize, const B: usize, const O: usize>(
+    cb: &CanonK,
+    ic: &InL<L>,
+    pi: &PoseL<L>,
+    sc: (L, L),
+    dst: Option<&mut InL<L>>,
+    hrow: &mut [L],
+    crow: &[usize],
+    sw: &[S6<L>],
+) {
+    if let Some(dst) = dst {
+        up_axis::<L, K, A, B, O>(cb, ic, sc, dst);
+    }
+    // H_ii = S_iᵀ I^c_i S_i = Ī^c_KK in body coordinates (σ² = 1); the rest in world ones.
+    hrow[0] = ic.i.at(K, K);
+    let f = force_axis::<L, K, A, B>(ic, pi, cb.neg);
+    h_row(&f, &mut hrow[1..], &crow[1..], sw);
+}
+
+/// Pass 2 for a general body.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn inward_general<L: Lane>(
+    cb: &CanonK,
+    ic: &InL<L>,
+    pi: &PoseL<L>,
+    xi: &XL<L>,
+    dst: Option<&mut InL<L>>,
+    hrow: &mut [L],
+    crow: &[usize],
+    sw: &[S6<L>],
+) {
+    if let Some(dst) = dst {
+        add_up(cb, &ic.transform_to_parent(cb.b.form, xi), dst);
+    }
+    let f = force_general(&cb.b, ic, pi);
+    h_row(&f, hrow, crow, sw);
 }
 
 /// LᵀDL (Table 6.3) of the compact `ws.h` in place, fused with the first half of the solve
@@ -979,7 +1323,7 @@ fn group<L: Lane>(
         Kernel::NonlinearEffects => rnea::<L, true>(ws, true, false),
         Kernel::Gravity => rnea::<L, true>(ws, false, false),
         Kernel::MassMatrix => {
-            transforms(ws);
+            sin_cos_all(ws);
             crba(ws);
             scatter_h(&ws.dense, &ws.h, out);
             return true;
@@ -990,7 +1334,9 @@ fn group<L: Lane>(
             }
         }
         Kernel::ForwardCrba => {
-            // C fused: the CRBA's H is not the scalar one bit for bit anyway.
+            // C fused: the CRBA's H is not the scalar one bit for bit anyway. One sin/cos pass
+            // for both.
+            sin_cos_all(ws);
             rnea::<L, false>(ws, true, false);
             for (c, t) in ws.tau.iter_mut().zip(&ws.q3) {
                 *c = *t - *c;

@@ -14,16 +14,22 @@
 //!   as a plane rotation (cos, sin) when the joint is revolute about ±x/±y/±z and its placement
 //!   does not rotate, and the cross products with the placement's offset are skipped when it
 //!   is zero; H is kept in a compact ancestor-row layout that the LᵀDL factorises in place
-//!   (fused with the first triangular solve); the CRBA applies its force transforms subtree by
-//!   subtree so that each inner loop has one transform of one known shape (see `kernels.rs`).
+//!   (fused with the first triangular solve). The CRBA is the scalar one's formulation on the
+//!   canonical body frames: world poses root to leaves (a joint about a coordinate axis turns
+//!   two columns of its parent's rotation), composite inertias leaves to root in body
+//!   coordinates (a one-plane congruence), and every entry of H an independent dot product
+//!   `S_jᵀ F_k` of world-frame vectors written straight into the compact row, with one case
+//!   dispatch per body and pass (axis × kind of placement offset, or general) inside which
+//!   every index is a constant (see `kernels.rs`).
 //! - **Same roundings where it is cheap.** The RNEA (τ, C, G) and the ABA (q̈) perform the scalar
 //!   algorithms' operations in the scalar order, without FMA (rustc never contracts, and
 //!   nalgebra's small products have a fixed order; see `spatial.rs`), and `sin`/`cos` come from
 //!   the polynomial of `trig.rs`, which the per-call path uses too: their lanes are the scalar
-//!   results **bit for bit**. The CRBA keeps its own formulation (body frame, FMAs, compact H)
-//!   while the scalar CRBA is being rewritten: H within `1e−13 ‖H‖max`, and the CRBA forward
-//!   dynamics (its C by the fused RNEA) within 1e−13 as a normwise backward error of
-//!   `H q̈ = τ − C` (and the forward error that allows, scaled by κ∞(H)); see `tests/simd.rs`.
+//!   results **bit for bit**. The CRBA follows the scalar CRBA's formulation but with FMAs and
+//!   in the compact H, so it rounds differently: H within `1e−13 ‖H‖max` (≈ 13 ε measured),
+//!   and the CRBA forward dynamics (its C by the fused RNEA, which shares the CRBA's sin/cos
+//!   pass) within 1e−13 as a normwise backward error of `H q̈ = τ − C` (and the forward error
+//!   that allows, scaled by κ∞(H)); see `tests/simd.rs`.
 //! - **Runtime dispatch.** [`active_backend`] checks AVX2 and FMA once per batch call; the
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
@@ -44,8 +50,10 @@
 //!   ~150 ns per 4.2 KB sample.)
 //!
 //! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
-//! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4
-//! (callgrind: RNEA ≈ 4.1k, CRBA ≈ 4.3k with the n² output, FD-CRBA ≈ 8.1k, ABA ≈ 8.4k).
+//! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4,
+//! or for the RNEA about as many (callgrind, N = 10,000, 1 thread, `examples/count_batch.rs`:
+//! RNEA ≈ 3.9k, CRBA ≈ 3.2k with the n² output, FD-CRBA ≈ 7.1k, ABA ≈ 8.2k; 4 lanes 3.8k,
+//! 4.1k, 9.2k, 8.5k).
 //!
 //! AVX-512 (one register per 8 lanes, 32 registers) would remove most of the register spills of
 //! the 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the

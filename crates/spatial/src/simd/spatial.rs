@@ -70,6 +70,26 @@ impl<L: Lane> V3<L> {
         }
     }
 
+    /// `self − a s`, fused.
+    #[inline(always)]
+    pub fn sub_scaled(&self, a: &Self, s: L) -> Self {
+        V3 {
+            x: a.x.neg_mul_add(s, self.x),
+            y: a.y.neg_mul_add(s, self.y),
+            z: a.z.neg_mul_add(s, self.z),
+        }
+    }
+
+    /// `self × o`, fused.
+    #[inline(always)]
+    pub fn cross(&self, o: &Self) -> Self {
+        V3 {
+            x: self.y.mul_sub(o.z, self.z * o.y),
+            y: self.z.mul_sub(o.x, self.x * o.z),
+            z: self.x.mul_sub(o.y, self.y * o.x),
+        }
+    }
+
     /// `self + a × b`.
     #[inline(always)]
     pub fn add_cross(&self, a: &Self, b: &Self) -> Self {
@@ -337,6 +357,32 @@ impl<L: Lane> S3<L> {
         }
     }
 
+    /// Entry `(i, j)` (either triangle).
+    #[inline(always)]
+    pub fn at(&self, i: usize, j: usize) -> L {
+        match (i.min(j), i.max(j)) {
+            (0, 0) => self.xx,
+            (0, 1) => self.xy,
+            (0, _) => self.xz,
+            (1, 1) => self.yy,
+            (1, _) => self.yz,
+            _ => self.zz,
+        }
+    }
+
+    /// Entry `(i, j)` (either triangle), for writing.
+    #[inline(always)]
+    pub fn at_mut(&mut self, i: usize, j: usize) -> &mut L {
+        match (i.min(j), i.max(j)) {
+            (0, 0) => &mut self.xx,
+            (0, 1) => &mut self.xy,
+            (0, _) => &mut self.xz,
+            (1, 1) => &mut self.yy,
+            (1, _) => &mut self.yz,
+            _ => &mut self.zz,
+        }
+    }
+
     #[inline(always)]
     pub fn mul_vec(&self, v: &V3<L>) -> V3<L> {
         V3 {
@@ -395,14 +441,16 @@ impl<L: Lane> S6<L> {
         }
     }
 
-    /// Component `k` of `[angular; linear]` (k < 6), read from memory (a volatile read, so
-    /// that the compiler does not turn it into a selection among registers).
+    /// `self · o = ω·n + v·f`, fused (one chain of FMAs).
     #[inline(always)]
-    pub fn component_in_memory(&self, k: usize) -> L {
-        assert!(k < 6);
-        // SAFETY: `S6` is `repr(C)` of two `repr(C)` `V3`, i.e. six `L` without padding, and
-        // `self` is a valid reference.
-        unsafe { core::ptr::read_volatile((self as *const S6<L> as *const L).add(k)) }
+    pub fn dot(&self, o: &S6<L>) -> L {
+        let (a, b) = (&self.ang, &self.lin);
+        let (c, d) = (&o.ang, &o.lin);
+        let t = a.y.mul_add(c.y, a.x * c.x);
+        let t = a.z.mul_add(c.z, t);
+        let t = b.x.mul_add(d.x, t);
+        let t = b.y.mul_add(d.y, t);
+        b.z.mul_add(d.z, t)
     }
 
     /// `self · o = ω·n + v·f`, exact.
@@ -710,6 +758,38 @@ impl<L: Lane> XL<L> {
     }
 }
 
+/// A pose of lanes (see [`crate::Pose`]): the frame's axes (the columns of its rotation R) and
+/// origin p in world coordinates.
+#[derive(Clone, Copy)]
+pub(crate) struct PoseL<L> {
+    pub c: [V3<L>; 3],
+    pub p: V3<L>,
+}
+
+impl<L: Lane> PoseL<L> {
+    /// The world frame itself.
+    #[inline(always)]
+    pub fn identity() -> Self {
+        PoseL {
+            c: [
+                V3::splat(&[1.0, 0.0, 0.0]),
+                V3::splat(&[0.0, 1.0, 0.0]),
+                V3::splat(&[0.0, 0.0, 1.0]),
+            ],
+            p: V3::zero(),
+        }
+    }
+
+    /// `R v = Σ v_m c_m`, fused.
+    #[inline(always)]
+    pub fn rotate(&self, v: &V3<L>) -> V3<L> {
+        self.c[0]
+            .scale(v.x)
+            .add_scaled(&self.c[1], v.y)
+            .add_scaled(&self.c[2], v.z)
+    }
+}
+
 /// A rigid-body inertia of lanes (the composite inertias of the CRBA): mass, first moment,
 /// rotational inertia about the frame origin (see [`crate::Inertia`]).
 #[derive(Clone, Copy)]
@@ -720,6 +800,16 @@ pub(crate) struct InL<L> {
 }
 
 impl<L: Lane> InL<L> {
+    /// Every lane the constant inertia `(m, h, Ī)` (`Ī` by rows; its upper triangle is read).
+    #[inline(always)]
+    pub fn splat(m: f64, h: &[f64; 3], i: &[[f64; 3]; 3]) -> Self {
+        InL {
+            m: L::splat(m),
+            h: V3::splat(h),
+            i: S3::splat(i),
+        }
+    }
+
     /// In the parent frame, `Xᵀ I X` for `x = B_X_A` (see [`crate::Inertia::transform_to_parent`]):
     /// `h_A = h' + m r`, `Ī_A = Ī' − [r]×[h']× − [h_A]×[r]×`, which with
     /// `[a]×[b]× = b aᵀ − (a·b) 1` is the symmetric `Ī' − h' rᵀ − r h_Aᵀ + (r·h' + r·h_A) 1`.
