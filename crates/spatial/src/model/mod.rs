@@ -146,6 +146,16 @@ pub(crate) enum AxisCase {
 }
 
 impl AxisCase {
+    /// The coordinate axis k of a fast case (`None` for `General`).
+    pub(crate) fn axis(self) -> Option<usize> {
+        match self {
+            AxisCase::X | AxisCase::XAtOrigin => Some(0),
+            AxisCase::Y | AxisCase::YAtOrigin => Some(1),
+            AxisCase::Z | AxisCase::ZAtOrigin => Some(2),
+            AxisCase::General => None,
+        }
+    }
+
     /// The case of `joint` placed by `placement`.
     pub(crate) fn of(joint: &Joint, placement: &Transform) -> AxisCase {
         let axis = (placement.rotation == Matrix3::identity())

@@ -67,7 +67,7 @@ pub(crate) struct CanonK {
     /// The canonical joint, placement and inertia (and the body's topology, as in `bodies`).
     b: BodyK,
     /// `5 K + O` for a revolute joint about `σ e_K` with no placement rotation
-    /// (`CanonicalBody::coordinate_revolute`, the fast path) with a placement translation of
+    /// (`CanonicalBody::case` other than `AxisCase::General`, the fast path) with a placement translation of
     /// kind O (`OFFSET_*`, or the axis m of `r = r_m e_m`); [`GENERAL_CASE`] otherwise.
     case: usize,
     /// σ = −1 (fast path).
@@ -222,9 +222,9 @@ impl ModelK {
                 depth,
             ));
             let cb = BodyK::new(model, i, (&c.joint, &c.placement, &c.inertia), row, depth);
-            // The lane fast path is the scalar one (`CanonicalBody::coordinate_revolute`).
+            // The lane fast path is the scalar one (`CanonicalBody::case`).
             debug_assert_eq!(
-                c.coordinate_revolute.is_some(),
+                c.case.axis().is_some(),
                 matches!(cb.shape, Shape::X | Shape::Y | Shape::Z)
             );
             let r = &cb.tree_r;
@@ -235,8 +235,8 @@ impl ModelK {
                 (false, false, true) => 2,
                 _ => OFFSET_GENERAL,
             };
-            let (case, neg) = match c.coordinate_revolute {
-                Some((axis, sigma)) => (5 * axis + offset, sigma < 0.0),
+            let (case, neg) = match c.case.axis() {
+                Some(axis) => (5 * axis + offset, c.sigma < 0.0),
                 None => (GENERAL_CASE, false),
             };
             canon.push(CanonK {
