@@ -268,7 +268,7 @@ def main():
 
     timing = (["--rounds", "3", "--calls", "2000", "--warmup-ms", "20", "--batch-rounds", "1"]
               if args.quick else
-              ["--rounds", "7", "--calls", "20000", "--warmup-ms", "200", "--batch-rounds", "5"])
+              ["--rounds", "7", "--calls", "20000", "--warmup-ms", "200", "--batch-rounds", "9"])
     engines = [("pinocchio", pin_exe), ("rigidtree", rt_exe)] + ([("dynibo", dy_exe)] if dy_exe else [])
     runs = WORK / "runs"
     if runs.exists():
@@ -332,6 +332,20 @@ def main():
         vals = [x for rep in results[tag][engine] for x in rep["algorithms"][algo].get("rounds_ns_per_call") or []]
         return min(vals) if vals else None
 
+    def paired_scaling(tag, engine, algo):
+        """Median over all rounds of (1-thread time / all-threads time) of the same round (the
+        rigidtree timer alternates the two), and the best-case ratio of the fastest rounds."""
+        ratios, ones, alls = [], [], []
+        for rep in results[tag][engine]:
+            r1 = rep["algorithms"][algo].get("rounds_batch_1thread") or []
+            rn = rep["algorithms"][algo].get("rounds_batch") or []
+            ratios += [a / b for a, b in zip(r1, rn)]
+            ones += r1
+            alls += rn
+        if not ratios:
+            return None, None
+        return statistics.median(ratios), min(ones) / min(alls)
+
     def fmt(x, digits=0):
         return "—" if x is None else f"{x:,.{digits}f}"
 
@@ -371,17 +385,27 @@ def main():
               f"({args.states} samples; rigidtree: spatial::batch in a rayon pool; "
               "Pinocchio: a loop of single calls, OpenMP for all threads):", "",
               "| model | algorithm | rigidtree 1 thread | Pinocchio 1 thread | ratio | "
-              "rigidtree all threads | Pinocchio all threads | ratio |",
-              "|---|---|---:|---:|---:|---:|---:|---:|"]
+              "rigidtree all threads | Pinocchio all threads | ratio | "
+              "rigidtree 1 thread vs Pinocchio's rate (≥ 4×) | rigidtree scaling (≥ 1.8×) | "
+              "scaling, fastest rounds | met |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|"]
     for m in models:
         for a in ALGORITHMS:
             r1 = med(m["tag"], "rigidtree", a, "ns_per_sample_batch_1thread")
             p1 = med(m["tag"], "pinocchio", a, "ns_per_sample_batch_1thread")
             rn = med(m["tag"], "rigidtree", a, "ns_per_sample_batch")
             pn = med(m["tag"], "pinocchio", a, "ns_per_sample_batch")
+            # The issue's batch targets: one core at least 4x Pinocchio's single-thread rate
+            # (its per-call CPU time, the table above), and >= 1.8x from 1 to all threads.
+            pc = med(m["tag"], "pinocchio", a, "ns_per_call_cpu")
+            speed = pc / r1 if pc and r1 else None
+            scaling, scaling_best = paired_scaling(m["tag"], "rigidtree", a)
+            met = speed is not None and scaling is not None and speed >= 4 and scaling >= 1.8
             lines.append(f"| {m['tag']} | {a} | {fmt(r1)} | {fmt(p1)} | "
                          f"{fmt(r1 / p1 if r1 and p1 else None, 2)} | {fmt(rn)} | {fmt(pn)} | "
-                         f"{fmt(rn / pn if rn and pn else None, 2)} |")
+                         f"{fmt(rn / pn if rn and pn else None, 2)} | "
+                         f"{fmt(speed, 2)}× | {fmt(scaling, 2)}× | {fmt(scaling_best, 2)}× | "
+                         f"{'yes' if met else 'no'} |")
     lines += ["", "Result check (max over the first states of ‖a − b‖∞ / ‖b‖∞):", ""]
     for tag, what, a, err, good in checks:
         e = "n/a (not provided)" if err is None else f"{err:.2e}"

@@ -258,6 +258,27 @@ pub fn time_batch(o: &Options, samples: usize, mut body: impl FnMut()) -> Vec<f6
         .collect()
 }
 
+/// [`time_batch`] of `body(1)` and `body(2)` (e.g. one thread and all threads) with their
+/// rounds alternating, so that a change of machine load during the measurement affects both
+/// alike (the ratio of the two is the thread scaling). Returns the two lists of ns per sample.
+pub fn time_batch_pair(
+    o: &Options,
+    samples: usize,
+    mut body: impl FnMut(usize),
+) -> (Vec<f64>, Vec<f64>) {
+    body(1);
+    body(2);
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    for _ in 0..o.batch_rounds {
+        for (which, out) in [(1, &mut first), (2, &mut second)] {
+            let t0 = Instant::now();
+            body(which);
+            out.push(t0.elapsed().as_nanos() as f64 / samples as f64);
+        }
+    }
+    (first, second)
+}
+
 /// Timings of one algorithm; `None` where the engine lacks it.
 pub struct Timing {
     pub name: &'static str,
@@ -318,11 +339,13 @@ pub fn write_json(
                 .unwrap_or_default()
         };
         let (rounds, rounds_cpu) = (list(&t.single), list(&t.single_cpu));
+        let (rounds_b1, rounds_ball) = (list(&t.batch_1), list(&t.batch_all));
         writeln!(
             s,
             "    {}: {{\"ns_per_call\": {}, \"ns_per_call_cpu\": {}, \"ns_per_sample_batch\": {}, \
              \"ns_per_sample_batch_1thread\": {}, \"rounds_ns_per_call\": [{rounds}], \
-             \"rounds_ns_per_call_cpu\": [{rounds_cpu}]}}{}",
+             \"rounds_ns_per_call_cpu\": [{rounds_cpu}], \
+             \"rounds_batch_1thread\": [{rounds_b1}], \"rounds_batch\": [{rounds_ball}]}}{}",
             json_str(t.name),
             json_num(t.single.clone().map(median)),
             json_num(t.single_cpu.clone().map(median)),

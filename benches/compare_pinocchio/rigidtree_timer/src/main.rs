@@ -70,22 +70,19 @@ fn main() {
         let r = k * n..(k + 1) * n;
         spatial::rnea(&model, &mut data, &q[r.clone()], &qd[r.clone()], &qdd[r], None)[0]
     });
-    let mut b = |pool: &rayon::ThreadPool| {
-        common::time_batch(&o, s.n, || {
-            pool.install(|| batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v))
-        })
-    };
-    let (b1, ball) = (b(&one), b(&all));
+    let pool = |which: usize| if which == 1 { &one } else { &all };
+    let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
+        pool(w).install(|| batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v))
+    });
     timings.push(Timing { name: "rnea", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
 
     // CRBA
     let t_single = common::time_single(&o, single, |k| {
         spatial::crba(&model, &mut data, &q[k * n..(k + 1) * n])[(0, n - 1)]
     });
-    let mut b = |pool: &rayon::ThreadPool| {
-        common::time_batch(&o, s.n, || pool.install(|| batch::mass_matrix(&model, &q, &mut out_m)))
-    };
-    let (b1, ball) = (b(&one), b(&all));
+    let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
+        pool(w).install(|| batch::mass_matrix(&model, &q, &mut out_m))
+    });
     timings.push(Timing { name: "crba", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
 
     // FD through CRBA + LᵀDL, and ABA
@@ -99,13 +96,11 @@ fn main() {
             }
             .expect("regular")[0]
         });
-        let mut b = |pool: &rayon::ThreadPool| {
-            common::time_batch(&o, s.n, || {
-                pool.install(|| batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out_v))
-                    .expect("regular")
-            })
-        };
-        let (b1, ball) = (b(&one), b(&all));
+        let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
+            pool(w)
+                .install(|| batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out_v))
+                .expect("regular")
+        });
         timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
     }
 
