@@ -34,7 +34,8 @@
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
 //! - **Blocks and tails.** `batch` keeps its rayon blocks of 64 samples (a multiple of both
-//!   widths), each with its own scalar [`Data`](crate::Data) and lane workspace; a block's
+//!   widths); each rayon task leases a scalar [`Data`](crate::Data) and a lane workspace from
+//!   the call's pool (about one per thread per call) and runs its blocks with them; a block's
 //!   samples are gathered from the row-major inputs `W` at a time, and the last `< W` samples of
 //!   the batch go through the scalar path.
 //! - **Singular pivots.** When a pivot `D_i` of the ABA or the LᵀDL is not above the joint's
@@ -46,8 +47,10 @@
 //!   from the compact H: 4 consecutive entries of every lane at a time, transposed in registers
 //!   into the samples' rows, zeros for the blocks outside the pattern. (Streaming stores,
 //!   staging, and spreading the stores over the next group's computation were all measured
-//!   slower on the 2-core EPYC VM, whose plain and streaming write bandwidths are the same,
-//!   ~150 ns per 4.2 KB sample.)
+//!   slower on the 2-core EPYC VM, whose plain and streaming write bandwidths are the same:
+//!   a plain sequential write of the 42 MB output of 10,000 samples takes 175–200 ns per
+//!   4.2 KB sample on one thread and 120–150 ns on two, so the 8-lane CRBA, ≈ 230 ns of
+//!   computation per sample, spends about half its time writing.)
 //!
 //! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
 //! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4,
