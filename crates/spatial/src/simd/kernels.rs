@@ -447,26 +447,30 @@ fn joint_transform_with<L: Lane>(b: &BodyK, q: L, sc: Option<(L, L)>, x: &mut XL
     };
 }
 
+// No closures in the lane code: a closure is its own function, which neither inherits
+// `#[inline(always)]` nor the kernels' `#[target_feature]`, so LLVM may leave it out of line
+// with every lane operation in it a call (measured: 3× slower lane RNEA on HOAP-3).
+
 /// The row `c p ± s q` of constant rows p, q.
 #[inline(always)]
 fn mix<L: Lane>(c: L, s: L, p: &[f64; 3], q: &[f64; 3], plus: bool) -> [L; 3] {
-    let (c, s) = (&c, &s);
-    let f = |j: usize| {
-        let (pj, qj) = (L::splat(p[j]), L::splat(q[j]));
-        if plus {
-            *c * pj + *s * qj
-        } else {
-            *c * pj - *s * qj
-        }
-    };
-    [f(0), f(1), f(2)]
+    let (c0, c1, c2) = (L::splat(p[0]), L::splat(p[1]), L::splat(p[2]));
+    let (s0, s1, s2) = (L::splat(q[0]), L::splat(q[1]), L::splat(q[2]));
+    if plus {
+        [c * c0 + s * s0, c * c1 + s * s1, c * c2 + s * s2]
+    } else {
+        [c * c0 - s * s0, c * c1 - s * s1, c * c2 - s * s2]
+    }
 }
 
 /// The row `s p + c q` of constant rows p, q (the order of the scalar Y-axis row).
 #[inline(always)]
 fn mix_sc<L: Lane>(c: L, s: L, p: &[f64; 3], q: &[f64; 3]) -> [L; 3] {
-    let f = |j: usize| s * L::splat(p[j]) + c * L::splat(q[j]);
-    [f(0), f(1), f(2)]
+    [
+        s * L::splat(p[0]) + c * L::splat(q[0]),
+        s * L::splat(p[1]) + c * L::splat(q[1]),
+        s * L::splat(p[2]) + c * L::splat(q[2]),
+    ]
 }
 
 /// A constant row.
@@ -654,13 +658,14 @@ fn articulated_s<L: Lane>(b: &BodyK, ia: &AbL<L>) -> S6<L> {
 #[inline(always)]
 fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool) {
     // x m, exact or fused.
-    let apply = |x: &XL<L>, sh: Form, m: &S6<L>| {
+    #[inline(always)]
+    fn apply<L: Lane, const X: bool>(x: &XL<L>, sh: Form, m: &S6<L>) -> S6<L> {
         if X {
             x.apply_motion_x(sh, m)
         } else {
             x.apply_motion(sh, m)
         }
-    };
+    }
     let k = &ws.k;
     let n = k.dof();
     let g = &k.gravity;
@@ -680,13 +685,13 @@ fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool
         let sh = b.form;
         let (v, a) = if b.parent != NONE {
             let p = b.parent;
-            let mut a = apply(&x, sh, &ws.a[p]);
+            let mut a = apply::<L, X>(&x, sh, &ws.a[p]);
             if with_qdd {
                 add_motion::<L, X>(b, &mut a, ws.q3[i]);
             }
             if with_qd {
                 let qd = ws.qd[i];
-                let mut v = apply(&x, sh, &ws.v[p]);
+                let mut v = apply::<L, X>(&x, sh, &ws.v[p]);
                 add_motion::<L, X>(b, &mut v, qd);
                 add_joint_cross::<L, X>(b, &mut a, &v, qd);
                 (v, a)
@@ -694,7 +699,7 @@ fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool
                 (S6::zero(), a)
             }
         } else {
-            let mut a = apply(&x, sh, &a0);
+            let mut a = apply::<L, X>(&x, sh, &a0);
             if with_qdd {
                 add_motion::<L, X>(b, &mut a, ws.q3[i]);
             }
@@ -820,7 +825,11 @@ fn pose_general<L: Lane>(
     pi.c = if b.shape == Shape::Identity {
         pp.c
     } else {
-        [0, 1, 2].map(|j| pp.rotate(&xi.e.row(j)))
+        [
+            pp.rotate(&xi.e.row(0)),
+            pp.rotate(&xi.e.row(1)),
+            pp.rotate(&xi.e.row(2)),
+        ]
     };
     pi.p = pp.p + pp.rotate(&xi.r);
     let a = pi.rotate(&V3::splat(&b.u));
@@ -947,7 +956,10 @@ fn shift_general<L: Lane>(i: &mut InL<L>, r: &[f64; 3]) {
     let w = i.h.add_scaled(&r, i.m * L::splat(0.5));
     let d = r.dot(&w);
     let d = d + d;
-    let sym = |a: L, wi: L, rj: L, ri: L, wj: L| a - wi.mul_add(rj, ri * wj);
+    #[inline(always)]
+    fn sym<L: Lane>(a: L, wi: L, rj: L, ri: L, wj: L) -> L {
+        a - wi.mul_add(rj, ri * wj)
+    }
     let t = &i.i;
     let out = S3 {
         xx: sym(t.xx, w.x, r.x, r.x, w.x) + d,

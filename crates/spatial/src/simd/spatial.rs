@@ -293,8 +293,13 @@ impl<L: Lane> M3<L> {
     /// From a constant matrix (rows).
     #[inline(always)]
     pub fn splat(m: &[[f64; 3]; 3]) -> Self {
+        let [a, b, c] = m;
         M3 {
-            m: m.map(|row| row.map(L::splat)),
+            m: [
+                [L::splat(a[0]), L::splat(a[1]), L::splat(a[2])],
+                [L::splat(b[0]), L::splat(b[1]), L::splat(b[2])],
+                [L::splat(c[0]), L::splat(c[1]), L::splat(c[2])],
+            ],
         }
     }
 
@@ -929,8 +934,20 @@ impl<L: Lane> AbL<L> {
             rm.row(1).cross_x(r),
             rm.row(2).cross_x(r),
         ];
-        let s = |i: usize, j: usize| a.m[i][j] - hr.m[i][j] - hr.m[j][i] - rmr[i].get(j);
-        let (s00, s01, s02, s11, s12, s22) = (s(0, 0), s(0, 1), s(0, 2), s(1, 1), s(1, 2), s(2, 2));
+        #[inline(always)]
+        fn entry<L: Lane>(a: &M3<L>, hr: &M3<L>, rmr: &[V3<L>; 3], i: usize, j: usize) -> L {
+            a.m[i][j] - hr.m[i][j] - hr.m[j][i] - rmr[i].get(j)
+        }
+        let (s00, s01, s02) = (
+            entry(&a, &hr, &rmr, 0, 0),
+            entry(&a, &hr, &rmr, 0, 1),
+            entry(&a, &hr, &rmr, 0, 2),
+        );
+        let (s11, s12, s22) = (
+            entry(&a, &hr, &rmr, 1, 1),
+            entry(&a, &hr, &rmr, 1, 2),
+            entry(&a, &hr, &rmr, 2, 2),
+        );
         AbL {
             a: M3 {
                 m: [[s00, s01, s02], [s01, s11, s12], [s02, s12, s22]],
