@@ -289,67 +289,16 @@ fn jacobian_matches_finite_differences_of_kinematics() {
 
 /// Trees whose placements mix the identity, signed axis permutations (exact and within
 /// rounding, as URDF quarter turns give) and general rotations, with ±x/±y/±z, general,
-/// revolute and prismatic joints: the CRBA's canonical body frames (which absorb the
+/// revolute and prismatic joints, offsets zero, along one axis or general
+/// (`common::quarter_turn_tree`): the CRBA's canonical body frames (which absorb the
 /// permutations) against H's columns from the RNEA, `H e_j = RNEA(q, 0, e_j) − RNEA(q, 0, 0)`.
 #[test]
 fn crba_on_quarter_turn_placements_matches_rnea_columns() {
-    use nalgebra::{Matrix3, Vector3};
-    use spatial::model::{rotation_about, BodySpec, ModelBuilder};
-    use spatial::random::random_inertia;
-    use spatial::{Joint, JointLimits, Transform};
-    let quarter = |rng: &mut Rng| {
-        // A random signed permutation from three quarter turns, with rounding as from rpy.
-        let mut r = Matrix3::identity();
-        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
-            let turns = rng.below(4) as f64;
-            r *= rotation_about(&axis, turns * core::f64::consts::FRAC_PI_2);
-        }
-        r
-    };
     let mut worst = 0.0f64;
     for seed in 0..60u64 {
-        let mut rng = Rng::new(1000 + seed);
-        let n = 2 + rng.below(20);
-        let mut builder = ModelBuilder::new("base").root_inertia(random_inertia(&mut rng));
-        for i in 0..n {
-            let parent = if i == 0 || rng.uniform() < 0.3 {
-                "base".to_string()
-            } else {
-                format!("b{}", rng.below(i))
-            };
-            let rotation = match rng.below(4) {
-                0 => Matrix3::identity(),
-                1 | 2 => quarter(&mut rng),
-                _ => rotation_about(&rng.vector3(1.0).normalize(), rng.range(-3.0, 3.0)),
-            };
-            let mut axis = Vector3::zeros();
-            if rng.uniform() < 0.8 {
-                axis[rng.below(3)] = if rng.uniform() < 0.5 { 1.0 } else { -1.0 };
-            } else {
-                axis = rng.vector3(1.0);
-            }
-            // A third of the joints at the parent's origin (the CRBA's zero-offset fast path).
-            let offset = if rng.uniform() < 0.33 {
-                Vector3::zeros()
-            } else {
-                rng.vector3(0.3)
-            };
-            let joint = if rng.uniform() < 0.15 {
-                Joint::prismatic(axis).unwrap()
-            } else {
-                Joint::revolute(axis).unwrap()
-            };
-            builder.push_body(BodySpec {
-                name: format!("b{i}"),
-                joint_name: format!("j{i}"),
-                joint,
-                parent,
-                placement: Transform::from_pose(&rotation, &offset),
-                inertia: random_inertia(&mut rng),
-                limits: JointLimits::default(),
-            });
-        }
-        let model = builder.build().unwrap();
+        let model = common::quarter_turn_tree(1000 + seed);
+        let n = model.dof();
+        let mut rng = Rng::new(2000 + seed);
         let mut data = Data::new(&model);
         let (q, _, _) = random_state(&mut rng, n);
         let h = crba(&model, &mut data, &q).clone();

@@ -16,12 +16,13 @@
 //!   it allows, `‖q̈_a − q̈_b‖∞ ≤ 1e−13 κ∞(H) (‖q̈_b‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞)`.
 //!
 //! Measured over 96,000 random samples (3,000 random trees of 1–30 bodies with random options
-//! and 3,000 [`quarter_turn_tree`]s, 16 states each, the inputs of [`inputs`], 8 lanes): H
+//! and 3,000 [`common::quarter_turn_tree`]s, 16 states each, the inputs of [`inputs`], 8 lanes): H
 //! 2.9e−15 = 13 ε, FD backward 9.3e−15 = 42 ε, FD forward 42 ε of its scale (the body-frame
 //! lane CRBA before it: the same within 1 ε). Earlier, over 640,000 random samples, τ, C, G and
 //! the ABA bit for bit throughout.
 //!
 //! The backend is a process-wide switch, so every test here holds `LOCK` while it uses it.
+mod common;
 use spatial::batch::{self, BatchError, ForwardMethod};
 use spatial::model::{BodySpec, Joint, JointLimits, ModelBuilder};
 use spatial::random::{humanoid_tree, random_tree, Rng, TreeOptions};
@@ -319,71 +320,7 @@ fn lanes_match_scalar_on_random_trees() {
     eprintln!("random trees: worst relative difference {worst:e}");
 }
 
-/// A random tree whose placements mix the identity, signed axis permutations (as URDF quarter
-/// turns give, with rpy rounding) and general rotations; ±x/±y/±z and general axes, revolute
-/// and prismatic joints; placement offsets zero, along one axis, or general. In the canonical
-/// body frames of the CRBA this exercises its fast path (a revolute joint about `σ e_k`, σ = ±1,
-/// every k and kind of offset) next to the general one.
-fn quarter_turn_tree(seed: u64) -> Model {
-    use nalgebra::{Matrix3, Vector3};
-    use spatial::model::rotation_about;
-    use spatial::random::random_inertia;
-    let mut rng = Rng::new(seed);
-    let quarter = |rng: &mut Rng| {
-        let mut r = Matrix3::identity();
-        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
-            let turns = rng.below(4) as f64;
-            r *= rotation_about(&axis, turns * std::f64::consts::FRAC_PI_2);
-        }
-        r
-    };
-    let n = 2 + rng.below(24);
-    let mut builder = ModelBuilder::new("base").root_inertia(random_inertia(&mut rng));
-    for i in 0..n {
-        let parent = if i == 0 || rng.uniform() < 0.2 {
-            "base".to_string()
-        } else {
-            format!("b{}", rng.below(i))
-        };
-        let rotation = match rng.below(5) {
-            0 => Matrix3::identity(),
-            1..=3 => quarter(&mut rng),
-            _ => rotation_about(&rng.vector3(1.0).normalize(), rng.range(-3.0, 3.0)),
-        };
-        let mut axis = Vector3::zeros();
-        if rng.uniform() < 0.85 {
-            axis[rng.below(3)] = if rng.uniform() < 0.5 { 1.0 } else { -1.0 };
-        } else {
-            axis = rng.vector3(1.0);
-        }
-        let joint = if rng.uniform() < 0.1 {
-            Joint::prismatic(axis).unwrap()
-        } else {
-            Joint::revolute(axis).unwrap()
-        };
-        let offset = match rng.below(3) {
-            0 => Vector3::zeros(),
-            1 => {
-                let mut v = Vector3::zeros();
-                v[rng.below(3)] = rng.range(-0.3, 0.3);
-                v
-            }
-            _ => rng.vector3(0.3),
-        };
-        builder.push_body(BodySpec {
-            name: format!("b{i}"),
-            joint_name: format!("j{i}"),
-            joint,
-            parent,
-            placement: Transform::from_pose(&rotation, &offset),
-            inertia: random_inertia(&mut rng),
-            limits: JointLimits::default(),
-        });
-    }
-    builder.build().unwrap()
-}
-
-/// H and the CRBA forward dynamics on [`quarter_turn_tree`]s, every lane width against the
+/// H and the CRBA forward dynamics on [`common::quarter_turn_tree`]s, every lane width against the
 /// scalar loop. (Only these: on such trees the exact kernels can give −0 where the scalar path
 /// gives +0, see `simd/spatial.rs`, which `check` counts as a difference.)
 #[test]
@@ -393,7 +330,7 @@ fn lanes_match_scalar_on_quarter_turn_trees() {
     }
     let mut worst = 0.0f64;
     for seed in 0..60u64 {
-        let model = quarter_turn_tree(5000 + seed);
+        let model = common::quarter_turn_tree(5000 + seed);
         let n = model.dof();
         let [q, qd, qdd, tau] = inputs(&model, 37, seed);
         let reference = loop_outputs(&model, &q, &qd, &qdd, &tau);

@@ -62,3 +62,68 @@ pub fn dynamics_difference(a: &Model, b: &Model, q: &[f64], qd: &[f64], qdd: &[f
     let ab = aba(b, &mut db, &qb, &qdb, &tb, None).unwrap().to_vec();
     worst.max(rel_err(&to_order(&aa, &map), &ab))
 }
+
+/// A random tree whose placements mix the identity, signed axis permutations (as URDF quarter
+/// turns give, with rpy rounding) and general rotations; ±x/±y/±z and general axes, revolute
+/// and prismatic joints; placement offsets zero, along one axis, or general. In the canonical
+/// body frames of the CRBA this exercises its fast path (a revolute joint about `σ e_k`, σ = ±1,
+/// every k and kind of offset) next to the general one.
+pub fn quarter_turn_tree(seed: u64) -> Model {
+    use nalgebra::{Matrix3, Vector3};
+    use spatial::model::{rotation_about, BodySpec, Joint, JointLimits, ModelBuilder};
+    use spatial::random::{random_inertia, Rng};
+    use spatial::Transform;
+    let mut rng = Rng::new(seed);
+    let quarter = |rng: &mut Rng| {
+        let mut r = Matrix3::identity();
+        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            let turns = rng.below(4) as f64;
+            r *= rotation_about(&axis, turns * std::f64::consts::FRAC_PI_2);
+        }
+        r
+    };
+    let n = 2 + rng.below(24);
+    let mut builder = ModelBuilder::new("base").root_inertia(random_inertia(&mut rng));
+    for i in 0..n {
+        let parent = if i == 0 || rng.uniform() < 0.2 {
+            "base".to_string()
+        } else {
+            format!("b{}", rng.below(i))
+        };
+        let rotation = match rng.below(5) {
+            0 => Matrix3::identity(),
+            1..=3 => quarter(&mut rng),
+            _ => rotation_about(&rng.vector3(1.0).normalize(), rng.range(-3.0, 3.0)),
+        };
+        let mut axis = Vector3::zeros();
+        if rng.uniform() < 0.85 {
+            axis[rng.below(3)] = if rng.uniform() < 0.5 { 1.0 } else { -1.0 };
+        } else {
+            axis = rng.vector3(1.0);
+        }
+        let joint = if rng.uniform() < 0.1 {
+            Joint::prismatic(axis).unwrap()
+        } else {
+            Joint::revolute(axis).unwrap()
+        };
+        let offset = match rng.below(3) {
+            0 => Vector3::zeros(),
+            1 => {
+                let mut v = Vector3::zeros();
+                v[rng.below(3)] = rng.range(-0.3, 0.3);
+                v
+            }
+            _ => rng.vector3(0.3),
+        };
+        builder.push_body(BodySpec {
+            name: format!("b{i}"),
+            joint_name: format!("j{i}"),
+            joint,
+            parent,
+            placement: Transform::from_pose(&rotation, &offset),
+            inertia: random_inertia(&mut rng),
+            limits: JointLimits::default(),
+        });
+    }
+    builder.build().unwrap()
+}
