@@ -49,12 +49,13 @@ multiversion!(
 /// c v_b` for the joint rotation `E_J` of `Joint::transform_sin_cos` (`s = σ sin q`).
 /// Every function below is instantiated per axis so that all indices are constants.
 ///
-/// `Z`: the placement translation r is zero (the joint sits at the parent's origin), so every
-/// term with r is left out.
+/// `O`: the kind of placement translation r ([`AxisCase`]): along axis O (0, 1, 2; one nonzero
+/// component), zero ([`AxisCase::OFFSET_ZERO`]) or general; the terms with r's zero components
+/// are left out.
 ///
 /// World pose of a child: `R_i = R_λ E_Jᵀ` (two columns turned), `p_i = p_λ + R_λ r`.
 #[inline(always)]
-fn child_pose<const K: usize, const A: usize, const B: usize, const Z: bool>(
+fn child_pose<const K: usize, const A: usize, const B: usize, const O: usize>(
     parent: &Pose,
     r: &Vector3<f64>,
     s: f64,
@@ -65,17 +66,18 @@ fn child_pose<const K: usize, const A: usize, const B: usize, const Z: bool>(
     let mut rot = *pr;
     rot.set_column(A, &(ca * c + cb * s));
     rot.set_column(B, &(cb * c - ca * s));
-    if Z {
-        Pose::new(rot, parent.translation)
-    } else {
-        Pose::new(rot, parent.translation + pr * r)
-    }
+    let p = match O {
+        0..=2 => parent.translation + pr.column(O) * r[O],
+        AxisCase::OFFSET_ZERO => parent.translation,
+        _ => parent.translation + pr * r,
+    };
+    Pose::new(rot, p)
 }
 
 /// `X_upᵀ I X_up` for `X_up = E_J(q) xlt(r)`: `E_Jᵀ Ī E_J` and `E_Jᵀ h` turn only the (a, b)
 /// plane; then the shift by r.
 #[inline(always)]
-fn to_parent<const K: usize, const A: usize, const B: usize, const Z: bool>(
+fn to_parent<const K: usize, const A: usize, const B: usize, const O: usize>(
     inertia: &Inertia,
     r: &Vector3<f64>,
     s: f64,
@@ -103,11 +105,36 @@ fn to_parent<const K: usize, const A: usize, const B: usize, const Z: bool>(
     ib[(B, B)] = bb;
     ib[(A, B)] = ab;
     ib[(B, A)] = ab;
-    if Z {
-        Inertia::new(inertia.mass, hp, ib)
-    } else {
-        Inertia::shifted(inertia.mass, hp, &ib, r)
+    match O {
+        0..=2 => shifted_along::<O>(inertia.mass, hp, ib, r[O]),
+        AxisCase::OFFSET_ZERO => Inertia::new(inertia.mass, hp, ib),
+        _ => Inertia::shifted(inertia.mass, hp, &ib, r),
     }
+}
+
+/// [`Inertia::shifted`] for `r = ρ e_M`: with `w = h' + (m/2) r` and `d = 2 r·w = 2ρ w_M`,
+/// `Ī = Ī' − (w rᵀ + r wᵀ) + d 1` changes the diagonal entries other than (M, M) by `+d` (that
+/// one by `−2ρ w_M + d = 0`) and the entries (i, M), i ≠ M, by `−ρ w_i = −ρ h'_i`; `h = h' + m r`.
+#[inline(always)]
+fn shifted_along<const M: usize>(
+    m: f64,
+    hp: Vector3<f64>,
+    mut ib: nalgebra::Matrix3<f64>,
+    rho: f64,
+) -> Inertia {
+    let d = 2.0 * rho * (hp[M] + 0.5 * m * rho);
+    for i in 0..3 {
+        if i == M {
+            continue;
+        }
+        ib[(i, i)] += d;
+        let e = ib[(i, M)] - rho * hp[i];
+        ib[(i, M)] = e;
+        ib[(M, i)] = e;
+    }
+    let mut h = hp;
+    h[M] += m * rho;
+    Inertia::new(m, h, ib)
 }
 
 /// `F = I S` for `S = σ [e_k; 0]` in world coordinates, for a body with world pose `pose`:
@@ -128,19 +155,19 @@ fn world_force<const K: usize, const A: usize, const B: usize>(
 /// Root to leaves, one body of a fast case: its world pose and its joint subspace in world
 /// coordinates, `S = σ [a; p × a]` with `a = R e_k`.
 #[inline(always)]
-fn outward<const K: usize, const A: usize, const B: usize, const Z: bool>(
+fn outward<const K: usize, const A: usize, const B: usize, const O: usize>(
     parent: &Pose,
     b: &CanonicalBody,
     s: f64,
     c: f64,
 ) -> (Pose, Motion) {
-    let pose = child_pose::<K, A, B, Z>(parent, &b.placement.translation, b.sigma * s, c);
+    let pose = child_pose::<K, A, B, O>(parent, &b.placement.translation, b.sigma * s, c);
     let a = pose.rotation.column(K) * b.sigma;
     let subspace = Motion::new(a, pose.translation.cross(&a));
     (pose, subspace)
 }
 
-/// [`outward`] for [`AxisCase::General`].
+/// [`outward`] for [`AxisCase::GENERAL`].
 #[inline(always)]
 fn outward_general(parent: &Pose, b: &CanonicalBody, q: f64, s: f64, c: f64) -> (Pose, Motion) {
     let x = b.joint.transform_sin_cos(q, s, c, &b.placement);
@@ -154,7 +181,7 @@ fn outward_general(parent: &Pose, b: &CanonicalBody, q: f64, s: f64, c: f64) -> 
 /// # Safety
 /// `parent` is null or points to an inertia other than `composite`.
 #[inline(always)]
-unsafe fn inward<const K: usize, const A: usize, const B: usize, const Z: bool>(
+unsafe fn inward<const K: usize, const A: usize, const B: usize, const O: usize>(
     pose: &Pose,
     composite: &Inertia,
     b: &CanonicalBody,
@@ -163,12 +190,12 @@ unsafe fn inward<const K: usize, const A: usize, const B: usize, const Z: bool>(
     parent: *mut Inertia,
 ) -> Force {
     if !parent.is_null() {
-        *parent += to_parent::<K, A, B, Z>(composite, &b.placement.translation, b.sigma * s, c);
+        *parent += to_parent::<K, A, B, O>(composite, &b.placement.translation, b.sigma * s, c);
     }
     world_force::<K, A, B>(pose, composite, b.sigma)
 }
 
-/// [`inward`] for [`AxisCase::General`].
+/// [`inward`] for [`AxisCase::GENERAL`].
 ///
 /// # Safety
 /// As for [`inward`].
@@ -189,17 +216,27 @@ unsafe fn inward_general(
     Force::new(ang, lin)
 }
 
-/// Calls the instance of `$f` for the case of a fast body, `$general` for the others.
+/// Calls the instance of `$f` for the case of a fast body (`5 K + O`, see [`AxisCase`]),
+/// `$general` for the others.
 macro_rules! by_case {
     ($case:expr, $f:ident ( $($arg:expr),* ), $general:expr) => {
-        match $case {
-            AxisCase::X => $f::<0, 1, 2, false>($($arg),*),
-            AxisCase::Y => $f::<1, 2, 0, false>($($arg),*),
-            AxisCase::Z => $f::<2, 0, 1, false>($($arg),*),
-            AxisCase::XAtOrigin => $f::<0, 1, 2, true>($($arg),*),
-            AxisCase::YAtOrigin => $f::<1, 2, 0, true>($($arg),*),
-            AxisCase::ZAtOrigin => $f::<2, 0, 1, true>($($arg),*),
-            AxisCase::General => $general,
+        match $case.0 {
+            0 => $f::<0, 1, 2, 0>($($arg),*),
+            1 => $f::<0, 1, 2, 1>($($arg),*),
+            2 => $f::<0, 1, 2, 2>($($arg),*),
+            3 => $f::<0, 1, 2, 3>($($arg),*),
+            4 => $f::<0, 1, 2, 4>($($arg),*),
+            5 => $f::<1, 2, 0, 0>($($arg),*),
+            6 => $f::<1, 2, 0, 1>($($arg),*),
+            7 => $f::<1, 2, 0, 2>($($arg),*),
+            8 => $f::<1, 2, 0, 3>($($arg),*),
+            9 => $f::<1, 2, 0, 4>($($arg),*),
+            10 => $f::<2, 0, 1, 0>($($arg),*),
+            11 => $f::<2, 0, 1, 1>($($arg),*),
+            12 => $f::<2, 0, 1, 2>($($arg),*),
+            13 => $f::<2, 0, 1, 3>($($arg),*),
+            14 => $f::<2, 0, 1, 4>($($arg),*),
+            _ => $general,
         }
     };
 }

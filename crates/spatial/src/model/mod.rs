@@ -127,33 +127,28 @@ pub(crate) struct CanonicalBody {
     pub(crate) inertia: Inertia,
     /// Its case for the axis-specialised CRBA.
     pub(crate) case: AxisCase,
-    /// σ = ±1 of the axis `σ e_k` of a fast case (unused for [`AxisCase::General`]).
+    /// σ = ±1 of the axis `σ e_k` of a fast case (unused for [`AxisCase::GENERAL`]).
     pub(crate) sigma: f64,
 }
 
-/// The axis-specialised cases of a body for the CRBA's fast paths: a revolute joint about
-/// `σ e_k` (k = x, y, z) with no placement rotation, optionally at the parent's origin (zero
-/// placement translation), or anything else (`General`).
+/// The case of a body for the CRBA's axis-specialised fast paths (scalar and lanes): a revolute
+/// joint about `σ e_k` (k = 0, 1, 2 for x, y, z) with no placement rotation and a placement
+/// translation r of kind O — `0`, `1`, `2`: `r = r_m e_m` along that axis, [`Self::OFFSET_ZERO`],
+/// [`Self::OFFSET_GENERAL`] — is the code `5 k + O`; anything else is [`Self::GENERAL`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum AxisCase {
-    X,
-    Y,
-    Z,
-    XAtOrigin,
-    YAtOrigin,
-    ZAtOrigin,
-    General,
-}
+pub(crate) struct AxisCase(pub(crate) usize);
 
 impl AxisCase {
-    /// The coordinate axis k of a fast case (`None` for `General`).
+    /// Offset kind: the joint sits at the parent's origin (r = 0).
+    pub(crate) const OFFSET_ZERO: usize = 3;
+    /// Offset kind: r has two or three nonzero components.
+    pub(crate) const OFFSET_GENERAL: usize = 4;
+    /// A body off the fast paths (general or prismatic axis, rotated placement).
+    pub(crate) const GENERAL: AxisCase = AxisCase(15);
+
+    /// The coordinate axis k of a fast case (`None` for [`Self::GENERAL`]).
     pub(crate) fn axis(self) -> Option<usize> {
-        match self {
-            AxisCase::X | AxisCase::XAtOrigin => Some(0),
-            AxisCase::Y | AxisCase::YAtOrigin => Some(1),
-            AxisCase::Z | AxisCase::ZAtOrigin => Some(2),
-            AxisCase::General => None,
-        }
+        (self != Self::GENERAL).then_some(self.0 / 5)
     }
 
     /// The case of `joint` placed by `placement`.
@@ -161,15 +156,17 @@ impl AxisCase {
         let axis = (placement.rotation == Matrix3::identity())
             .then(|| joint.coordinate_axis())
             .flatten();
-        let at_origin = placement.translation == Vector3::zeros();
-        match (axis, at_origin) {
-            (Some((0, _)), false) => AxisCase::X,
-            (Some((1, _)), false) => AxisCase::Y,
-            (Some(_), false) => AxisCase::Z,
-            (Some((0, _)), true) => AxisCase::XAtOrigin,
-            (Some((1, _)), true) => AxisCase::YAtOrigin,
-            (Some(_), true) => AxisCase::ZAtOrigin,
-            (None, _) => AxisCase::General,
+        let r = &placement.translation;
+        let offset = match (r.x != 0.0, r.y != 0.0, r.z != 0.0) {
+            (false, false, false) => Self::OFFSET_ZERO,
+            (true, false, false) => 0,
+            (false, true, false) => 1,
+            (false, false, true) => 2,
+            _ => Self::OFFSET_GENERAL,
+        };
+        match axis {
+            Some((k, _)) => AxisCase(5 * k + offset),
+            None => Self::GENERAL,
         }
     }
 }

@@ -18,7 +18,7 @@ use super::trig::sin_cos;
 use super::Scalar;
 use crate::algebra::{Inertia, Transform};
 use crate::batch::BatchError;
-use crate::model::{Joint, JointKind, Model};
+use crate::model::{AxisCase, Joint, JointKind, Model};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -53,12 +53,10 @@ pub(crate) struct BodyK {
     depth: usize,
 }
 
-/// [`CanonK::case`] of a body that takes the general path.
-const GENERAL_CASE: usize = 15;
-/// The kinds of placement translation `r` of the fast path (the O of `5 K + O`): 0, 1, 2 for
-/// `r = r_m e_m` along that axis, and these two.
-const OFFSET_ZERO: usize = 3;
-const OFFSET_GENERAL: usize = 4;
+/// The kinds of placement translation `r` of the fast path (the O of `5 K + O`, see
+/// [`AxisCase`]): 0, 1, 2 for `r = r_m e_m` along that axis, and these two.
+const OFFSET_ZERO: usize = AxisCase::OFFSET_ZERO;
+const OFFSET_GENERAL: usize = AxisCase::OFFSET_GENERAL;
 
 /// The per-body constants of the lane CRBA: the body in its canonical frame
 /// ([`crate::model::CanonicalBody`]).
@@ -68,7 +66,7 @@ pub(crate) struct CanonK {
     b: BodyK,
     /// `5 K + O` for a revolute joint about `σ e_K` with no placement rotation
     /// (`CanonicalBody::case` other than `AxisCase::General`, the fast path) with a placement translation of
-    /// kind O (`OFFSET_*`, or the axis m of `r = r_m e_m`); [`GENERAL_CASE`] otherwise.
+    /// kind O (`OFFSET_*`, or the axis m of `r = r_m e_m`); [`AxisCase::GENERAL`] otherwise.
     case: usize,
     /// σ = −1 (fast path).
     neg: bool,
@@ -227,17 +225,9 @@ impl ModelK {
                 c.case.axis().is_some(),
                 matches!(cb.shape, Shape::X | Shape::Y | Shape::Z)
             );
-            let r = &cb.tree_r;
-            let offset = match (r[0] != 0.0, r[1] != 0.0, r[2] != 0.0) {
-                (false, false, false) => OFFSET_ZERO,
-                (true, false, false) => 0,
-                (false, true, false) => 1,
-                (false, false, true) => 2,
-                _ => OFFSET_GENERAL,
-            };
             let (case, neg) = match c.case.axis() {
-                Some(axis) => (5 * axis + offset, c.sigma < 0.0),
-                None => (GENERAL_CASE, false),
+                Some(_) => (c.case.0, c.sigma < 0.0),
+                None => (AxisCase::GENERAL.0, false),
             };
             canon.push(CanonK {
                 b: cb,
@@ -738,7 +728,7 @@ fn rnea<L: Lane, const X: bool>(ws: &mut Lanes<L>, with_qd: bool, with_qdd: bool
 }
 
 /// Calls the instance `$f::<L, K, A, B, O>` of a fast-path [`CanonK::case`] `5 K + O`, or
-/// evaluates `$general` for [`GENERAL_CASE`]. The turned plane `(A, B)` is cyclic after K, as
+/// evaluates `$general` for [`AxisCase::GENERAL`]. The turned plane `(A, B)` is cyclic after K, as
 /// in the scalar CRBA's `by_axis!`.
 macro_rules! by_case {
     ($case:expr, $f:ident :: <$l:ty> ( $($arg:expr),* ), $general:expr) => {
