@@ -64,9 +64,9 @@ const OFFSET_GENERAL: usize = AxisCase::OFFSET_GENERAL;
 pub(crate) struct CanonK {
     /// The canonical joint, placement and inertia (and the body's topology, as in `bodies`).
     b: BodyK,
-    /// `5 K + O` for a revolute joint about `σ e_K` with no placement rotation
-    /// (`CanonicalBody::case` other than `AxisCase::General`, the fast path) with a placement translation of
-    /// kind O (`OFFSET_*`, or the axis m of `r = r_m e_m`); [`AxisCase::GENERAL`] otherwise.
+    /// The code of `CanonicalBody::case` ([`AxisCase`]): `5 K + O` for a revolute joint about
+    /// `σ e_K` with no placement rotation and a placement translation of kind O (`OFFSET_*`, or
+    /// the axis m of `r = r_m e_m`), the fast path; [`AxisCase::GENERAL`]'s otherwise.
     case: usize,
     /// σ = −1 (fast path).
     neg: bool,
@@ -225,10 +225,7 @@ impl ModelK {
                 c.case.axis().is_some(),
                 matches!(cb.shape, Shape::X | Shape::Y | Shape::Z)
             );
-            let (case, neg) = match c.case.axis() {
-                Some(_) => (c.case.0, c.sigma < 0.0),
-                None => (AxisCase::GENERAL.0, false),
-            };
+            let (case, neg) = (c.case.0, c.case.axis().is_some() && c.sigma < 0.0);
             canon.push(CanonK {
                 b: cb,
                 case,
