@@ -13,7 +13,7 @@
 //! output every time (the pages of its 42 MB are first touched inside the call: page faults,
 //! as for a caller that allocates a new array per call).
 //!
-//! `cargo run --release -p spatial --example batch_timing [-- rounds]`
+//! `cargo run --release -p spatial --example batch_timing [-- rounds [algo,algo,…]]`
 use spatial::batch::{self, ForwardMethod};
 use spatial::random::{humanoid_tree, Rng};
 use spatial::simd::{active_backend, force_backend, lanes_supported, Backend};
@@ -79,7 +79,16 @@ fn main() {
     if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
         println!("load average before: {}", load.trim());
     }
-    let algos = ["rnea", "crba", "fd-crba", "aba", "crba-fresh"];
+    let all = ["rnea", "crba", "fd-crba", "aba", "crba-fresh"];
+    let chosen = std::env::args().nth(2);
+    let algos: Vec<&str> = all
+        .into_iter()
+        .filter(|a| {
+            chosen
+                .as_deref()
+                .map_or(true, |c| c.split(',').any(|x| x == *a))
+        })
+        .collect();
     let thread_counts = [1usize, 2];
     let pools: Vec<rayon::ThreadPool> = thread_counts
         .iter()
