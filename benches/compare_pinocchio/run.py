@@ -14,7 +14,7 @@ What it does (everything lands under target/compare_pinocchio/, nothing is insta
      the table: model, algorithm, rigidtree ns, Pinocchio ns, ratio.
 
 usage: python3 benches/compare_pinocchio/run.py [--urdf A.urdf --urdf B.urdf] [--no-synthetic]
-                                                [--dynibo] [--rounds 3] [--quick]
+                                                [--dynibo] [--rounds 5] [--quick]
 """
 import argparse
 import hashlib
@@ -225,7 +225,7 @@ def main():
     p.add_argument("--no-synthetic", action="store_true",
                    help="skip the generated twoarm8 / humanoid23 / humanoid34 URDFs")
     p.add_argument("--dynibo", action="store_true", help="add a dynibo row (dynibo_timer)")
-    p.add_argument("--rounds", type=int, default=3, help="interleaved rounds (default 3)")
+    p.add_argument("--rounds", type=int, default=5, help="interleaved rounds (default 5)")
     p.add_argument("--states", type=int, default=10000, help="states per model = batch size")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--tolerance", type=float, default=1e-10)
@@ -334,17 +334,22 @@ def main():
 
     def paired_scaling(tag, engine, algo):
         """Median over all rounds of (1-thread time / all-threads time) of the same round (the
-        rigidtree timer alternates the two), and the best-case ratio of the fastest rounds."""
-        ratios, ones, alls = [], [], []
+        rigidtree timer interleaves them), the best-case ratio of the fastest rounds, and the
+        machine's own scaling: the median of (1-thread time / time per sample of two
+        independent 1-thread batches run at once) of the same round."""
+        ratios, machine, ones, alls = [], [], [], []
         for rep in results[tag][engine]:
             r1 = rep["algorithms"][algo].get("rounds_batch_1thread") or []
             rn = rep["algorithms"][algo].get("rounds_batch") or []
+            rt = rep["algorithms"][algo].get("rounds_batch_twin") or []
             ratios += [a / b for a, b in zip(r1, rn)]
+            machine += [a / b for a, b in zip(r1, rt)]
             ones += r1
             alls += rn
         if not ratios:
-            return None, None
-        return statistics.median(ratios), min(ones) / min(alls)
+            return None, None, None
+        return (statistics.median(ratios), min(ones) / min(alls),
+                statistics.median(machine) if machine else None)
 
     def fmt(x, digits=0):
         return "—" if x is None else f"{x:,.{digits}f}"
@@ -387,8 +392,8 @@ def main():
               "| model | algorithm | rigidtree 1 thread | Pinocchio 1 thread | ratio | "
               "rigidtree all threads | Pinocchio all threads | ratio | "
               "rigidtree 1 thread vs Pinocchio's rate (≥ 4×) | rigidtree scaling (≥ 1.8×) | "
-              "scaling, fastest rounds | met |",
-              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|"]
+              "scaling, fastest rounds | machine's scaling (two 1-thread batches at once) | met |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|"]
     for m in models:
         for a in ALGORITHMS:
             r1 = med(m["tag"], "rigidtree", a, "ns_per_sample_batch_1thread")
@@ -399,13 +404,13 @@ def main():
             # (its per-call CPU time, the table above), and >= 1.8x from 1 to all threads.
             pc = med(m["tag"], "pinocchio", a, "ns_per_call_cpu")
             speed = pc / r1 if pc and r1 else None
-            scaling, scaling_best = paired_scaling(m["tag"], "rigidtree", a)
+            scaling, scaling_best, machine = paired_scaling(m["tag"], "rigidtree", a)
             met = speed is not None and scaling is not None and speed >= 4 and scaling >= 1.8
             lines.append(f"| {m['tag']} | {a} | {fmt(r1)} | {fmt(p1)} | "
                          f"{fmt(r1 / p1 if r1 and p1 else None, 2)} | {fmt(rn)} | {fmt(pn)} | "
                          f"{fmt(rn / pn if rn and pn else None, 2)} | "
                          f"{fmt(speed, 2)}× | {fmt(scaling, 2)}× | {fmt(scaling_best, 2)}× | "
-                         f"{'yes' if met else 'no'} |")
+                         f"{fmt(machine, 2)}× | {'yes' if met else 'no'} |")
     lines += ["", "Result check (max over the first states of ‖a − b‖∞ / ‖b‖∞):", ""]
     for tag, what, a, err, good in checks:
         e = "n/a (not provided)" if err is None else f"{err:.2e}"

@@ -258,25 +258,27 @@ pub fn time_batch(o: &Options, samples: usize, mut body: impl FnMut()) -> Vec<f6
         .collect()
 }
 
-/// [`time_batch`] of `body(1)` and `body(2)` (e.g. one thread and all threads) with their
-/// rounds alternating, so that a change of machine load during the measurement affects both
-/// alike (the ratio of the two is the thread scaling). Returns the two lists of ns per sample.
-pub fn time_batch_pair(
+/// [`time_batch`] of `body(0)`, …, `body(ways − 1)` (e.g. one thread and all threads) with
+/// their rounds interleaved, so that a change of machine load during the measurement affects
+/// them alike (the ratio of two of them in the same round is a thread scaling). `work[w]` is
+/// the number of samples `body(w)` evaluates. Returns one list of ns per sample per way.
+pub fn time_batch_interleaved(
     o: &Options,
-    samples: usize,
+    work: &[usize],
     mut body: impl FnMut(usize),
-) -> (Vec<f64>, Vec<f64>) {
-    body(1);
-    body(2);
-    let (mut first, mut second) = (Vec::new(), Vec::new());
+) -> Vec<Vec<f64>> {
+    for w in 0..work.len() {
+        body(w);
+    }
+    let mut rounds = vec![Vec::new(); work.len()];
     for _ in 0..o.batch_rounds {
-        for (which, out) in [(1, &mut first), (2, &mut second)] {
+        for (w, out) in rounds.iter_mut().enumerate() {
             let t0 = Instant::now();
-            body(which);
-            out.push(t0.elapsed().as_nanos() as f64 / samples as f64);
+            body(w);
+            out.push(t0.elapsed().as_nanos() as f64 / work[w] as f64);
         }
     }
-    (first, second)
+    rounds
 }
 
 /// Timings of one algorithm; `None` where the engine lacks it.
@@ -286,6 +288,9 @@ pub struct Timing {
     pub single_cpu: Option<Vec<f64>>,
     pub batch_all: Option<Vec<f64>>,
     pub batch_1: Option<Vec<f64>>,
+    /// Two independent 1-thread batches at the same time, ns per sample of the two together:
+    /// the machine's own 2-core scaling for this work at that moment (rigidtree only).
+    pub batch_twin: Option<Vec<f64>>,
 }
 
 fn json_str(s: &str) -> String {
@@ -340,12 +345,14 @@ pub fn write_json(
         };
         let (rounds, rounds_cpu) = (list(&t.single), list(&t.single_cpu));
         let (rounds_b1, rounds_ball) = (list(&t.batch_1), list(&t.batch_all));
+        let rounds_twin = list(&t.batch_twin);
         writeln!(
             s,
             "    {}: {{\"ns_per_call\": {}, \"ns_per_call_cpu\": {}, \"ns_per_sample_batch\": {}, \
              \"ns_per_sample_batch_1thread\": {}, \"rounds_ns_per_call\": [{rounds}], \
              \"rounds_ns_per_call_cpu\": [{rounds_cpu}], \
-             \"rounds_batch_1thread\": [{rounds_b1}], \"rounds_batch\": [{rounds_ball}]}}{}",
+             \"rounds_batch_1thread\": [{rounds_b1}], \"rounds_batch\": [{rounds_ball}], \
+             \"rounds_batch_twin\": [{rounds_twin}]}}{}",
             json_str(t.name),
             json_num(t.single.clone().map(median)),
             json_num(t.single_cpu.clone().map(median)),

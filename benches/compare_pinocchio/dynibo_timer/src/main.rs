@@ -94,8 +94,8 @@ fn main() {
                 )
             })
         });
-        timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
+        timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1), batch_twin: None });
     }
-    timings.insert(2, Timing { name: "fd_crba", single: None, single_cpu: None, batch_all: None, batch_1: None });
+    timings.insert(2, Timing { name: "fd_crba", single: None, single_cpu: None, batch_all: None, batch_1: None, batch_twin: None });
     common::write_json(&o.json, "dynibo", "0.5.3", &o, n, all.current_num_threads(), s.n, &order, &timings);
 }

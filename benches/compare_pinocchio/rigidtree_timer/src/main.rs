@@ -60,9 +60,26 @@ fn main() {
 
     let single = o.single_states.min(s.n);
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let one_more = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let all = rayon::ThreadPoolBuilder::new().build().unwrap();
-    let mut out_v = vec![0.0; s.n * n];
-    let mut out_m = vec![0.0; s.n * n * n];
+    let (mut out_a, mut out_b) = (vec![0.0; s.n * n * n], vec![0.0; s.n * n * n]);
+    // Batch rounds of `f` (its output into the slice given), interleaved three ways: 1 thread;
+    // all threads; and two independent 1-thread batches at once on two OS threads, each with its
+    // own pool and output (2N samples: nothing shared, the machine's own scaling for this work).
+    let mut batch_rounds = |width: usize, f: &(dyn Fn(&mut [f64]) + Sync)| {
+        let (a, b) = (&mut out_a[..s.n * width], &mut out_b[..s.n * width]);
+        let mut r = common::time_batch_interleaved(&o, &[s.n, s.n, 2 * s.n], |w| match w {
+            0 => one.install(|| f(a)),
+            1 => all.install(|| f(a)),
+            _ => std::thread::scope(|scope| {
+                scope.spawn(|| one_more.install(|| f(b)));
+                one.install(|| f(a));
+            }),
+        });
+        let twin = r.pop();
+        let (ball, b1) = (r.pop(), r.pop());
+        (b1, ball, twin)
+    };
     let mut timings = Vec::new();
 
     // RNEA
@@ -70,20 +87,15 @@ fn main() {
         let r = k * n..(k + 1) * n;
         spatial::rnea(&model, &mut data, &q[r.clone()], &qd[r.clone()], &qdd[r], None)[0]
     });
-    let pool = |which: usize| if which == 1 { &one } else { &all };
-    let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
-        pool(w).install(|| batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v))
-    });
-    timings.push(Timing { name: "rnea", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
+    let (b1, ball, twin) = batch_rounds(n, &|out| batch::inverse_dynamics(&model, &q, &qd, &qdd, out));
+    timings.push(Timing { name: "rnea", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // CRBA
     let t_single = common::time_single(&o, single, |k| {
         spatial::crba(&model, &mut data, &q[k * n..(k + 1) * n])[(0, n - 1)]
     });
-    let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
-        pool(w).install(|| batch::mass_matrix(&model, &q, &mut out_m))
-    });
-    timings.push(Timing { name: "crba", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
+    let (b1, ball, twin) = batch_rounds(n * n, &|out| batch::mass_matrix(&model, &q, out));
+    timings.push(Timing { name: "crba", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // FD through CRBA + LᵀDL, and ABA
     for (name, method) in [("fd_crba", ForwardMethod::Crba), ("aba", ForwardMethod::Aba)] {
@@ -96,12 +108,10 @@ fn main() {
             }
             .expect("regular")[0]
         });
-        let (b1, ball) = common::time_batch_pair(&o, s.n, |w| {
-            pool(w)
-                .install(|| batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out_v))
-                .expect("regular")
+        let (b1, ball, twin) = batch_rounds(n, &|out| {
+            batch::forward_dynamics(&model, method, &q, &qd, &tau, out).expect("regular")
         });
-        timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: Some(ball), batch_1: Some(b1) });
+        timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
     }
 
     let order: Vec<String> = model.joint_names().map(String::from).collect();
