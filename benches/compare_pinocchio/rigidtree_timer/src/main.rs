@@ -63,17 +63,20 @@ fn main() {
     let one_more = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let all = rayon::ThreadPoolBuilder::new().build().unwrap();
     let (mut out_a, mut out_b) = (vec![0.0; s.n * n * n], vec![0.0; s.n * n * n]);
-    // Batch rounds of `f` (its output into the slice given), interleaved three ways: 1 thread;
-    // all threads; and two independent 1-thread batches at once on two OS threads, each with its
-    // own pool and output (2N samples: nothing shared, the machine's own scaling for this work).
-    let mut batch_rounds = |width: usize, f: &(dyn Fn(&mut [f64]) + Sync)| {
+    // A second copy of the inputs, for the second of the two independent batches below.
+    let inputs = [[q.clone(), qd.clone(), qdd.clone(), tau.clone()], [q, qd, qdd, tau]];
+    let (q, qd, qdd, tau) = (&inputs[0][0], &inputs[0][1], &inputs[0][2], &inputs[0][3]);
+    // Batch rounds of `f(inputs, output)`, interleaved three ways: 1 thread; all threads; and
+    // two independent 1-thread batches at once on two OS threads, each with its own pool, inputs
+    // and output (2N samples, nothing shared: the machine's own scaling for this work).
+    let mut batch_rounds = |width: usize, f: &(dyn Fn(&[Vec<f64>; 4], &mut [f64]) + Sync)| {
         let (a, b) = (&mut out_a[..s.n * width], &mut out_b[..s.n * width]);
         let mut r = common::time_batch_interleaved(&o, &[s.n, s.n, 2 * s.n], |w| match w {
-            0 => one.install(|| f(a)),
-            1 => all.install(|| f(a)),
+            0 => one.install(|| f(&inputs[0], a)),
+            1 => all.install(|| f(&inputs[0], a)),
             _ => std::thread::scope(|scope| {
-                scope.spawn(|| one_more.install(|| f(b)));
-                one.install(|| f(a));
+                scope.spawn(|| one_more.install(|| f(&inputs[1], b)));
+                one.install(|| f(&inputs[0], a));
             }),
         });
         let twin = r.pop();
@@ -87,14 +90,14 @@ fn main() {
         let r = k * n..(k + 1) * n;
         spatial::rnea(&model, &mut data, &q[r.clone()], &qd[r.clone()], &qdd[r], None)[0]
     });
-    let (b1, ball, twin) = batch_rounds(n, &|out| batch::inverse_dynamics(&model, &q, &qd, &qdd, out));
+    let (b1, ball, twin) = batch_rounds(n, &|[q, qd, qdd, _], out| batch::inverse_dynamics(&model, q, qd, qdd, out));
     timings.push(Timing { name: "rnea", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // CRBA
     let t_single = common::time_single(&o, single, |k| {
         spatial::crba(&model, &mut data, &q[k * n..(k + 1) * n])[(0, n - 1)]
     });
-    let (b1, ball, twin) = batch_rounds(n * n, &|out| batch::mass_matrix(&model, &q, out));
+    let (b1, ball, twin) = batch_rounds(n * n, &|[q, ..], out| batch::mass_matrix(&model, q, out));
     timings.push(Timing { name: "crba", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // FD through CRBA + LᵀDL, and ABA
@@ -108,8 +111,8 @@ fn main() {
             }
             .expect("regular")[0]
         });
-        let (b1, ball, twin) = batch_rounds(n, &|out| {
-            batch::forward_dynamics(&model, method, &q, &qd, &tau, out).expect("regular")
+        let (b1, ball, twin) = batch_rounds(n, &|[q, qd, _, tau], out| {
+            batch::forward_dynamics(&model, method, q, qd, tau, out).expect("regular")
         });
         timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
     }
