@@ -5,7 +5,8 @@ Prints a table of
 
 * per-call time of a single-state call: ``model.rnea/crba/aba(q, ...)`` against
   ``pinocchio.rnea/crba/aba(model, data, q, ...)``;
-* throughput of one batched rigidtree call on N states (default 10,000; parallel, GIL released)
+* throughput of one batched rigidtree call on N states (default 10,000; parallel, GIL released;
+  with a new result array, and into a reused ``out=``)
   against a Python loop over Pinocchio (and, for reference, a Python loop over rigidtree).
 
 Model: ``Model.builtin("hoap3-right")`` (23 DoF, fixed at the right sole). Pinocchio loads the
@@ -94,6 +95,7 @@ def main() -> None:
         }
     }
     r = max(3, repeat // 2)
+    OUT_V, OUT_H = np.empty((n_states, m.dof)), np.empty((n_states, m.dof, m.dof))
 
     def scalar_batch():
         """The batch with the engine's scalar loop instead of SIMD lanes."""
@@ -113,6 +115,11 @@ def main() -> None:
             "rnea": best_time(lambda: m.rnea(Q, QD, QDD), 1, r) / n_states,
             "crba": best_time(lambda: m.crba(Q), 1, r) / n_states,
             "aba": best_time(lambda: m.aba(Q, QD, TAU), 1, r) / n_states,
+        },
+        RT + ", one batched call into a reused out=": {
+            "rnea": best_time(lambda: m.rnea(Q, QD, QDD, out=OUT_V), 1, r) / n_states,
+            "crba": best_time(lambda: m.crba(Q, out=OUT_H), 1, r) / n_states,
+            "aba": best_time(lambda: m.aba(Q, QD, TAU, out=OUT_V), 1, r) / n_states,
         },
         RT + ", one batched call, scalar backend": scalar_batch(),
         RT + ", Python loop of single calls": {
@@ -159,10 +166,10 @@ def main() -> None:
         print(f"{label:12s} {fmt_us(t['rnea']):>12s} {fmt_us(t['crba']):>12s} {fmt_us(t['aba']):>12s}")
     print()
     print(f"Batch of {n_states} states (per state, and states per second)")
-    print(f"{'':44s} {'rnea':>24s} {'crba':>24s} {'aba':>24s}")
+    print(f"{'':50s} {'rnea':>24s} {'crba':>24s} {'aba':>24s}")
     for label, t in batch.items():
         cells = [f"{fmt_us(t[a])} {fmt_rate(t[a])}" for a in ("rnea", "crba", "aba")]
-        print(f"{label:44s} " + " ".join(f"{c:>24s}" for c in cells))
+        print(f"{label:50s} " + " ".join(f"{c:>24s}" for c in cells))
     if pin is not None:
         pl = batch["pinocchio, Python loop"]
         rb = batch[RT + ", one batched call"]

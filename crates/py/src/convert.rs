@@ -6,8 +6,8 @@
 //! Rust panic can reach Python.
 use numpy::ndarray::{Array2, Array3, IxDyn};
 use numpy::{
-    IntoPyArray, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
-    PyUntypedArray, PyUntypedArrayMethods,
+    BorrowError, IntoPyArray, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods,
+    PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -242,6 +242,72 @@ pub fn forces<'py>(
     Ok(x)
 }
 
+/// The caller's `out` array for a result of `shape`, borrowed for writing: a writeable,
+/// C-contiguous float64 numpy array of exactly that shape that shares no memory with the
+/// inputs (they are borrowed for reading at this point, and rust-numpy refuses a write borrow
+/// that overlaps one).
+fn out_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    shape: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let untyped = obj.cast::<PyUntypedArray>().map_err(|_| {
+        let type_name = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
+        PyTypeError::new_err(format!("out: expected a numpy array, got {type_name}"))
+    })?;
+    let array = obj.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        let dtype = untyped.dtype();
+        let name = dtype.str().map(|s| s.to_string()).unwrap_or_default();
+        PyValueError::new_err(format!("out: expected dtype float64, got {name}"))
+    })?;
+    if array.shape() != shape {
+        return Err(PyValueError::new_err(format!(
+            "out: expected shape {}, got {}",
+            shape_str(shape),
+            shape_str(array.shape())
+        )));
+    }
+    if !array.is_c_contiguous() || !array.is_aligned() {
+        return Err(PyValueError::new_err(
+            "out: expected a C-contiguous, aligned array (e.g. from numpy.empty)",
+        ));
+    }
+    array.try_readwrite().map_err(|e| {
+        PyValueError::new_err(match e {
+            BorrowError::NotWriteable => "out: the array is read-only".to_string(),
+            _ => "out: the array shares memory with an input".to_string(),
+        })
+    })
+}
+
+/// Fills the result array of `shape` with `fill` while detached from the interpreter (GIL
+/// released) and returns it with `fill`'s result: the caller's `out` (checked by `out_array`;
+/// a result that is an error leaves its content unspecified), or else a new array
+/// ([`detached_fill`]).
+pub fn fill_out<'py, R, F>(
+    py: Python<'py>,
+    out: Option<&Bound<'py, PyAny>>,
+    shape: &[usize],
+    fill: F,
+) -> PyResult<(Bound<'py, PyAny>, R)>
+where
+    F: FnOnce(&mut [f64]) -> R + Send,
+    R: Send,
+{
+    match out.filter(|o| !o.is_none()) {
+        Some(obj) => {
+            let mut array = out_array(obj, shape)?;
+            let buf = array.as_slice_mut().expect("checked C-contiguous");
+            let result = py.detach(|| fill(buf));
+            Ok((obj.clone(), result))
+        }
+        None => Ok(detached_fill(py, shape, fill)),
+    }
+}
+
 /// Allocates a float64 numpy array of `shape` (numpy's allocator: large arrays get transparent
 /// huge pages, which keeps page faults off the batch path), fills it with `fill` while detached
 /// from the interpreter (GIL released) and returns it with `fill`'s result.
@@ -258,6 +324,29 @@ where
         py.detach(|| fill(buf))
     };
     (array.into_any(), result)
+}
+
+/// A result of one state (`values`, of `shape`): copied into the caller's `out` (checked as in
+/// [`fill_out`]), or into a new array.
+pub fn put_out<'py>(
+    py: Python<'py>,
+    out: Option<&Bound<'py, PyAny>>,
+    shape: &[usize],
+    values: &[f64],
+) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(obj) = out.filter(|o| !o.is_none()) {
+        out_array(obj, shape)?
+            .as_slice_mut()
+            .expect("checked C-contiguous")
+            .copy_from_slice(values);
+        return Ok(obj.clone());
+    }
+    let array = PyArray1::from_slice(py, values);
+    if shape.len() == 1 {
+        Ok(array.into_any())
+    } else {
+        Ok(array.reshape(shape)?.into_any())
+    }
 }
 
 /// A `(dof,)` result for one state, or `(N, dof)` for a batch (no copy of `values`).

@@ -1,10 +1,10 @@
 //! The Python `Model` class: an immutable kinematic tree and the dynamics algorithms as methods.
-use crate::convert::{self, detached_fill, matrices_out, rows_out};
+use crate::convert::{self, detached_fill, fill_out, matrices_out, put_out, rows_out};
 use crate::errors::{dynamics_error, first_non_finite, model_error, overflow_error};
 use crate::par::for_each_sample;
 use nalgebra::Vector3;
-use numpy::ndarray::{Array2, ArrayView2};
-use numpy::{IntoPyArray, PyArray1, ToPyArray};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -116,6 +116,7 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
@@ -135,7 +136,7 @@ impl PyModel {
                 n,
                 None,
             )),
-            None => Ok(PyArray1::from_slice(py, tau).into_any()),
+            None => put_out(py, out, &[n], tau),
         };
         match (s.batch, f) {
             (None, None) => self.with_data(|m, d| single(spatial::rnea(m, d, q, qd, qdd, None))),
@@ -144,10 +145,10 @@ impl PyModel {
                 self.with_data(|m, d| single(spatial::rnea(m, d, q, qd, qdd, Some(&forces))))
             }
             (Some(samples), None) => {
-                let (tau, bad) = detached_fill(py, &[samples, n], |out| {
-                    batch::inverse_dynamics(model, q, qd, qdd, out);
-                    first_non_finite(out).map(|k| (k, out[k]))
-                });
+                let (tau, bad) = fill_out(py, out, &[samples, n], |tau| {
+                    batch::inverse_dynamics(model, q, qd, qdd, tau);
+                    first_non_finite(tau).map(|k| (k, tau[k]))
+                })?;
                 match bad {
                     Some((k, v)) => Err(overflow_at(py, "the torque", model, k, v, n)),
                     None => Ok(tau),
@@ -155,7 +156,7 @@ impl PyModel {
             }
             (Some(samples), Some(f)) => {
                 let fs = f.slice();
-                let (tau, (r, bad)) = detached_fill(py, &[samples, n], |tau| {
+                let (tau, (r, bad)) = fill_out(py, out, &[samples, n], |tau| {
                     let r = for_each_sample(model, samples, n, tau, |d, k, out| {
                         let r = k * n..(k + 1) * n;
                         let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
@@ -171,7 +172,7 @@ impl PyModel {
                         Ok(())
                     });
                     (r, first_non_finite(tau).map(|k| (k, tau[k])))
-                });
+                })?;
                 r.expect("inverse dynamics cannot fail");
                 match bad {
                     Some((k, v)) => Err(overflow_at(py, "the torque", model, k, v, n)),
@@ -185,22 +186,21 @@ impl PyModel {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let s = convert::states(&[("q", q)], n)?;
         let q = s.slice(0);
         match s.batch {
-            None => self.with_data(|m, d| {
-                let h = spatial::crba(m, d, q);
-                Ok(ArrayView2::from_shape((n, n), h.as_slice())
-                    .map_err(|e| PyValueError::new_err(e.to_string()))?
-                    .to_pyarray(py)
-                    .into_any())
-            }),
+            // H is symmetric: its column-major storage is the row-major one.
+            None => {
+                self.with_data(|m, d| put_out(py, out, &[n, n], spatial::crba(m, d, q).as_slice()))
+            }
             Some(samples) => {
                 let model: &SpModel = &self.model;
-                let (h, ()) =
-                    detached_fill(py, &[samples, n, n], |h| batch::mass_matrix(model, q, h));
+                let (h, ()) = fill_out(py, out, &[samples, n, n], |h| {
+                    batch::mass_matrix(model, q, h)
+                })?;
                 Ok(h)
             }
         }
@@ -214,6 +214,7 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         method: &str,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let method = match method {
             "aba" => ForwardMethod::Aba,
@@ -258,16 +259,16 @@ impl PyModel {
                         None,
                     ));
                 }
-                rows_out(py, None, n, qdd)
+                put_out(py, out, &[n], &qdd)
             }
             (Some(samples), None) => {
                 let model: &SpModel = &self.model;
-                let (qdd, (r, bad)) = detached_fill(py, &[samples, n], |qdd| {
+                let (qdd, (r, bad)) = fill_out(py, out, &[samples, n], |qdd| {
                     let r = batch::forward_dynamics(model, method, q, qd, tau, qdd);
                     // Rows after a failing sample are not computed: look before it only.
                     let done = r.as_ref().map_or_else(|e| e.sample * n, |()| qdd.len());
                     (r, first_non_finite(&qdd[..done]).map(|k| (k, qdd[k])))
-                });
+                })?;
                 if let Some((k, v)) = bad {
                     return Err(overflow_at(py, "the acceleration", model, k, v, n));
                 }
@@ -277,7 +278,7 @@ impl PyModel {
             (Some(samples), Some(f)) => {
                 let model: &SpModel = &self.model;
                 let fs = f.slice();
-                let (qdd, (r, bad)) = detached_fill(py, &[samples, n], |qdd| {
+                let (qdd, (r, bad)) = fill_out(py, out, &[samples, n], |qdd| {
                     let r = for_each_sample(model, samples, n, qdd, |d, k, out| {
                         let r = k * n..(k + 1) * n;
                         let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
@@ -294,7 +295,7 @@ impl PyModel {
                     });
                     let done = r.as_ref().map_or_else(|(k, _)| k * n, |()| qdd.len());
                     (r, first_non_finite(&qdd[..done]).map(|k| (k, qdd[k])))
-                });
+                })?;
                 if let Some((k, v)) = bad {
                     return Err(overflow_at(py, "the acceleration", model, k, v, n));
                 }
@@ -687,10 +688,14 @@ impl PyModel {
     ///         it) with the moment about that frame's origin; shape ``(nbodies, 6)``, or
     ///         ``(N, nbodies, 6)`` with a batch. A force on the root link has no effect (the
     ///         root is fixed) and is not part of ``f_ext``.
+    ///     out: optional array to write the result into and return (as numpy's ``out=``:
+    ///         repeated batch calls then reuse one buffer instead of a new array each time): a
+    ///         writeable, C-contiguous float64 array of exactly the result's shape, sharing no
+    ///         memory with the inputs. If the call raises, its content is unspecified.
     ///
     /// Returns:
-    ///     Joint torques/forces ``tau``, shape ``(dof,)`` or ``(N, dof)``.
-    #[pyo3(signature = (q, qd, qdd, f_ext=None))]
+    ///     Joint torques/forces ``tau``, shape ``(dof,)`` or ``(N, dof)`` (``out`` if given).
+    #[pyo3(signature = (q, qd, qdd, f_ext=None, *, out=None))]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -698,12 +703,13 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.rnea_impl(py, q, qd, qdd, f_ext)
+        self.rnea_impl(py, q, qd, qdd, f_ext, out)
     }
 
     /// Alias of ``inverse_dynamics`` (Recursive Newton-Euler Algorithm).
-    #[pyo3(signature = (q, qd, qdd, f_ext=None))]
+    #[pyo3(signature = (q, qd, qdd, f_ext=None, *, out=None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
@@ -711,8 +717,9 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.rnea_impl(py, q, qd, qdd, f_ext)
+        self.rnea_impl(py, q, qd, qdd, f_ext, out)
     }
 
     /// Joint-space inertia matrix ``H(q)`` (CRBA), symmetric positive definite.
@@ -720,33 +727,46 @@ impl PyModel {
     /// Args:
     ///     q: joint positions, shape ``(dof,)`` or ``(N, dof)``.
     ///
+    ///     out: optional array to write ``H`` into (see ``inverse_dynamics``).
+    ///
     /// Returns:
     ///     ``H``, shape ``(dof, dof)`` or ``(N, dof, dof)``.
+    #[pyo3(signature = (q, *, out=None))]
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.crba_impl(py, q)
+        self.crba_impl(py, q, out)
     }
 
     /// Alias of ``mass_matrix`` (Composite Rigid Body Algorithm).
-    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.crba_impl(py, q)
+    #[pyo3(signature = (q, *, out=None))]
+    fn crba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.crba_impl(py, q, out)
     }
 
     /// Coriolis, centrifugal and gravity torques ``C(q, qd) = ID(q, qd, 0)``.
     ///
     /// Args:
     ///     q, qd: shape ``(dof,)`` or ``(N, dof)``.
+    ///     out: optional array to write the result into (see ``inverse_dynamics``).
     ///
     /// Returns:
     ///     shape ``(dof,)`` or ``(N, dof)``.
+    #[pyo3(signature = (q, qd, *, out=None))]
     fn nonlinear_effects<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let s = convert::states(&[("q", q), ("qd", qd)], n)?;
@@ -758,14 +778,14 @@ impl PyModel {
                 let c = spatial::nonlinear_effects(m, d, q, qd, None);
                 match first_non_finite(c) {
                     Some(k) => Err(overflow_error(py, WHAT, Some(model), c[k], k, n, None)),
-                    None => Ok(PyArray1::from_slice(py, c).into_any()),
+                    None => put_out(py, out, &[n], c),
                 }
             }),
             Some(samples) => {
-                let (c, bad) = detached_fill(py, &[samples, n], |c| {
+                let (c, bad) = fill_out(py, out, &[samples, n], |c| {
                     batch::nonlinear_effects_batch(model, q, qd, c);
                     first_non_finite(c).map(|k| (k, c[k]))
-                });
+                })?;
                 match bad {
                     Some((k, v)) => Err(overflow_at(py, WHAT, model, k, v, n)),
                     None => Ok(c),
@@ -778,26 +798,29 @@ impl PyModel {
     ///
     /// Args:
     ///     q: shape ``(dof,)`` or ``(N, dof)``.
+    ///     out: optional array to write the result into (see ``inverse_dynamics``).
     ///
     /// Returns:
     ///     shape ``(dof,)`` or ``(N, dof)``.
+    #[pyo3(signature = (q, *, out=None))]
     fn gravity_torques<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let s = convert::states(&[("q", q)], n)?;
         let q = s.slice(0);
         match s.batch {
-            None => Ok(self.with_data(|m, d| {
-                PyArray1::from_slice(py, spatial::gravity_torques(m, d, q)).into_any()
-            })),
+            None => {
+                self.with_data(|m, d| put_out(py, out, &[n], spatial::gravity_torques(m, d, q)))
+            }
             Some(samples) => {
                 let model: &SpModel = &self.model;
-                let (g, ()) = detached_fill(py, &[samples, n], |g| {
+                let (g, ()) = fill_out(py, out, &[samples, n], |g| {
                     batch::gravity_torques_batch(model, q, g)
-                });
+                })?;
                 Ok(g)
             }
         }
@@ -810,6 +833,7 @@ impl PyModel {
     ///     method: ``"aba"`` (Articulated Body Algorithm, default) or ``"crba"`` (mass matrix
     ///         and sparse LTDL solve); they agree to rounding.
     ///     f_ext: optional external forces, as in ``inverse_dynamics``.
+    ///     out: optional array to write the result into (see ``inverse_dynamics``).
     ///
     /// Returns:
     ///     Joint accelerations ``qdd``, shape ``(dof,)`` or ``(N, dof)``.
@@ -817,7 +841,7 @@ impl PyModel {
     /// Raises:
     ///     DynamicsError: the joint-space inertia is singular; the message names the joint
     ///         (attribute ``joint``) and, in a batch, the first failing sample (``sample``).
-    #[pyo3(signature = (q, qd, tau, method=None, f_ext=None), text_signature = "(self, q, qd, tau, method=\"aba\", f_ext=None)")]
+    #[pyo3(signature = (q, qd, tau, method=None, f_ext=None, *, out=None), text_signature = "(self, q, qd, tau, method=\"aba\", f_ext=None, *, out=None)")]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -826,16 +850,17 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         method: Option<&Bound<'py, PyAny>>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let method = match method {
             Some(m) => convert::str_arg(m, "method")?,
             None => "aba".to_string(),
         };
-        self.fd_impl(py, q, qd, tau, &method, f_ext)
+        self.fd_impl(py, q, qd, tau, &method, f_ext, out)
     }
 
     /// Alias of ``forward_dynamics(q, qd, tau, method="aba", f_ext=f_ext)``.
-    #[pyo3(signature = (q, qd, tau, f_ext=None))]
+    #[pyo3(signature = (q, qd, tau, f_ext=None, *, out=None))]
     fn aba<'py>(
         &self,
         py: Python<'py>,
@@ -843,8 +868,9 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.fd_impl(py, q, qd, tau, "aba", f_ext)
+        self.fd_impl(py, q, qd, tau, "aba", f_ext, out)
     }
 
     /// World (root-frame) poses as 4 × 4 homogeneous matrices ``[[R, p], [0, 0, 0, 1]]``:

@@ -109,20 +109,36 @@ class Model:
     def joint_index(self, name: str) -> int:
         """Index of a joint in model order."""
     def inverse_dynamics(
-        self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike, f_ext: Optional[_ArrayLike] = None
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
     ) -> _Array:
-        """RNEA: tau (dof,) or (N, dof); f_ext (nbodies, 6) or (N, nbodies, 6), link frames."""
+        """RNEA: tau (dof,) or (N, dof); f_ext (nbodies, 6) or (N, nbodies, 6), link frames.
+
+        ``out``: a float64, C-contiguous array of the result's shape to write into and return."""
     def rnea(
-        self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike, f_ext: Optional[_ArrayLike] = None
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
     ) -> _Array:
         """Alias of ``inverse_dynamics``."""
-    def mass_matrix(self, q: _ArrayLike) -> _Array:
+    def mass_matrix(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """CRBA: H (dof, dof) or (N, dof, dof)."""
-    def crba(self, q: _ArrayLike) -> _Array:
+    def crba(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """Alias of ``mass_matrix``."""
-    def nonlinear_effects(self, q: _ArrayLike, qd: _ArrayLike) -> _Array:
+    def nonlinear_effects(
+        self, q: _ArrayLike, qd: _ArrayLike, *, out: Optional[_Array] = None
+    ) -> _Array:
         """C(q, qd) = ID(q, qd, 0): (dof,) or (N, dof)."""
-    def gravity_torques(self, q: _ArrayLike) -> _Array:
+    def gravity_torques(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """G(q) = ID(q, 0, 0): (dof,) or (N, dof)."""
     def forward_dynamics(
         self,
@@ -131,10 +147,18 @@ class Model:
         tau: _ArrayLike,
         method: str = "aba",
         f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
     ) -> _Array:
         """qdd (dof,) or (N, dof) by ``"aba"`` or ``"crba"``; raises DynamicsError if singular."""
     def aba(
-        self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike, f_ext: Optional[_ArrayLike] = None
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
     ) -> _Array:
         """Alias of ``forward_dynamics(..., method="aba")``."""
     @overload
