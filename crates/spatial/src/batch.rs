@@ -3,8 +3,10 @@
 //! A batch of N samples is stored row-major: sample k of an n-DoF quantity occupies
 //! `[k·n, (k+1)·n)` of a flat slice (the layout of a C-contiguous `(N, n)` numpy array and of the
 //! CLI's CSV chunks). With the `parallel` feature (default) samples are split into blocks that run
-//! on the rayon thread pool, each block with its own [`Data`]; results do not depend on the number
-//! of threads.
+//! on the rayon thread pool (batches of less than `PARALLEL_MIN_WORK` = 16,384 samples × bodies
+//! run on the calling thread); results do not depend on the number of threads. Each thread
+//! keeps its workspace (a [`Data`] and the lane buffers) between calls on the same model, so a
+//! repeated small batch allocates nothing.
 //!
 //! On x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes
 //! ([`crate::simd`]): inverse dynamics, C, G and ABA forward dynamics are then bit for bit those
@@ -22,46 +24,55 @@ use std::fmt;
 /// multiple of both lane widths (4 and 8).
 const BLOCK: usize = 64;
 
+/// Below this much work (samples × bodies) a batch runs on the calling thread: handing it to
+/// the thread pool and waking the pool's threads costs tens of µs on the 2-core EPYC VM, and
+/// 23-DoF RNEA and CRBA batches of 512 samples (≈ 12,000 body evaluations, 150–200 µs) only
+/// broke even there.
+const PARALLEL_MIN_WORK: usize = 16_384;
+
 /// The workspaces of one task: scalar (single calls, tails) and lanes.
 type Work = (Data, Workspace);
 
-/// The workspaces of one batch call. Rayon runs the blocks as a number of split tasks that
-/// grows with the thread count (about 10 for 10,000 samples on 2 threads), each needing a
-/// workspace; a task leases one from here and gives it back when it ends, so a call builds
-/// about one per thread instead of one per task (each is ≈ 100 KB of lane buffers to clear).
-#[cfg(feature = "parallel")]
-struct Pool<'m> {
-    model: &'m Model,
+/// A workspace kept by a thread between batch calls, with the model identity and backend it
+/// was built for.
+struct Kept {
+    model: usize,
     backend: simd::Backend,
-    free: std::sync::Mutex<Vec<Work>>,
+    work: Work,
 }
 
-#[cfg(feature = "parallel")]
-impl Pool<'_> {
-    fn lease(&self) -> Lease<'_, '_> {
-        let reused = self.free.lock().unwrap_or_else(|e| e.into_inner()).pop();
-        let work = reused.unwrap_or_else(|| {
-            (
-                Data::new(self.model),
-                Workspace::new(self.model, self.backend),
-            )
-        });
-        Lease {
-            pool: self,
-            work: Some(work),
-        }
-    }
+std::thread_local! {
+    /// The workspace this thread last used for a batch task. Building one (the lane model and
+    /// ≈ 100 KB of lane buffers, cleared) costs about as much as evaluating a block of 64
+    /// samples, so the tasks of repeated calls on one model reuse their thread's: rayon's
+    /// workers and the caller's thread each keep one (the last model's) until they exit.
+    static KEPT: core::cell::Cell<Option<Kept>> = const { core::cell::Cell::new(None) };
 }
 
-/// A workspace of a [`Pool`], returned to it on drop.
-#[cfg(feature = "parallel")]
-struct Lease<'p, 'm> {
-    pool: &'p Pool<'m>,
+/// A task's workspace: its thread's kept one if that was built for this model and backend,
+/// else a new one; kept by the thread again when the task ends (a task that runs while
+/// another on the same thread holds the kept one builds its own).
+struct Lease {
+    model: usize,
+    backend: simd::Backend,
     work: Option<Work>,
 }
 
-#[cfg(feature = "parallel")]
-impl Lease<'_, '_> {
+impl Lease {
+    fn new(model: &Model, backend: simd::Backend) -> Lease {
+        let id = model.identity.0;
+        let kept = KEPT.with(|k| k.take());
+        let work = match kept {
+            Some(k) if k.model == id && k.backend == backend => k.work,
+            _ => (Data::new(model), Workspace::new(model, backend)),
+        };
+        Lease {
+            model: id,
+            backend,
+            work: Some(work),
+        }
+    }
+
     fn work(&mut self) -> &mut Work {
         self.work
             .as_mut()
@@ -69,15 +80,16 @@ impl Lease<'_, '_> {
     }
 }
 
-#[cfg(feature = "parallel")]
-impl Drop for Lease<'_, '_> {
+impl Drop for Lease {
     fn drop(&mut self) {
-        if let Some(w) = self.work.take() {
-            self.pool
-                .free
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push(w);
+        if let Some(work) = self.work.take() {
+            let kept = Kept {
+                model: self.model,
+                backend: self.backend,
+                work,
+            };
+            // During thread teardown the slot may be gone: the workspace is then just dropped.
+            let _ = KEPT.try_with(|k| k.set(Some(kept)));
         }
     }
 }
@@ -151,16 +163,14 @@ where
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        if samples > BLOCK {
-            let pool = Pool {
-                model,
-                backend,
-                free: std::sync::Mutex::new(Vec::new()),
-            };
+        if samples > BLOCK && samples * n >= PARALLEL_MIN_WORK {
             let results: Vec<Result<(), BatchError>> = out
                 .par_chunks_mut(BLOCK * n_out)
                 .enumerate()
-                .map_init(|| pool.lease(), |w, (b, chunk)| block(w.work(), b, chunk))
+                .map_init(
+                    || Lease::new(model, backend),
+                    |w, (b, chunk)| block(w.work(), b, chunk),
+                )
                 .collect();
             return results.into_iter().collect();
         }
@@ -168,9 +178,9 @@ where
     if samples == 0 {
         return Ok(());
     }
-    let mut w = (Data::new(model), Workspace::new(model, backend));
+    let mut lease = Lease::new(model, backend);
     for (b, chunk) in out.chunks_mut(BLOCK * n_out).enumerate() {
-        block(&mut w, b, chunk)?;
+        block(lease.work(), b, chunk)?;
     }
     Ok(())
 }

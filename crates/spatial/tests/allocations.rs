@@ -1,4 +1,5 @@
-//! No heap allocation inside the algorithms: a counting global allocator over 1,000 calls each.
+//! No heap allocation inside the algorithms: a counting global allocator over 1,000 calls each
+//! (and none in a repeated small batch call, which reuses its thread's kept workspace).
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -43,6 +44,20 @@ fn algorithms_do_not_allocate() {
     let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
     let f_ext = vec![Force::new(rng.vector3(1.0), rng.vector3(1.0)); n];
     let mut x = qdd.clone();
+    // A small batch (40 samples: the calling thread, no pool) reuses the workspace its thread
+    // kept from the previous call on this model: one warm-up call builds it.
+    let batch_samples = 40;
+    let (bq, bqd, bqdd) = (
+        q.repeat(batch_samples),
+        qd.repeat(batch_samples),
+        qdd.repeat(batch_samples),
+    );
+    let btau = tau.repeat(batch_samples);
+    let (mut bout, mut bh) = (
+        vec![0.0; batch_samples * n],
+        vec![0.0; batch_samples * n * n],
+    );
+    batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout);
     // Sanity: the counter counts.
     assert!(count(|| drop(std::hint::black_box(vec![1.0; 3]))) >= 1000);
     let checks: Vec<(&str, usize)> = vec![
@@ -127,6 +142,28 @@ fn algorithms_do_not_allocate() {
             "potential_energy",
             count(|| {
                 potential_energy(&model, &mut data, &q);
+            }),
+        ),
+        (
+            "batch::inverse_dynamics, 40 samples",
+            count(|| batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout)),
+        ),
+        (
+            "batch::mass_matrix, 40 samples",
+            count(|| batch::mass_matrix(&model, &bq, &mut bh)),
+        ),
+        (
+            "batch::forward_dynamics (ABA), 40 samples",
+            count(|| {
+                batch::forward_dynamics(
+                    &model,
+                    batch::ForwardMethod::Aba,
+                    &bq,
+                    &bqd,
+                    &btau,
+                    &mut bout,
+                )
+                .unwrap()
             }),
         ),
     ];

@@ -125,3 +125,57 @@ fn a_massless_chain_is_reported_by_name() {
     assert_eq!(err.sample, 0);
     assert!(err.to_string().contains("\"empty_wrist\""), "{err}");
 }
+
+/// A thread keeps its batch workspace between calls, keyed on the model's construction: calls
+/// that alternate between a model, the same model under another gravity or with another link
+/// inertia (same shape, other constants), and another model each get that model's results
+/// (the same as its single calls), on the sequential path (N = 40) and the parallel one.
+#[test]
+fn kept_workspaces_follow_the_model() {
+    let a = humanoid_tree(3);
+    let b = a.with_gravity(nalgebra::Vector3::new(1.0, -2.0, -3.0));
+    let link = a.bodies()[5].name.clone();
+    let c = a
+        .with_inertia(
+            &link,
+            spatial::Inertia::from_com(
+                2.0,
+                nalgebra::Vector3::new(0.1, 0.0, 0.0),
+                nalgebra::Matrix3::identity() * 0.01,
+            ),
+        )
+        .unwrap();
+    let d = humanoid_tree(4);
+    let mut rng = Rng::new(9);
+    for samples in [40, 1000] {
+        for model in [&a, &b, &c, &d, &a, &c, &b] {
+            let n = model.dof();
+            let (q, qd, qdd) = (
+                rng.vec(samples * n, 1.0),
+                rng.vec(samples * n, 1.0),
+                rng.vec(samples * n, 1.0),
+            );
+            let (tau, h, fd_aba, _) = batch_outputs(model, &q, &qd, &qdd);
+            let mut data = Data::new(model);
+            for k in 0..samples {
+                let r = k * n..(k + 1) * n;
+                let t = rnea(
+                    model,
+                    &mut data,
+                    &q[r.clone()],
+                    &qd[r.clone()],
+                    &qdd[r.clone()],
+                    None,
+                )
+                .to_vec();
+                // Inverse dynamics and the ABA are bit for bit those of single calls on either
+                // backend; the lanes' H within rounding.
+                assert_eq!(&tau[r.clone()], &t[..], "sample {k}");
+                let hk = crba(model, &mut data, &q[r.clone()]).as_slice().to_vec();
+                assert!(rel_err(&h[k * n * n..(k + 1) * n * n], &hk) <= 1e-14);
+                let x = aba(model, &mut data, &q[r.clone()], &qd[r.clone()], &t, None).unwrap();
+                assert_eq!(&fd_aba[r], x, "sample {k}");
+            }
+        }
+    }
+}

@@ -244,6 +244,7 @@ impl ModelBuilder {
             ancestor_offset: Vec::new(),
             canonical: Vec::new(),
             pivot_scale: Vec::new(),
+            identity: super::Identity(usize::MAX), // set by `finish`
         }
         .finish())
     }

@@ -21,6 +21,7 @@ use crate::algebra::{Inertia, Transform};
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
+use core::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::{Matrix3, Vector3};
 
 /// Sentinel parent index of a body attached to the root.
@@ -105,6 +106,26 @@ pub struct Model {
     /// The tree in "canonical" body frames (see [`CanonicalBody`]), used by the CRBA.
     pub(crate) canonical: Vec<CanonicalBody>,
     pub(crate) pivot_scale: Vec<f64>,
+    pub(crate) identity: Identity,
+}
+
+/// Which construction a model comes from: a new value for every model built or transformed,
+/// kept by its clones. A model does not change once built, so two models of one identity are
+/// equal; caches of derived data (the batch workspaces) are keyed on it. Ignored by `==`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Identity(#[cfg_attr(not(feature = "std"), allow(dead_code))] pub(crate) usize);
+
+impl Identity {
+    pub(crate) fn next() -> Identity {
+        static NEXT: AtomicUsize = AtomicUsize::new(0);
+        Identity(NEXT.fetch_add(1, Ordering::Relaxed))
+    }
+}
+
+impl PartialEq for Identity {
+    fn eq(&self, _: &Identity) -> bool {
+        true
+    }
 }
 
 /// A body re-expressed in its canonical frame B′: the body frame B turned by a rotation C
@@ -286,6 +307,7 @@ impl Model {
     pub fn with_gravity(&self, gravity: Vector3<f64>) -> Model {
         let mut m = self.clone();
         m.gravity = gravity;
+        m.identity = Identity::next();
         m
     }
 
@@ -367,6 +389,7 @@ impl Model {
 
     /// Recomputes the derived topology arrays; called by the builder and transformations.
     pub(crate) fn finish(mut self) -> Model {
+        self.identity = Identity::next();
         let n = self.bodies.len();
         self.parents = self
             .bodies

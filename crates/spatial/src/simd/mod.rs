@@ -34,8 +34,9 @@
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
 //! - **Blocks and tails.** `batch` keeps its rayon blocks of 64 samples (a multiple of both
-//!   widths); each rayon task leases a scalar [`Data`](crate::Data) and a lane workspace from
-//!   the call's pool (about one per thread per call) and runs its blocks with them; a block's
+//!   widths); each rayon task takes a scalar [`Data`](crate::Data) and a lane workspace from
+//!   its thread (kept from the thread's previous batch task when that was on the same model
+//!   and backend, else built) and runs its blocks with them; a block's
 //!   samples are gathered from the row-major inputs `W` at a time, and the last `< W` samples of
 //!   the batch go through the scalar path.
 //! - **Singular pivots.** When a pivot `D_i` of the ABA or the LᵀDL is not above the joint's
