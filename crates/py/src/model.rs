@@ -726,7 +726,6 @@ impl PyModel {
     ///
     /// Args:
     ///     q: joint positions, shape ``(dof,)`` or ``(N, dof)``.
-    ///
     ///     out: optional array to write ``H`` into (see ``inverse_dynamics``).
     ///
     /// Returns:
