@@ -206,6 +206,7 @@ impl PyModel {
         }
     }
 
+    #[allow(clippy::too_many_arguments)] // the Python signature's arguments
     fn fd_impl<'py>(
         &self,
         py: Python<'py>,
@@ -841,6 +842,7 @@ impl PyModel {
     ///     DynamicsError: the joint-space inertia is singular; the message names the joint
     ///         (attribute ``joint``) and, in a batch, the first failing sample (``sample``).
     #[pyo3(signature = (q, qd, tau, method=None, f_ext=None, *, out=None), text_signature = "(self, q, qd, tau, method=\"aba\", f_ext=None, *, out=None)")]
+    #[allow(clippy::too_many_arguments)] // the Python signature's arguments
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
