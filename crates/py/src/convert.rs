@@ -278,7 +278,8 @@ fn out_array<'py>(
     array.try_readwrite().map_err(|e| {
         PyValueError::new_err(match e {
             BorrowError::NotWriteable => "out: the array is read-only".to_string(),
-            _ => "out: the array shares memory with an input".to_string(),
+            _ => "out: the array shares memory with an input, or another call is writing it"
+                .to_string(),
         })
     })
 }

@@ -110,7 +110,7 @@ def test_out_sharing_memory_with_an_input_is_refused(model, states):
     """Writing while reading the same memory would be undefined: refused, nothing written."""
     q, qd, qdd = (np.array(s, copy=True) for s in states[:3])
     before = q.copy()
-    with pytest.raises(ValueError, match="^out: the array shares memory with an input$"):
+    with pytest.raises(ValueError, match="^out: the array shares memory with an input, or another call is writing it$"):
         model.rnea(q, qd, qdd, out=q)
     np.testing.assert_array_equal(q, before)
     # Partial overlap: out starts one state after q in the same buffer.
@@ -118,7 +118,7 @@ def test_out_sharing_memory_with_an_input_is_refused(model, states):
     buf = np.zeros((n + 1) * dof)
     q_view, out = buf[: n * dof].reshape(n, dof), buf[dof:].reshape(n, dof)
     q_view[:] = q
-    with pytest.raises(ValueError, match="^out: the array shares memory with an input$"):
+    with pytest.raises(ValueError, match="^out: the array shares memory with an input, or another call is writing it$"):
         model.gravity_torques(q_view, out=out)
     np.testing.assert_array_equal(q_view, q)
 
