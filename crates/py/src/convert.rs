@@ -4,10 +4,10 @@
 //! Every check that the engine would otherwise enforce with an assertion (lengths) or that would
 //! make its results meaningless (NaN, infinity) is done here, before any engine call, so that no
 //! Rust panic can reach Python.
-use numpy::ndarray::{Array2, Array3, IxDyn};
+use numpy::ndarray::{Array2, Array3, ArrayView2, ArrayViewD, IxDyn};
 use numpy::{
     BorrowError, IntoPyArray, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods,
-    PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+    PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArray, PyUntypedArrayMethods, ToPyArray,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -342,12 +342,18 @@ pub fn put_out<'py>(
             .copy_from_slice(values);
         return Ok(obj.clone());
     }
-    let array = PyArray1::from_slice(py, values);
-    if shape.len() == 1 {
-        Ok(array.into_any())
-    } else {
-        Ok(array.reshape(shape)?.into_any())
-    }
+    let shape_error = |e: numpy::ndarray::ShapeError| PyValueError::new_err(e.to_string());
+    Ok(match *shape {
+        [_] => PyArray1::from_slice(py, values).into_any(),
+        [a, b] => ArrayView2::from_shape((a, b), values)
+            .map_err(shape_error)?
+            .to_pyarray(py)
+            .into_any(),
+        _ => ArrayViewD::from_shape(IxDyn(shape), values)
+            .map_err(shape_error)?
+            .to_pyarray(py)
+            .into_any(),
+    })
 }
 
 /// A `(dof,)` result for one state, or `(N, dof)` for a batch (no copy of `values`).
