@@ -41,17 +41,22 @@ struct Kept {
     work: Work,
 }
 
+/// How many workspaces (of different models or backends) a thread keeps: the CLI evaluates the
+/// rows of a walk on two models (each support foot) in alternating calls.
+const KEPT_PER_THREAD: usize = 4;
+
 std::thread_local! {
-    /// The workspace this thread last used for a batch task. Building one (the lane model and
-    /// ≈ 100 KB of lane buffers, cleared) costs about as much as evaluating a block of 64
-    /// samples, so the tasks of repeated calls on one model reuse their thread's: rayon's
-    /// workers and the caller's thread each keep one (the last model's) until they exit.
-    static KEPT: core::cell::Cell<Option<Kept>> = const { core::cell::Cell::new(None) };
+    /// The workspaces this thread last used for batch tasks, most recent last. Building one
+    /// (the lane model and ≈ 100 KB of lane buffers, cleared) costs about as much as evaluating
+    /// a block of 64 samples, so the tasks of repeated calls on a model reuse their thread's:
+    /// rayon's workers and the callers' threads each keep up to `KEPT_PER_THREAD` until they
+    /// exit.
+    static KEPT: core::cell::RefCell<Vec<Kept>> = const { core::cell::RefCell::new(Vec::new()) };
 }
 
-/// A task's workspace: its thread's kept one if that was built for this model and backend,
-/// else a new one; kept by the thread again when the task ends (a task that runs while
-/// another on the same thread holds the kept one builds its own).
+/// A task's workspace: one its thread kept for this model and backend, else a new one; kept by
+/// the thread again when the task ends (a task that runs while another on the same thread holds
+/// that one builds its own).
 struct Lease {
     model: usize,
     backend: simd::Backend,
@@ -61,11 +66,14 @@ struct Lease {
 impl Lease {
     fn new(model: &Model, backend: simd::Backend) -> Lease {
         let id = model.identity.0;
-        let kept = KEPT.with(|k| k.take());
-        let work = match kept {
-            Some(k) if k.model == id && k.backend == backend => k.work,
-            _ => (Data::new(model), Workspace::new(model, backend)),
-        };
+        let kept = KEPT.with(|k| {
+            let mut k = k.try_borrow_mut().ok()?;
+            let at = k
+                .iter()
+                .position(|w| w.model == id && w.backend == backend)?;
+            Some(k.remove(at).work)
+        });
+        let work = kept.unwrap_or_else(|| (Data::new(model), Workspace::new(model, backend)));
         Lease {
             model: id,
             backend,
@@ -88,8 +96,15 @@ impl Drop for Lease {
                 backend: self.backend,
                 work,
             };
-            // During thread teardown the slot may be gone: the workspace is then just dropped.
-            let _ = KEPT.try_with(|k| k.set(Some(kept)));
+            // During thread teardown the list may be gone: the workspace is then just dropped.
+            let _ = KEPT.try_with(|k| {
+                if let Ok(mut k) = k.try_borrow_mut() {
+                    if k.len() == KEPT_PER_THREAD {
+                        k.remove(0);
+                    }
+                    k.push(kept);
+                }
+            });
         }
     }
 }

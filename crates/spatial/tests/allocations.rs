@@ -58,6 +58,9 @@ fn algorithms_do_not_allocate() {
         vec![0.0; batch_samples * n * n],
     );
     batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout);
+    // A second model (as the CLI's walk alternates the two support feet): both are kept.
+    let other = model.with_gravity(nalgebra::Vector3::new(0.0, 0.0, 9.81));
+    batch::inverse_dynamics(&other, &bq, &bqd, &bqdd, &mut bout);
     // Sanity: the counter counts.
     assert!(count(|| drop(std::hint::black_box(vec![1.0; 3]))) >= 1000);
     let checks: Vec<(&str, usize)> = vec![
@@ -147,6 +150,13 @@ fn algorithms_do_not_allocate() {
         (
             "batch::inverse_dynamics, 40 samples",
             count(|| batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout)),
+        ),
+        (
+            "batch::inverse_dynamics, 40 samples, two models in turn",
+            count(|| {
+                batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout);
+                batch::inverse_dynamics(&other, &bq, &bqd, &bqdd, &mut bout);
+            }),
         ),
         (
             "batch::mass_matrix, 40 samples",
