@@ -5,8 +5,8 @@
 //! CLI's CSV chunks). With the `parallel` feature (default) samples are split into blocks that run
 //! on the rayon thread pool (batches of less than `PARALLEL_MIN_WORK` = 16,384 samples × bodies
 //! run on the calling thread); results do not depend on the number of threads. Each thread
-//! keeps its workspace (a [`Data`] and the lane buffers) between calls on the same model, so a
-//! repeated small batch allocates nothing.
+//! keeps its workspaces (a [`Data`] and the lane buffers) of its last four models between
+//! calls, so a repeated small batch allocates nothing.
 //!
 //! On x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes
 //! ([`crate::simd`]): inverse dynamics, C, G and ABA forward dynamics are then bit for bit those
