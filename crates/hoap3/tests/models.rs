@@ -275,6 +275,7 @@ fn left_and_right_limbs_have_mirrored_mass_properties() {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // the angles as zeros.yaml writes them
 fn gravity_torques_at_the_rest_posture_are_below_the_effort_limits() {
     // zeros.yaml (S2) rest posture.
     let rest = [

@@ -83,10 +83,9 @@ fn main() {
     let chosen = std::env::args().nth(2);
     let algos: Vec<&str> = all
         .into_iter()
-        .filter(|a| {
-            chosen
-                .as_deref()
-                .map_or(true, |c| c.split(',').any(|x| x == *a))
+        .filter(|a| match chosen.as_deref() {
+            None => true,
+            Some(c) => c.split(',').any(|x| x == *a),
         })
         .collect();
     let thread_counts = [1usize, 2];
@@ -190,10 +189,8 @@ fn main() {
     println!();
     for (ai, algo) in algos.iter().enumerate() {
         print!("{algo:>10}");
-        for bi in 0..backends.len() {
-            let one = median(times[0][ai][bi].clone());
-            let two = median(times[1][ai][bi].clone());
-            print!("{:>11.2}×", one / two);
+        for (one, two) in times[0][ai].iter().zip(&times[1][ai]) {
+            print!("{:>11.2}×", median(one.clone()) / median(two.clone()));
         }
         println!();
     }

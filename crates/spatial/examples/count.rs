@@ -37,7 +37,8 @@ fn main() {
                 black_box(aba(&model, &mut data, black_box(&q), &qd, &tau, None).unwrap());
             }
             "ltdl" => {
-                black_box(ltdl(&model, &mut data).unwrap());
+                ltdl(&model, &mut data).unwrap();
+                black_box(&data);
             }
             "solve" => {
                 let mut x = black_box(tau.clone());

@@ -37,7 +37,7 @@ fn single_pendulum_closed_form() {
     for &(q, qd, qdd) in &[
         (0.3, -1.2, 2.5),
         (-2.0, 0.7, -0.4),
-        (1.5707963267948966, 3.0, 0.0),
+        (std::f64::consts::FRAC_PI_2, 3.0, 0.0),
     ] {
         // Rotating +q about +y moves the bob (at −l z) towards −x: the gravity torque is
         // τ = (I_c + m l²) q̈ + m g l sin q.

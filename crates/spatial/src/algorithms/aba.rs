@@ -86,7 +86,8 @@ fn aba_impl(
         let ia = &data.articulated[i];
         let u_force = ia.mul_motion(&joint.motion(1.0));
         let d = joint.project(&u_force);
-        if !(d > model.pivot_tolerance(i)) {
+        // A NaN pivot fails too.
+        if d.is_nan() || d <= model.pivot_tolerance(i) {
             return Err(singular(model, i));
         }
         let u = tau[i] - joint.project(&data.bias_force[i]);

@@ -47,7 +47,8 @@ fn ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
         let l = l.as_mut_ptr();
         for k in (0..n).rev() {
             let dk = *d.get_unchecked(k);
-            if !(dk > model.pivot_tolerance(k)) {
+            // A NaN pivot fails too.
+            if dk.is_nan() || dk <= model.pivot_tolerance(k) {
                 return Err(singular(model, k));
             }
             let inv_d = 1.0 / dk;
@@ -140,8 +141,8 @@ pub fn forward_dynamics_crba<'d>(
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
     rnea_general(model, data, q, Some(qd), None, f_ext, true);
-    for i in 0..model.dof() {
-        data.qdd[i] = tau[i] - data.tau[i];
+    for ((x, t), c) in data.qdd.iter_mut().zip(tau).zip(&data.tau) {
+        *x = t - c;
     }
     crba_with_sin_cos(model, data, q);
     ltdl(model, data)?;

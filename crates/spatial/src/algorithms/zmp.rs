@@ -72,7 +72,7 @@ pub fn zmp_of_wrench(
     let force = w.linear;
     let moment_o = w.angular - origin.cross(&force);
     let fn_ = n.dot(&force);
-    if !(fn_ > 0.0) {
+    if fn_.is_nan() || fn_ <= 0.0 {
         return Err(NoNormalForce { normal_force: fn_ });
     }
     Ok(origin + n.cross(&moment_o) / fn_)
