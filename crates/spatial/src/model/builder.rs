@@ -292,6 +292,7 @@ pub(crate) fn check_inertia(link: &str, inertia: &Inertia) -> Result<(), ModelEr
 }
 
 /// Principal moments of inertia that break the triangle inequality (I₁ + I₂ ≥ I₃), if any.
+#[cfg_attr(not(feature = "std"), allow(dead_code))] // used by the URDF reader (std)
 pub fn triangle_inequality_violation(inertia: &Inertia) -> Option<[f64; 3]> {
     let ic = inertia.inertia_about_com();
     let e = ic.symmetric_eigenvalues();

@@ -21,6 +21,7 @@ use crate::algebra::{Inertia, Transform};
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
+#[cfg(feature = "std")]
 use core::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::{Matrix3, Vector3};
 
@@ -117,8 +118,15 @@ pub(crate) struct Identity(#[cfg_attr(not(feature = "std"), allow(dead_code))] p
 
 impl Identity {
     pub(crate) fn next() -> Identity {
-        static NEXT: AtomicUsize = AtomicUsize::new(0);
-        Identity(NEXT.fetch_add(1, Ordering::Relaxed))
+        // Only the batch workspaces (std) read it; without std no atomic counter is needed,
+        // which keeps targets without atomic read-modify-write (thumbv6m) building.
+        #[cfg(feature = "std")]
+        {
+            static NEXT: AtomicUsize = AtomicUsize::new(0);
+            Identity(NEXT.fetch_add(1, Ordering::Relaxed))
+        }
+        #[cfg(not(feature = "std"))]
+        Identity(0)
     }
 }
 
@@ -168,6 +176,7 @@ impl AxisCase {
     pub(crate) const GENERAL: AxisCase = AxisCase(15);
 
     /// The coordinate axis k of a fast case (`None` for [`Self::GENERAL`]).
+    #[cfg_attr(not(feature = "std"), allow(dead_code))] // used by the lane kernels (std)
     pub(crate) fn axis(self) -> Option<usize> {
         (self != Self::GENERAL).then_some(self.0 / 5)
     }
