@@ -59,9 +59,12 @@
 //! RNEA ≈ 3.9k, CRBA ≈ 3.2k with the n² output, FD-CRBA ≈ 7.1k, ABA ≈ 8.2k; 4 lanes 3.8k,
 //! 4.1k, 9.2k, 8.5k).
 //!
-//! AVX-512 (one register per 8 lanes, 32 registers) would remove most of the register spills of
-//! the 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the
-//! workspace's `rust-version` (1.80).
+//! AVX-512 (one register per 8 lanes, 32 registers) removes most of the register spills of the
+//! 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the workspace's
+//! `rust-version` (1.80), and a prototype (session 4: the 8-lane type as one `__m512d`, the same
+//! kernels, RNEA and ABA still bit for bit) ran no faster on the 2-core EPYC VM, whose 512-bit
+//! operations are two 256-bit halves: 1-thread CPU time per sample over 4 alternating runs
+//! RNEA 325–384 ns against 326–376 with AVX2, ABA 732–1,003 against 741–1,039, the CRBA slower.
 use crate::batch::BatchError;
 use crate::model::Model;
 use core::sync::atomic::{AtomicU8, Ordering};
