@@ -1,6 +1,6 @@
 //! The dynamics algorithms, one file each, as free functions `algo(&Model, &mut Data, …)`.
 //!
-//! Every in-place function writes into [`Data`](crate::Data) and allocates nothing; slices
+//! Every in-place function writes into [`Data`] and allocates nothing; slices
 //! `q`, `qd`, `qdd`, `tau` have length `model.dof()` in model joint order (checked: a wrong length
 //! panics, as an indexing error would). External forces `f_ext`, when given, are one spatial
 //! force per body, **expressed in that body's frame** (moment about the body frame origin), and
