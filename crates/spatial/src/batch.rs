@@ -66,13 +66,16 @@ struct Lease {
 impl Lease {
     fn new(model: &Model, backend: simd::Backend) -> Lease {
         let id = model.identity.0;
-        let kept = KEPT.with(|k| {
-            let mut k = k.try_borrow_mut().ok()?;
-            let at = k
-                .iter()
-                .position(|w| w.model == id && w.backend == backend)?;
-            Some(k.remove(at).work)
-        });
+        let kept = KEPT
+            .try_with(|k| {
+                let mut k = k.try_borrow_mut().ok()?;
+                let at = k
+                    .iter()
+                    .position(|w| w.model == id && w.backend == backend)?;
+                Some(k.remove(at).work)
+            })
+            .ok()
+            .flatten();
         let work = kept.unwrap_or_else(|| (Data::new(model), Workspace::new(model, backend)));
         Lease {
             model: id,
