@@ -251,12 +251,10 @@ fn out_array<'py>(
     shape: &[usize],
 ) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
     let untyped = obj.cast::<PyUntypedArray>().map_err(|_| {
-        let type_name = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
-        PyTypeError::new_err(format!("out: expected a numpy array, got {type_name}"))
+        PyTypeError::new_err(format!(
+            "out: expected a numpy array, got {}",
+            type_name(obj)
+        ))
     })?;
     let array = obj.cast::<PyArrayDyn<f64>>().map_err(|_| {
         let dtype = untyped.dtype();
@@ -418,11 +416,14 @@ pub fn gravity(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
 /// types).
 pub fn str_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
     obj.extract::<String>().map_err(|_| {
-        let type_name = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
-        PyTypeError::new_err(format!("{name}: expected a str, got {type_name}"))
+        PyTypeError::new_err(format!("{name}: expected a str, got {}", type_name(obj)))
     })
+}
+
+/// The name of an object's Python type, for error messages.
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default()
 }
