@@ -118,27 +118,9 @@ fn counts(model: &Model) -> (usize, usize) {
 // ---------------------------------------------------------------------------------------------
 // Timing
 
-#[repr(C)]
-struct Timespec {
-    tv_sec: i64,
-    tv_nsec: i64,
-}
-
-extern "C" {
-    fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
-}
-
-/// CPU time of this thread (ns), `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` (Linux).
-fn thread_cpu_ns() -> f64 {
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut t = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: a valid pointer to a timespec that the call fills.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
-}
+#[path = "../src/clock.rs"]
+mod clock;
+use clock::{median, thread_cpu_ns};
 
 struct Case {
     family: &'static str,
@@ -243,16 +225,6 @@ impl Case {
             }
         }
         worst
-    }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
     }
 }
 

@@ -1,15 +1,19 @@
 //! `rigidtree`: rigid-body tree dynamics on trajectory files (RNEA, CRBA, ABA), the HOAP-3
 //! generators, figures, and the reproduction of González-Fierro et al.
+mod clock;
 mod commands;
 mod error;
 mod figure;
 mod model_args;
 mod output;
 mod pipeline;
+mod progress;
 mod signal;
+mod stdio;
 mod timing;
 
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 use commands::*;
 
 /// Rigid-body tree dynamics in spatial algebra: inverse dynamics (RNEA), forward dynamics (CRBA +
@@ -17,21 +21,26 @@ use commands::*;
 /// and the reproduction of "Dynamic modelling of humanoid robots using spatial algebra".
 ///
 /// Exit codes: 0 success, 1 validation above tolerance, 2 error (one line on stderr),
-/// 130 interrupted (no output left behind).
+/// 130 interrupted (no output left behind), 141 standard output closed (quietly, as Unix tools).
 #[derive(Parser, Debug)]
 #[command(
     name = "rigidtree",
     version,
     propagate_version = true,
-    max_term_width = 100
+    max_term_width = 100,
+    disable_help_flag = true,
+    disable_version_flag = true
 )]
 struct Cli {
-    /// No progress bar and no warnings on stderr.
-    #[arg(long, short = 'q', global = true)]
+    /// No progress bar, summary or warnings on stderr.
+    #[arg(long, short = 'q', global = true, help_heading = GLOBAL)]
     quiet: bool,
-    /// Worker threads (default: one per core).
-    #[arg(long, global = true, value_name = "N")]
-    threads: Option<usize>,
+    /// Print help (-h: a summary, --help: all of it).
+    #[arg(long, short = 'h', global = true, action = clap::ArgAction::Help, help_heading = GLOBAL)]
+    help: Option<bool>,
+    /// Print the version.
+    #[arg(long, short = 'V', action = clap::ArgAction::Version, help_heading = GLOBAL)]
+    version: Option<bool>,
     #[command(subcommand)]
     command: Command,
 }
@@ -59,12 +68,24 @@ enum Command {
     Bench(bench::BenchArgs),
 }
 
-/// A usage error as one line: clap's message up to its first blank line (the usage and the tip
-/// that follow are left out, `--help` has them).
+/// The heading of the options every command takes.
+const GLOBAL: &str = "Global options";
+
+/// A usage error as one line: clap's message up to its first blank line, with clap's
+/// suggestions ("a similar subcommand exists: 'inverse'"); the usage and the other tips are left
+/// out, `--help` has them.
 fn one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();
-    let head = text.split("\n\n").next().unwrap_or("");
-    let line = head.split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut blocks = text.split("\n\n");
+    let head = blocks.next().unwrap_or("");
+    let mut line = head.split_whitespace().collect::<Vec<_>>().join(" ");
+    for tip in blocks.flat_map(str::lines).map(str::trim) {
+        if let Some(tip) = tip.strip_prefix("tip: ") {
+            if tip.starts_with("a similar") || tip.starts_with("some similar") {
+                line.push_str(&format!(" ({tip})"));
+            }
+        }
+    }
     let line = line.strip_prefix("error: ").unwrap_or(&line).to_string();
     format!("{line} (see --help)")
 }
@@ -75,26 +96,26 @@ fn main() {
         Err(e) => {
             use clap::error::ErrorKind;
             match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion
+                    if !std::io::stdout().is_terminal() =>
+                {
+                    // Printed here, not by clap, so that a closed pipe ends quietly (141).
+                    match stdio::print(&e.render().to_string()) {
+                        Ok(()) => std::process::exit(0),
+                        Err(e) => std::process::exit(e.code),
+                    }
+                }
                 ErrorKind::DisplayHelp
                 | ErrorKind::DisplayVersion
                 | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
                 _ => {
-                    eprintln!("error: {}", one_line(&e));
+                    stdio::eprint_line(&format!("error: {}", one_line(&e)));
                     std::process::exit(error::EXIT_ERROR);
                 }
             }
         }
     };
     signal::install();
-    if let Some(threads) = cli.threads {
-        if threads == 0 {
-            eprintln!("error: --threads must be at least 1");
-            std::process::exit(error::EXIT_ERROR);
-        }
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global();
-    }
     let global = Global { quiet: cli.quiet };
     let result = match &cli.command {
         Command::Inverse(a) => inverse::run(a, &global),
@@ -109,8 +130,10 @@ fn main() {
     };
     match result {
         Ok(code) => std::process::exit(code),
+        Err(e) if e.code == error::EXIT_INTERRUPTED => signal::exit_interrupted(),
+        Err(e) if e.is_quiet() => std::process::exit(e.code),
         Err(e) => {
-            eprintln!("error: {e}");
+            stdio::eprint_line(&format!("error: {e}"));
             std::process::exit(e.code);
         }
     }

@@ -1,4 +1,5 @@
 //! `--model`, `--root`, `--lock`, `--gravity`: which tree a command works on.
+use crate::commands::MODEL;
 use crate::error::CliError;
 use clap::Args;
 use hoap3::models::BUILTIN_NAMES;
@@ -14,21 +15,21 @@ pub struct ModelArgs {
     /// A URDF file, or a built-in model: hoap3-upper (8 DoF, chest-fixed arms), hoap3-right
     /// (23 DoF, right sole fixed), hoap3-left (23 DoF, left sole fixed), hoap3 (26 DoF, pelvis
     /// fixed).
-    #[arg(long, short = 'm', value_name = "URDF|NAME")]
+    #[arg(long, short = 'm', value_name = "URDF|NAME", help_heading = MODEL)]
     pub model: String,
     /// Fix the tree to the world at this link or frame instead (re-rooting; joints keep their
     /// names, coordinates and torques).
-    #[arg(long, value_name = "LINK")]
+    #[arg(long, value_name = "LINK", help_heading = MODEL)]
     pub root: Option<String>,
     /// Lock joints at fixed positions (rad or m), merging their bodies: JOINT=VALUE,...
     /// (repeatable). Applied before --root.
-    #[arg(long, value_name = "JOINT=VALUE,...")]
+    #[arg(long, value_name = "JOINT=VALUE,...", help_heading = MODEL)]
     pub lock: Vec<String>,
     /// Gravity in root coordinates (m/s²), e.g. 0,0,-9.81 (default: the model's).
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, help_heading = MODEL)]
     pub gravity: Option<String>,
     /// Refuse URDF inertias that break the triangle inequality (otherwise a warning).
-    #[arg(long)]
+    #[arg(long, help_heading = MODEL)]
     pub strict_urdf: bool,
 }
 
@@ -51,7 +52,7 @@ impl ModelArgs {
         let loaded = self.load_quiet()?;
         if !quiet {
             for w in &loaded.warnings {
-                eprintln!("warning: {w}");
+                crate::stdio::eprint_line(&format!("warning: {w}"));
             }
         }
         Ok(loaded)
@@ -64,9 +65,14 @@ impl ModelArgs {
         if !locks.is_empty() {
             for (joint, _) in &locks {
                 if model.joint_index(joint).is_none() {
+                    let close = close_names(joint, model.joint_names());
+                    let hint = if close.is_empty() {
+                        format!(" (joints: {})", list(model.joint_names()))
+                    } else {
+                        did_you_mean(&close)
+                    };
                     return Err(CliError::new(format!(
-                        "--lock: model \"{name}\" has no joint \"{joint}\" (joints: {})",
-                        list(model.joint_names())
+                        "--lock: model \"{name}\" has no joint \"{joint}\"{hint}"
                     )));
                 }
             }
@@ -75,8 +81,12 @@ impl ModelArgs {
         if let Some(root) = &self.root {
             let root = root.trim();
             if model.locate(root).is_none() {
+                let names = std::iter::once(model.root_name())
+                    .chain(model.bodies().iter().map(|b| b.name.as_str()))
+                    .chain(model.frames().iter().map(|f| f.name.as_str()));
+                let hint = did_you_mean(&close_names(root, names));
                 return Err(CliError::new(format!(
-                    "--root: model \"{name}\" has no link or frame \"{root}\""
+                    "--root: model \"{name}\" has no link or frame \"{root}\"{hint}"
                 )));
             }
             model = reroot(&model, root).map_err(|e| CliError::new(format!("--root: {e}")))?;
@@ -108,6 +118,52 @@ fn list<'a>(names: impl Iterator<Item = &'a str>) -> String {
     }
 }
 
+/// The names of `candidates` close to `name` (a typo away: an edit distance of at most a third
+/// of the name's length, 1 to 3, ignoring case), closest first, at most five.
+pub fn close_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let target: Vec<char> = name.to_lowercase().chars().collect();
+    let limit = (target.len() / 3).clamp(1, 3);
+    let mut close: Vec<(usize, &str)> = Vec::new();
+    for c in candidates {
+        if c == name || close.iter().any(|(_, n)| *n == c) {
+            continue;
+        }
+        let d = edit_distance(&target, &c.to_lowercase().chars().collect::<Vec<_>>());
+        if d <= limit {
+            close.push((d, c));
+        }
+    }
+    close.sort_by_key(|(d, _)| *d);
+    close.into_iter().take(5).map(|(_, n)| n).collect()
+}
+
+/// `; did you mean "a"?` or `; did you mean "a" or "b"?`, or nothing.
+fn did_you_mean(close: &[&str]) -> String {
+    let quoted: Vec<String> = close.iter().map(|n| format!("\"{n}\"")).collect();
+    match quoted.split_last() {
+        None => String::new(),
+        Some((last, [])) => format!("; did you mean {last}?"),
+        Some((last, rest)) => format!("; did you mean {} or {last}?", rest.join(", ")),
+    }
+}
+
+/// Levenshtein distance (insertions, deletions, substitutions; a transposition counts 2).
+fn edit_distance(a: &[char], b: &[char]) -> usize {
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
 /// Loads a built-in model or a URDF file.
 fn load_base(name: &str, strict: bool) -> Result<(Model, String, Vec<String>), CliError> {
     if BUILTIN_NAMES.contains(&name) {
@@ -123,9 +179,11 @@ fn load_base(name: &str, strict: bool) -> Result<(Model, String, Vec<String>), C
             Some("urdf" | "xml" | "URDF" | "XML")
         );
     if !looks_like_path {
-        return Err(CliError::new(
-            hoap3::models::BuiltinError::Unknown(name.to_string()).to_string(),
-        ));
+        let hint = did_you_mean(&close_names(name, BUILTIN_NAMES.iter().copied()));
+        return Err(CliError::new(format!(
+            "{}{hint}",
+            hoap3::models::BuiltinError::Unknown(name.to_string())
+        )));
     }
     if path.is_dir() {
         return Err(CliError::new(format!(
@@ -201,5 +259,25 @@ pub fn require_dof(loaded: &LoadedModel) -> Result<(), CliError> {
         )))
     } else {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn close_names_are_a_typo_away() {
+        let builtins = BUILTIN_NAMES.iter().copied();
+        assert_eq!(close_names("hoap3-rigth", builtins.clone()), vec!["hoap3-right"]);
+        assert_eq!(close_names("HOAP3-UPPER", builtins.clone()), vec!["hoap3-upper"]);
+        assert_eq!(close_names("hoap4", builtins.clone()), vec!["hoap3"]);
+        assert!(close_names("panda", builtins).is_empty());
+        assert_eq!(did_you_mean(&[]), "");
+        assert_eq!(did_you_mean(&["a"]), "; did you mean \"a\"?");
+        assert_eq!(did_you_mean(&["a", "b", "c"]), "; did you mean \"a\", \"b\" or \"c\"?");
+        let chars = |s: &str| s.chars().collect::<Vec<_>>();
+        assert_eq!(edit_distance(&chars("kitten"), &chars("sitting")), 3);
+        assert_eq!(edit_distance(&chars(""), &chars("abc")), 3);
     }
 }

@@ -13,6 +13,7 @@
 //! (outputs are always in the base model's joint order).
 use crate::error::{CliError, CliResult};
 use crate::output::Output;
+use crate::progress::Progress;
 use crate::signal;
 use rigidtree_cli::trajectory_csv::{
     self as tc, input_display_name, Chunk, Layout, OutputLayout, RawChunk, Request,
@@ -22,7 +23,7 @@ use spatial::batch::{self, ForwardMethod};
 use spatial::model::reroot::reroot;
 use spatial::{aba, forward_dynamics_crba, rnea, Data, DynamicsError, Model};
 use std::collections::{BTreeMap, HashMap};
-use std::io::{IsTerminal, Read, Write};
+use std::io::{Read, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -698,67 +699,6 @@ impl<R: Read> Read for Counting<R> {
     }
 }
 
-/// A progress bar on stderr, shown only on a terminal and once the job has run for a while.
-pub struct Progress {
-    enabled: bool,
-    started: Instant,
-    total: Option<u64>,
-    bar: Option<indicatif::ProgressBar>,
-}
-
-impl Progress {
-    /// A progress bar over `total` bytes (unknown for standard input).
-    pub fn new(quiet: bool, total: Option<u64>) -> Progress {
-        Progress {
-            enabled: !quiet && std::io::stderr().is_terminal(),
-            started: Instant::now(),
-            total,
-            bar: None,
-        }
-    }
-
-    /// Updates the position; creates the bar after one second.
-    pub fn update(&mut self, position: u64, message: impl FnOnce() -> String) {
-        if !self.enabled {
-            return;
-        }
-        if self.bar.is_none() && self.started.elapsed() > Duration::from_secs(1) {
-            let bar = match self.total {
-                Some(t) => {
-                    let bar = indicatif::ProgressBar::new(t);
-                    if let Ok(style) = indicatif::ProgressStyle::with_template(
-                        "{spinner} [{elapsed_precise}] {wide_bar} {bytes}/{total_bytes} ({eta}) {msg}",
-                    ) {
-                        bar.set_style(style);
-                    }
-                    bar
-                }
-                None => {
-                    let bar = indicatif::ProgressBar::new_spinner();
-                    if let Ok(style) = indicatif::ProgressStyle::with_template(
-                        "{spinner} [{elapsed_precise}] {bytes} {msg}",
-                    ) {
-                        bar.set_style(style);
-                    }
-                    bar
-                }
-            };
-            self.bar = Some(bar);
-        }
-        if let Some(bar) = &self.bar {
-            bar.set_position(position);
-            bar.set_message(message());
-        }
-    }
-
-    /// Removes the bar.
-    pub fn finish(&mut self) {
-        if let Some(bar) = self.bar.take() {
-            bar.finish_and_clear();
-        }
-    }
-}
-
 /// What reaches the writer.
 enum Msg {
     /// A processed packet.
@@ -956,8 +896,7 @@ pub fn run(job: &Job) -> CliResult<Report> {
             }
             next += 1;
             let _ = pool_tx.send(p);
-            let rows = report.rows;
-            progress.update(count.load(Ordering::Relaxed), || format!("{rows} rows"));
+            progress.update(count.load(Ordering::Relaxed), report.rows);
         }
         if let Some((seq, error)) = &mut end {
             if next >= *seq {
@@ -980,7 +919,7 @@ pub fn run(job: &Job) -> CliResult<Report> {
             }
         }
     }
-    progress.finish();
+    progress.finish(report.rows);
     drop(pool_tx);
     for t in threads {
         let _ = t.join();

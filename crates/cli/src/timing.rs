@@ -1,4 +1,5 @@
 //! Timing of the algorithms on seeded random valid states (`bench` and `reproduce`).
+use crate::clock::median;
 use crate::error::CliError;
 use spatial::batch::{self, ForwardMethod};
 use spatial::random::Rng;
@@ -109,19 +110,6 @@ pub struct Plan {
     pub round_time: Duration,
     /// Batch runs (the median is reported).
     pub batch_rounds: usize,
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
-    }
 }
 
 /// One call of `algo` on state `k`.

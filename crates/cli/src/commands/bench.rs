@@ -1,35 +1,24 @@
 //! `rigidtree bench`: a built-in micro-benchmark.
-use super::Global;
-use crate::commands::validate::{num, Format};
+use super::{Global, ThreadArgs};
+use crate::commands::validate::{json_text, Format};
 use crate::error::{CliError, CliResult};
 use crate::model_args::{require_dof, ModelArgs};
 use crate::timing::{self, Algo, Plan, States};
 use clap::Args;
-use serde_json::json;
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::time::Duration;
 
 /// Times the algorithms on seeded random valid states (q within the joint limits where given):
 /// a warm-up, then several rounds; reports the median nanoseconds per call (one thread, one
 /// workspace) and per sample of the batch path (`spatial::batch` on N samples, all threads).
 #[derive(Args, Debug)]
+#[command(mut_arg("model", |a| a.required(false).default_value("hoap3-right")))]
 pub struct BenchArgs {
-    /// The model (default hoap3-right).
-    #[arg(
-        long,
-        short = 'm',
-        value_name = "URDF|NAME",
-        default_value = "hoap3-right"
-    )]
-    pub model: String,
-    /// Re-root at this link or frame.
-    #[arg(long, value_name = "LINK")]
-    pub root: Option<String>,
-    /// Lock joints: JOINT=VALUE,...
-    #[arg(long, value_name = "JOINT=VALUE,...")]
-    pub lock: Vec<String>,
-    /// Gravity X,Y,Z (m/s², root coordinates).
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    pub gravity: Option<String>,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Algorithms, comma-separated: rnea, crba (mass matrix), fd-crba (CRBA + LᵀDL forward
     /// dynamics), aba.
     #[arg(long, default_value = "rnea,crba,fd-crba,aba")]
@@ -51,16 +40,38 @@ pub struct BenchArgs {
     pub format: Format,
 }
 
+/// `bench --format json`.
+#[derive(Serialize, Debug)]
+pub struct BenchJson<'a> {
+    /// The `--model` argument.
+    pub model: &'a str,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Threads of the batch runs.
+    pub threads: usize,
+    /// Samples of the batch runs.
+    pub batch: usize,
+    /// Timed rounds.
+    pub rounds: usize,
+    /// Seed of the random states.
+    pub seed: u64,
+    /// Per algorithm name (`rnea`, `crba`, `fd-crba`, `aba`).
+    pub algorithms: BTreeMap<&'static str, AlgoTimes>,
+}
+
+/// The times of one algorithm.
+#[derive(Serialize, Debug)]
+pub struct AlgoTimes {
+    /// Median nanoseconds per single call.
+    pub ns_per_call: f64,
+    /// Median nanoseconds per sample of the batch path (`null` without a batch run).
+    pub ns_per_sample_batch: Option<f64>,
+}
+
 /// Runs the command.
 pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
-    let margs = ModelArgs {
-        model: args.model.clone(),
-        root: args.root.clone(),
-        lock: args.lock.clone(),
-        gravity: args.gravity.clone(),
-        strict_urdf: false,
-    };
-    let loaded = margs.load(global.quiet)?;
+    args.threads.apply()?;
+    let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
     let mut algos = Vec::new();
     for name in args.algo.split(',').filter(|s| !s.trim().is_empty()) {
@@ -95,47 +106,47 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
         };
         results.push((a, single, batch));
     }
-    match args.format {
+    let text = match args.format {
         Format::Text => {
-            println!(
-                "{} ({} DoF): median of {} rounds; single calls on 1 thread, batch of {} samples on {} thread(s)",
+            let mut s = format!(
+                "{} ({} DoF): median of {} rounds; single calls on 1 thread, batch of {} samples on {} thread(s)\n",
                 loaded.name,
                 model.dof(),
                 plan.rounds,
                 args.batch,
                 threads
             );
-            println!(
-                "{:<9} {:>14} {:>20}",
+            s.push_str(&format!(
+                "{:<9} {:>14} {:>20}\n",
                 "algorithm", "ns per call", "ns per sample (batch)"
-            );
+            ));
             for (a, single, batch) in &results {
                 let b = batch.map_or("-".to_string(), |b| format!("{b:.1}"));
-                println!("{:<9} {:>14.1} {:>20}", a.name(), single, b);
+                s.push_str(&format!("{:<9} {:>14.1} {:>20}\n", a.name(), single, b));
             }
+            s
         }
-        Format::Json => {
-            let mut algorithms = serde_json::Map::new();
-            for (a, single, batch) in &results {
-                algorithms.insert(
-                    a.name().to_string(),
-                    json!({
-                        "ns_per_call": num(*single),
-                        "ns_per_sample_batch": batch.map_or(serde_json::Value::Null, num),
-                    }),
-                );
-            }
-            let v = json!({
-                "model": loaded.name,
-                "dof": model.dof(),
-                "threads": threads,
-                "batch": args.batch,
-                "rounds": plan.rounds,
-                "seed": args.seed,
-                "algorithms": algorithms,
-            });
-            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-        }
-    }
+        Format::Json => json_text(&BenchJson {
+            model: &loaded.name,
+            dof: model.dof(),
+            threads,
+            batch: args.batch,
+            rounds: plan.rounds,
+            seed: args.seed,
+            algorithms: results
+                .iter()
+                .map(|(a, single, batch)| {
+                    (
+                        a.name(),
+                        AlgoTimes {
+                            ns_per_call: *single,
+                            ns_per_sample_batch: *batch,
+                        },
+                    )
+                })
+                .collect(),
+        }),
+    };
+    crate::stdio::print(&text)?;
     Ok(0)
 }

@@ -1,5 +1,5 @@
 //! `rigidtree forward`: q̈ = FD(q, q̇, τ) per row, by ABA or CRBA + LᵀDL.
-use super::{Global, StreamArgs};
+use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::CliResult;
 use crate::model_args::{require_dof, ModelArgs};
 use crate::pipeline::{self, Job, Op};
@@ -41,6 +41,8 @@ pub struct ForwardArgs {
     pub algo: Algo,
     #[command(flatten)]
     pub stream: StreamArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Output CSV (`-`: standard output).
     #[arg(long, short = 'o', value_name = "FILE", default_value = "-")]
     pub output: PathBuf,
@@ -51,12 +53,14 @@ pub struct ForwardArgs {
 
 /// Runs the command.
 pub fn run(args: &ForwardArgs, global: &Global) -> CliResult {
+    args.threads.apply()?;
+    let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
     pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,
-        input: &args.stream.input,
+        input,
         output: Some(&args.output),
         op: Op::Forward(args.algo.method()),
         strict: args.stream.strict,

@@ -336,14 +336,14 @@ pub fn run(args: &GenerateArgs, global: &Global) -> CliResult {
                 write_trajectory(zmp, &zmp_trajectory(&result, w.stride))?;
             }
             if !global.quiet {
-                eprintln!(
+                crate::stdio::eprint_line(&format!(
                     "walk: {} samples over {:.3} s; wrote {} rows (every {}) of {} joints",
                     result.trajectory.len(),
                     result.trajectory.time.last().copied().unwrap_or(0.0),
                     traj.len(),
                     w.stride,
                     traj.joint_names.len()
-                );
+                ));
             }
         }
         Which::Dance(d) => {
@@ -351,13 +351,13 @@ pub fn run(args: &GenerateArgs, global: &Global) -> CliResult {
             let result = generate_dance(&params)?;
             write_joint_trajectory(&d.output, &result.trajectory)?;
             if !global.quiet {
-                eprintln!(
+                crate::stdio::eprint_line(&format!(
                     "dance: {} rows over {:.3} s of {} joints; largest hand tracking error {:.3e} m",
                     result.trajectory.len(),
                     result.trajectory.time.last().copied().unwrap_or(0.0),
                     result.trajectory.joint_names.len(),
                     result.max_tracking_error
-                );
+                ));
             }
         }
     }

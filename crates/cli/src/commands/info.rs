@@ -1,10 +1,10 @@
 //! `rigidtree info`: what a model is.
 use super::Global;
-use crate::commands::validate::{num, Format};
+use crate::commands::validate::{json_text, Format};
 use crate::error::CliResult;
 use crate::model_args::ModelArgs;
 use clap::Args;
-use serde_json::json;
+use serde::Serialize;
 use spatial::{center_of_mass, Data, JointKind, Model};
 use std::fmt::Write;
 
@@ -138,63 +138,117 @@ pub fn describe(model: &Model, name: &str) -> String {
     s
 }
 
+/// `info --format json`: the model.
+#[derive(Serialize, Debug)]
+pub struct InfoJson<'a> {
+    /// The `--model` argument.
+    pub model: &'a str,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// The root link (fixed to the world).
+    pub root: &'a str,
+    /// Its mass (kg).
+    pub root_mass: f64,
+    /// Gravity in root coordinates (m/s²).
+    pub gravity: [f64; 3],
+    /// Total mass (kg).
+    pub total_mass: f64,
+    /// Centre of mass at q = 0, root coordinates (m).
+    pub com_at_zero: [f64; 3],
+    /// The bodies in model order.
+    pub bodies: Vec<BodyJson<'a>>,
+    /// The named frames.
+    pub frames: Vec<FrameJson<'a>>,
+}
+
+/// A body of `info --format json`.
+#[derive(Serialize, Debug)]
+pub struct BodyJson<'a> {
+    /// Model index (the column order).
+    pub index: usize,
+    /// The moving link.
+    pub link: &'a str,
+    /// Its parent link.
+    pub parent: &'a str,
+    /// The joint.
+    pub joint: &'a str,
+    /// `revolute` or `prismatic`.
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// The joint axis.
+    pub axis: [f64; 3],
+    /// `[lower, upper]` (rad or m), or `null`.
+    pub position_limits: Option<[f64; 2]>,
+    /// rad/s or m/s, or `null`.
+    pub velocity_limit: Option<f64>,
+    /// N·m or N, or `null`.
+    pub effort_limit: Option<f64>,
+    /// The link's mass (kg).
+    pub mass: f64,
+}
+
+/// A frame of `info --format json`.
+#[derive(Serialize, Debug)]
+pub struct FrameJson<'a> {
+    /// The frame.
+    pub name: &'a str,
+    /// The link it is fixed to.
+    pub on: &'a str,
+}
+
 /// The JSON description.
-pub fn describe_json(model: &Model, name: &str) -> serde_json::Value {
+pub fn describe_json<'a>(model: &'a Model, name: &'a str) -> InfoJson<'a> {
     let c = com(model);
     let g = model.gravity();
-    let bodies: Vec<serde_json::Value> = model
-        .bodies()
-        .iter()
-        .enumerate()
-        .map(|(i, b)| {
-            let a = b.joint.axis();
-            json!({
-                "index": i,
-                "link": b.name,
-                "parent": parent_name(model, i),
-                "joint": b.joint_name,
-                "type": kind(b.joint.kind()),
-                "axis": [a.x, a.y, a.z],
-                "position_limits": b.limits.position,
-                "velocity_limit": b.limits.velocity,
-                "effort_limit": b.limits.effort,
-                "mass": num(b.inertia.mass),
+    InfoJson {
+        model: name,
+        dof: model.dof(),
+        root: model.root_name(),
+        root_mass: model.root_inertia().mass,
+        gravity: [g.x, g.y, g.z],
+        total_mass: model.total_mass(),
+        com_at_zero: [c.x, c.y, c.z],
+        bodies: model
+            .bodies()
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let a = b.joint.axis();
+                BodyJson {
+                    index: i,
+                    link: &b.name,
+                    parent: parent_name(model, i),
+                    joint: &b.joint_name,
+                    kind: kind(b.joint.kind()),
+                    axis: [a.x, a.y, a.z],
+                    position_limits: b.limits.position,
+                    velocity_limit: b.limits.velocity,
+                    effort_limit: b.limits.effort,
+                    mass: b.inertia.mass,
+                }
             })
-        })
-        .collect();
-    let frames: Vec<serde_json::Value> = model
-        .frames()
-        .iter()
-        .map(|f| {
-            json!({
-                "name": f.name,
-                "on": match f.body { Some(b) => model.bodies()[b].name.as_str(), None => model.root_name() },
+            .collect(),
+        frames: model
+            .frames()
+            .iter()
+            .map(|f| FrameJson {
+                name: &f.name,
+                on: match f.body {
+                    Some(b) => model.bodies()[b].name.as_str(),
+                    None => model.root_name(),
+                },
             })
-        })
-        .collect();
-    json!({
-        "model": name,
-        "dof": model.dof(),
-        "root": model.root_name(),
-        "root_mass": model.root_inertia().mass,
-        "gravity": [g.x, g.y, g.z],
-        "total_mass": model.total_mass(),
-        "com_at_zero": [c.x, c.y, c.z],
-        "bodies": bodies,
-        "frames": frames,
-    })
+            .collect(),
+    }
 }
 
 /// Runs the command.
 pub fn run(args: &InfoArgs, global: &Global) -> CliResult {
     let loaded = args.model.load(global.quiet)?;
-    match args.format {
-        Format::Text => print!("{}", describe(&loaded.model, &loaded.name)),
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&describe_json(&loaded.model, &loaded.name))
-                .unwrap_or_default()
-        ),
-    }
+    let text = match args.format {
+        Format::Text => describe(&loaded.model, &loaded.name),
+        Format::Json => json_text(&describe_json(&loaded.model, &loaded.name)),
+    };
+    crate::stdio::print(&text)?;
     Ok(0)
 }

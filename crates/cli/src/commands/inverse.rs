@@ -1,5 +1,5 @@
 //! `rigidtree inverse`: τ = RNEA(q, q̇, q̈) per row.
-use super::{Global, StreamArgs};
+use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::CliResult;
 use crate::model_args::{require_dof, ModelArgs};
 use crate::pipeline::{self, Job, Op};
@@ -17,6 +17,8 @@ pub struct InverseArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub stream: StreamArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Output CSV (`-`: standard output).
     #[arg(long, short = 'o', value_name = "FILE", default_value = "-")]
     pub output: PathBuf,
@@ -28,12 +30,14 @@ pub struct InverseArgs {
 
 /// Runs the command.
 pub fn run(args: &InverseArgs, global: &Global) -> CliResult {
+    args.threads.apply()?;
+    let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
     pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,
-        input: &args.stream.input,
+        input,
         output: Some(&args.output),
         op: Op::Inverse,
         strict: args.stream.strict,

@@ -28,13 +28,13 @@ pub struct PlotArgs {
     #[arg(long)]
     pub split: bool,
     /// Panels per row with --split (default: 1 up to 3 panels, else 2).
-    #[arg(long, default_value_t = 0)]
-    pub panel_columns: usize,
-    /// Only rows with time >= FROM (s).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "N")]
+    pub panel_columns: Option<usize>,
+    /// Only rows with time >= FROM (s); a range with no row is an error.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Only rows with time <= TO (s).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Ordinate label (default: from the column names, e.g. "torque (N·m)").
     #[arg(long)]
@@ -111,6 +111,25 @@ fn stem(path: &Path) -> String {
     path.file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| input_display_name(path))
+}
+
+/// The error of a `--from`/`--to` range that holds no row of any file.
+fn empty_range(args: &PlotArgs, files: &[(String, Trajectory)]) -> CliError {
+    let times = files.iter().filter_map(|(_, t)| t.time.as_ref());
+    let first = times.clone().filter_map(|t| t.first()).fold(f64::INFINITY, |a, &b| a.min(b));
+    let last = times.filter_map(|t| t.last()).fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    let what = if files.len() == 1 { "the data" } else { "the files" };
+    match (args.from, args.to) {
+        (Some(from), _) if last.is_finite() && from > last => CliError::new(format!(
+            "--from {from} is after the end of {what} ({last} s): no time is in the range"
+        )),
+        (_, Some(to)) if first.is_finite() && to < first => CliError::new(format!(
+            "--to {to} is before the start of {what} ({first} s): no time is in the range"
+        )),
+        _ => CliError::new(format!(
+            "--from/--to: no time of {what} is in the range ({first} s to {last} s)"
+        )),
+    }
 }
 
 /// Runs the command.
@@ -218,6 +237,10 @@ pub fn run(args: &PlotArgs, _global: &Global) -> CliResult {
                 .unwrap_or_default()
         )));
     }
+    let ranged = args.from.is_some() || args.to.is_some();
+    if ranged && panels.iter().all(|p| p.series.iter().all(|s| s.x.is_empty())) {
+        return Err(empty_range(args, &files));
+    }
     let refs: Vec<&str> = all_columns.iter().map(String::as_str).collect();
     let y_label = args.y_label.clone().unwrap_or_else(|| unit_label(&refs));
     for p in &mut panels {
@@ -231,7 +254,7 @@ pub fn run(args: &PlotArgs, _global: &Global) -> CliResult {
             .join(", ")
     });
     let mut fig = Figure::new(title, panels);
-    fig.columns = args.panel_columns;
+    fig.columns = args.panel_columns.unwrap_or(0);
     fig.width = args.width;
     fig.row_height = args.height;
     figure::save(&fig, &args.output)?;

@@ -1,10 +1,10 @@
 //! `rigidtree reproduce`: the paper on the bundled defaults, through the same code paths as the
 //! other commands (generators → CSV → streaming RNEA / CRBA / ABA → CSV → figures).
-use super::Global;
+use super::{Global, ThreadArgs};
 use crate::commands::generate::{
     generate_dance, generate_walk, write_joint_trajectory, write_trajectory, zmp_trajectory,
 };
-use crate::commands::validate::{self, num};
+use crate::commands::validate;
 use crate::error::{CliError, CliResult};
 use crate::figure::{self, Figure, Panel, Series, Stroke};
 use crate::output;
@@ -15,7 +15,7 @@ use hoap3::dance::DanceParams;
 use hoap3::models::{LEFT_LEG, RIGHT_ARM, RIGHT_LEG};
 use hoap3::walk::{GaitParams, Phase, Side};
 use rigidtree_cli::trajectory_csv::{read_trajectory, Trajectory};
-use serde_json::json;
+use serde::Serialize;
 use spatial::batch::ForwardMethod;
 use spatial::Model;
 use std::fmt::Write as _;
@@ -33,11 +33,13 @@ pub const PAPER_MS: [(&str, f64); 3] = [("RNEA", 3.31), ("CRBA", 3.76), ("ABA", 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
     /// Output directory (created if needed).
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    #[arg(long, short = 'o', visible_alias = "out", value_name = "DIR", default_value = "out")]
+    pub output: PathBuf,
     /// Tolerance of the validation (rad/s²).
-    #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-8", allow_negative_numbers = true)]
     pub tolerance: f64,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Figures as SVG only (no PNG copies).
     #[arg(long)]
     pub svg_only: bool,
@@ -463,163 +465,270 @@ fn matches_committed(name: &str, path: &Path) -> Option<bool> {
     Some(a == b)
 }
 
-/// Runs the command.
-pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
-    let started = Instant::now();
-    if args.tolerance.is_nan() || args.tolerance < 0.0 {
-        return Err(CliError::new("--tolerance must be a number >= 0"));
+/// `summary.json`.
+#[derive(Serialize, Debug)]
+struct Summary<'a> {
+    tolerance: f64,
+    pass: bool,
+    seconds: f64,
+    dance: DanceSummary,
+    walk: WalkSummary,
+    validation: [ValidationSummary; 2],
+    timing: Vec<TimingSummary>,
+    paper_ms_23dof: PaperMs,
+    files: &'a [String],
+}
+
+/// The dance in `summary.json`.
+#[derive(Serialize, Debug)]
+struct DanceSummary {
+    rows: u64,
+    duration_s: f64,
+    rate_hz: f64,
+    generation_s: f64,
+    max_tracking_error_m: f64,
+    min_singular_value_m: f64,
+    matches_data_dance_csv: Option<bool>,
+}
+
+/// The walk in `summary.json`.
+#[derive(Serialize, Debug)]
+struct WalkSummary {
+    rows: u64,
+    samples_generated: usize,
+    duration_s: f64,
+    csv_stride: usize,
+    generation_s: f64,
+    roots: Vec<validate::RootRows>,
+    fig10_step_s: [f64; 2],
+    zmp_gap_single_support_m: f64,
+    zmp_gap_overall_m: f64,
+    matches_data_walk_csv: Option<bool>,
+}
+
+/// One trajectory's validation in `summary.json`.
+#[derive(Serialize, Debug)]
+struct ValidationSummary {
+    trajectory: &'static str,
+    model: &'static str,
+    dof: usize,
+    pass: bool,
+    #[serde(flatten)]
+    stats: validate::Stats,
+}
+
+/// One timing in `summary.json`.
+#[derive(Serialize, Debug)]
+struct TimingSummary {
+    model: &'static str,
+    dof: usize,
+    algorithm: &'static str,
+    us_per_call: f64,
+    ns_per_sample_batch: f64,
+}
+
+/// The paper's times in `summary.json` (ms).
+#[derive(Serialize, Debug)]
+struct PaperMs {
+    rnea: f64,
+    crba: f64,
+    aba: f64,
+}
+
+/// The dance: generated, written, and through the dynamics.
+struct DanceRun {
+    result: hoap3::dance::DanceResult,
+    params: DanceParams,
+    generation_s: f64,
+    dynamics: Trajectories,
+}
+
+/// The walk: generated, written (with its ZMP), and through the dynamics.
+struct WalkRun {
+    result: hoap3::walk::WalkResult,
+    params: GaitParams,
+    generation_s: f64,
+    zmp: Trajectory,
+    dynamics: Trajectories,
+}
+
+/// Everything the tables, `summary.json` and `report.md` are made of.
+struct Outcome {
+    dance: DanceRun,
+    walk: WalkRun,
+    times: Timings,
+    step: (f64, f64),
+    zmp_gap: (f64, f64),
+    files: Vec<String>,
+    tolerance: f64,
+    pass: bool,
+    seconds: f64,
+}
+
+/// Messages on stderr (unless `--quiet`).
+fn say(global: &Global, s: &str) {
+    if !global.quiet {
+        crate::stdio::eprint_line(&format!("reproduce: {s}"));
     }
-    let dir = &args.out;
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::new(format!("{}: cannot create directory: {e}", dir.display())))?;
-    let say = |s: &str| {
-        if !global.quiet {
-            eprintln!("reproduce: {s}");
-        }
-    };
-    let mut files: Vec<String> = Vec::new();
+}
 
-    // The dance (8 DoF).
-    say("dance (hoap3-upper, 8 DoF): generating");
+/// The dance (8 DoF): generated, `dance.csv`, then RNEA, CRBA, ABA and the validation.
+fn run_dance(dir: &Path, global: &Global) -> Result<DanceRun, CliError> {
+    say(global, "dance (hoap3-upper, 8 DoF): generating");
     let t0 = Instant::now();
-    let dance_result = generate_dance(&DanceParams::default())?;
-    let dance_gen = t0.elapsed().as_secs_f64();
-    let dance_csv = dir.join("dance.csv");
-    write_joint_trajectory(&dance_csv, &dance_result.trajectory)?;
-    say("dance: RNEA, CRBA, ABA");
-    let dance = dynamics("dance", "hoap3-upper", dance_csv, dir, global.quiet)?;
+    let params = DanceParams::default();
+    let result = generate_dance(&params)?;
+    let generation_s = t0.elapsed().as_secs_f64();
+    let csv = dir.join("dance.csv");
+    write_joint_trajectory(&csv, &result.trajectory)?;
+    say(global, "dance: RNEA, CRBA, ABA");
+    let dynamics = dynamics("dance", "hoap3-upper", csv, dir, global.quiet)?;
+    Ok(DanceRun {
+        result,
+        params,
+        generation_s,
+        dynamics,
+    })
+}
 
-    // The walk (23 DoF, support-sole root per row).
-    say("walk (hoap3-right, 23 DoF, root column): generating");
+/// The walk (23 DoF, support-sole root per row): generated, `walk.csv` and `walk_zmp.csv`,
+/// then RNEA, CRBA, ABA and the validation.
+fn run_walk(dir: &Path, global: &Global) -> Result<WalkRun, CliError> {
+    say(global, "walk (hoap3-right, 23 DoF, root column): generating");
     let t0 = Instant::now();
     let params = GaitParams::default();
-    let walk_result = generate_walk(&params)?;
-    let walk_gen = t0.elapsed().as_secs_f64();
-    let walk_csv = dir.join("walk.csv");
-    write_joint_trajectory(
-        &walk_csv,
-        &walk_result.trajectory.decimate(params.csv_stride),
-    )?;
-    let zmp = zmp_trajectory(&walk_result, params.csv_stride);
-    let zmp_csv = dir.join("walk_zmp.csv");
-    write_trajectory(&zmp_csv, &zmp)?;
-    say("walk: RNEA, CRBA, ABA");
-    let walk = dynamics("walk", "hoap3-right", walk_csv, dir, global.quiet)?;
-    for t in [&dance, &walk] {
-        for p in [&t.input, &t.tau, &t.crba, &t.aba] {
-            if let Some(name) = p.file_name() {
-                files.push(name.to_string_lossy().into_owned());
-            }
-        }
-    }
-    files.push("walk_zmp.csv".into());
+    let result = generate_walk(&params)?;
+    let generation_s = t0.elapsed().as_secs_f64();
+    let csv = dir.join("walk.csv");
+    write_joint_trajectory(&csv, &result.trajectory.decimate(params.csv_stride))?;
+    let zmp = zmp_trajectory(&result, params.csv_stride);
+    write_trajectory(&dir.join("walk_zmp.csv"), &zmp)?;
+    say(global, "walk: RNEA, CRBA, ABA");
+    let dynamics = dynamics("walk", "hoap3-right", csv, dir, global.quiet)?;
+    Ok(WalkRun {
+        result,
+        params,
+        generation_s,
+        zmp,
+        dynamics,
+    })
+}
 
-    say("figures");
-    let step = step_window(&walk_result);
-    figures(&dance, &walk, &zmp, step, dir, !args.svg_only, &mut files)?;
-
-    say("timing");
-    let times = timings(args.quick)?;
-    crate::signal::check()?;
-
-    // Tables.
-    let mut text = String::new();
-    for t in [&dance, &walk] {
-        text.push_str(&validate::table(
+/// The validation tables and verdicts of both trajectories.
+fn validation_tables(o: &Outcome) -> String {
+    let mut s = String::new();
+    for t in [&o.dance.dynamics, &o.walk.dynamics] {
+        s.push_str(&validate::table(
             &file_name(&t.input),
             t.model_name,
             t.model.dof(),
             &t.report,
         ));
-        text.push_str(&validate::verdict(&t.report, args.tolerance));
-        text.push_str("\n\n");
+        s.push_str(&validate::verdict(&t.report, o.tolerance));
+        s.push_str("\n\n");
     }
+    s
+}
+
+/// What the command prints: validation, timing and the ZMP gap.
+fn tables(o: &Outcome) -> String {
+    let mut text = validation_tables(o);
     text.push_str("Computation time (median of repeated timing; one thread per call):\n");
-    text.push_str(&timing_table(&times));
-    let (gap_single, gap_all) = zmp_gap(&walk_result);
+    text.push_str(&timing_table(&o.times));
     let _ = writeln!(
         text,
         "\nWalk ZMP: largest |cart-table − multibody| = {:.1} mm in single support, {:.1} mm overall",
-        gap_single * 1e3,
-        gap_all * 1e3
+        o.zmp_gap.0 * 1e3,
+        o.zmp_gap.1 * 1e3
     );
-    print!("{text}");
+    text
+}
 
-    let pass = validate::passes(&dance.report, args.tolerance)
-        && validate::passes(&walk.report, args.tolerance);
-    let dance_same = matches_committed("dance.csv", &dance.input);
-    let walk_same = matches_committed("walk.csv", &walk.input);
-    let seconds = started.elapsed().as_secs_f64();
-
-    // summary.json
-    let validation = |t: &Trajectories| {
-        let mut v = validate::to_json(&t.report);
-        v["trajectory"] = json!(t.name);
-        v["model"] = json!(t.model_name);
-        v["dof"] = json!(t.model.dof());
-        v["pass"] = json!(validate::passes(&t.report, args.tolerance));
-        v
+/// `summary.json`.
+fn summary(o: &Outcome) -> Summary<'_> {
+    let (dance, walk) = (&o.dance, &o.walk);
+    let validation = |t: &Trajectories| ValidationSummary {
+        trajectory: t.name,
+        model: t.model_name,
+        dof: t.model.dof(),
+        pass: validate::passes(&t.report, o.tolerance),
+        stats: validate::Stats::of(&t.report),
     };
-    let timing_json: Vec<serde_json::Value> = times
-        .iter()
-        .map(|(m, dof, a, us, ns)| {
-            json!({"model": m, "dof": dof, "algorithm": a.name(), "us_per_call": num(*us), "ns_per_sample_batch": num(*ns)})
-        })
-        .collect();
-    let summary = json!({
-        "tolerance": args.tolerance,
-        "pass": pass,
-        "seconds": seconds,
-        "dance": {
-            "rows": dance.report.rows,
-            "duration_s": dance_result.trajectory.time.last().copied().unwrap_or(0.0),
-            "rate_hz": DanceParams::default().rate_hz,
-            "generation_s": dance_gen,
-            "max_tracking_error_m": num(dance_result.max_tracking_error),
-            "min_singular_value_m": num(dance_result.min_singular_value),
-            "matches_data_dance_csv": dance_same,
+    Summary {
+        tolerance: o.tolerance,
+        pass: o.pass,
+        seconds: o.seconds,
+        dance: DanceSummary {
+            rows: dance.dynamics.report.rows,
+            duration_s: dance.result.trajectory.time.last().copied().unwrap_or(0.0),
+            rate_hz: dance.params.rate_hz,
+            generation_s: dance.generation_s,
+            max_tracking_error_m: dance.result.max_tracking_error,
+            min_singular_value_m: dance.result.min_singular_value,
+            matches_data_dance_csv: matches_committed("dance.csv", &dance.dynamics.input),
         },
-        "walk": {
-            "rows": walk.report.rows,
-            "samples_generated": walk_result.trajectory.len(),
-            "duration_s": walk_result.trajectory.time.last().copied().unwrap_or(0.0),
-            "csv_stride": params.csv_stride,
-            "generation_s": walk_gen,
-            "roots": walk.report.roots.iter().map(|(r, n)| json!({"root": r, "rows": n})).collect::<Vec<_>>(),
-            "fig10_step_s": [step.0, step.1],
-            "zmp_gap_single_support_m": num(gap_single),
-            "zmp_gap_overall_m": num(gap_all),
-            "matches_data_walk_csv": walk_same,
+        walk: WalkSummary {
+            rows: walk.dynamics.report.rows,
+            samples_generated: walk.result.trajectory.len(),
+            duration_s: walk.result.trajectory.time.last().copied().unwrap_or(0.0),
+            csv_stride: walk.params.csv_stride,
+            generation_s: walk.generation_s,
+            roots: validate::RootRows::of(&walk.dynamics.report.roots),
+            fig10_step_s: [o.step.0, o.step.1],
+            zmp_gap_single_support_m: o.zmp_gap.0,
+            zmp_gap_overall_m: o.zmp_gap.1,
+            matches_data_walk_csv: matches_committed("walk.csv", &walk.dynamics.input),
         },
-        "validation": [validation(&dance), validation(&walk)],
-        "timing": timing_json,
-        "paper_ms_23dof": {"rnea": 3.31, "crba": 3.76, "aba": 5.13},
-        "files": files,
-    });
-    let json_text = serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n";
-    output::write_file(dir.join("summary.json"), json_text.as_bytes())?;
+        validation: [validation(&dance.dynamics), validation(&walk.dynamics)],
+        timing: o
+            .times
+            .iter()
+            .map(|&(model, dof, a, us, ns)| TimingSummary {
+                model,
+                dof,
+                algorithm: a.name(),
+                us_per_call: us,
+                ns_per_sample_batch: ns,
+            })
+            .collect(),
+        paper_ms_23dof: PaperMs {
+            rnea: PAPER_MS[0].1,
+            crba: PAPER_MS[1].1,
+            aba: PAPER_MS[2].1,
+        },
+        files: &o.files,
+    }
+}
 
-    // report.md
+/// `report.md`.
+fn report_md(o: &Outcome) -> String {
+    let (dance, walk) = (&o.dance, &o.walk);
+    let same = |name: &str, path: &Path| match matches_committed(name, path) {
+        Some(true) => format!("; identical to `data/{name}`"),
+        Some(false) => format!("; differs from `data/{name}`"),
+        None => String::new(),
+    };
     let mut md = String::new();
     let _ = writeln!(md, "# rigidtree reproduce\n");
     let _ = writeln!(
         md,
         "González-Fierro et al., *Dynamic modelling of humanoid robots using spatial algebra*, on the \
          bundled HOAP-3 defaults. {} in {:.1} s.\n",
-        if pass { "All checks passed" } else { "**Validation failed**" },
-        seconds
+        if o.pass { "All checks passed" } else { "**Validation failed**" },
+        o.seconds
     );
     let _ = writeln!(md, "## Trajectories\n");
     let _ = writeln!(
         md,
         "- dance: {} rows at {} Hz ({:.2} s) on `hoap3-upper` (8 DoF); largest hand tracking error {:.2e} m{}",
-        dance.report.rows,
-        DanceParams::default().rate_hz,
-        dance_result.trajectory.time.last().copied().unwrap_or(0.0),
-        dance_result.max_tracking_error,
-        match dance_same { Some(true) => "; identical to `data/dance.csv`", Some(false) => "; differs from `data/dance.csv`", None => "" }
+        dance.dynamics.report.rows,
+        dance.params.rate_hz,
+        dance.result.trajectory.time.last().copied().unwrap_or(0.0),
+        dance.result.max_tracking_error,
+        same("dance.csv", &dance.dynamics.input)
     );
     let roots: Vec<String> = walk
+        .dynamics
         .report
         .roots
         .iter()
@@ -628,40 +737,31 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
     let _ = writeln!(
         md,
         "- walk: {} rows (every {}th of {} samples at 1 kHz, {:.2} s) on `hoap3-right` (23 DoF) with the per-row support root ({}){}\n",
-        walk.report.rows,
-        params.csv_stride,
-        walk_result.trajectory.len(),
-        walk_result.trajectory.time.last().copied().unwrap_or(0.0),
+        walk.dynamics.report.rows,
+        walk.params.csv_stride,
+        walk.result.trajectory.len(),
+        walk.result.trajectory.time.last().copied().unwrap_or(0.0),
         roots.join(", "),
-        match walk_same { Some(true) => "; identical to `data/walk.csv`", Some(false) => "; differs from `data/walk.csv`", None => "" }
+        same("walk.csv", &walk.dynamics.input)
     );
-    let _ = writeln!(md, "## Validation (Fig. 9 check)\n\n```text\n{}```\n", {
-        let mut s = String::new();
-        for t in [&dance, &walk] {
-            s.push_str(&validate::table(
-                &file_name(&t.input),
-                t.model_name,
-                t.model.dof(),
-                &t.report,
-            ));
-            s.push_str(&validate::verdict(&t.report, args.tolerance));
-            s.push_str("\n\n");
-        }
-        s
-    });
+    let _ = writeln!(
+        md,
+        "## Validation (Fig. 9 check)\n\n```text\n{}```\n",
+        validation_tables(o)
+    );
     let _ = writeln!(
         md,
         "## Computation time\n\nMedian of repeated timing, one thread per call; batch = `spatial::batch` on all threads. \
          The paper's times (23 DoF, its implementation and machine): RNEA {} ms, CRBA {} ms, ABA {} ms \
          (its CRBA time is for forward dynamics, compared here with `fd-crba`; `crba` is the mass matrix alone).\n\n```text\n{}```\n",
         PAPER_MS[0].1, PAPER_MS[1].1, PAPER_MS[2].1,
-        timing_table(&times)
+        timing_table(&o.times)
     );
     let _ = writeln!(
         md,
         "## Walk ZMP\n\nLargest distance between the cart-table ZMP and the multibody ZMP: {:.1} mm in single support, {:.1} mm overall.\n",
-        gap_single * 1e3,
-        gap_all * 1e3
+        o.zmp_gap.0 * 1e3,
+        o.zmp_gap.1 * 1e3
     );
     let _ = writeln!(md, "## Figures\n");
     for (f, what) in [
@@ -686,17 +786,77 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         let _ = writeln!(md, "- {what}: [{f}]({f})");
     }
     let _ = writeln!(md, "\n## Files\n");
-    for f in &files {
+    for f in &o.files {
         let _ = writeln!(md, "- `{f}`");
     }
-    output::write_file(dir.join("report.md"), md.as_bytes())?;
-    if !global.quiet {
-        eprintln!(
-            "reproduce: wrote {} files, summary.json and report.md to {} in {:.1} s",
-            files.len(),
-            dir.display(),
-            seconds
-        );
+    md
+}
+
+/// Runs the command.
+pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
+    let started = Instant::now();
+    args.threads.apply()?;
+    if args.tolerance.is_nan() || args.tolerance < 0.0 {
+        return Err(CliError::new("--tolerance must be a number >= 0"));
     }
+    let dir = &args.output;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::new(format!("{}: cannot create directory: {e}", dir.display())))?;
+
+    // The trajectories and their dynamics.
+    let dance = run_dance(dir, global)?;
+    let walk = run_walk(dir, global)?;
+    let mut files: Vec<String> = Vec::new();
+    for t in [&dance.dynamics, &walk.dynamics] {
+        for p in [&t.input, &t.tau, &t.crba, &t.aba] {
+            files.push(file_name(p));
+        }
+    }
+    files.push("walk_zmp.csv".into());
+
+    // Figures and timing.
+    say(global, "figures");
+    let step = step_window(&walk.result);
+    figures(
+        &dance.dynamics,
+        &walk.dynamics,
+        &walk.zmp,
+        step,
+        dir,
+        !args.svg_only,
+        &mut files,
+    )?;
+    say(global, "timing");
+    let times = timings(args.quick)?;
+    crate::signal::check()?;
+
+    // The tables on stdout, then summary.json and report.md.
+    let pass = validate::passes(&dance.dynamics.report, args.tolerance)
+        && validate::passes(&walk.dynamics.report, args.tolerance);
+    let zmp_gap = zmp_gap(&walk.result);
+    let outcome = Outcome {
+        dance,
+        walk,
+        times,
+        step,
+        zmp_gap,
+        files,
+        tolerance: args.tolerance,
+        pass,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    crate::stdio::print(&tables(&outcome))?;
+    let json = validate::json_text(&summary(&outcome));
+    output::write_file(dir.join("summary.json"), json.as_bytes())?;
+    output::write_file(dir.join("report.md"), report_md(&outcome).as_bytes())?;
+    say(
+        global,
+        &format!(
+            "wrote {} files, summary.json and report.md to {} in {:.1} s",
+            outcome.files.len(),
+            dir.display(),
+            outcome.seconds
+        ),
+    );
     Ok(if pass { 0 } else { crate::error::EXIT_FAILED })
 }

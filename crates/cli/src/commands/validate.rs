@@ -1,11 +1,11 @@
 //! `rigidtree validate`: the paper's Fig. 9 check. τ = RNEA(q, q̇, q̈), then q̈ again by CRBA +
 //! LᵀDL and by ABA from that τ; per joint, the largest and RMS difference to the input q̈.
-use super::{Global, StreamArgs};
+use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::{CliError, CliResult, EXIT_FAILED};
 use crate::model_args::{require_dof, ModelArgs};
 use crate::pipeline::{self, Job, Op, Report};
 use clap::{Args, ValueEnum};
-use serde_json::json;
+use serde::Serialize;
 
 /// Output format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -27,8 +27,10 @@ pub struct ValidateArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub stream: StreamArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// Largest accepted absolute difference (rad/s² or m/s²).
-    #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-8", allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -40,12 +42,14 @@ pub fn run(args: &ValidateArgs, global: &Global) -> CliResult {
     if args.tolerance.is_nan() || args.tolerance < 0.0 {
         return Err(CliError::new("--tolerance must be a number >= 0"));
     }
+    args.threads.apply()?;
+    let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
     let report = pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,
-        input: &args.stream.input,
+        input,
         output: None,
         op: Op::Validate,
         strict: args.stream.strict,
@@ -53,26 +57,24 @@ pub fn run(args: &ValidateArgs, global: &Global) -> CliResult {
         quiet: global.quiet,
         chunk_rows: args.stream.chunk_rows,
     })?;
-    let input = rigidtree_cli::trajectory_csv::input_display_name(&args.stream.input);
+    let input = rigidtree_cli::trajectory_csv::input_display_name(input);
     let pass = passes(&report, args.tolerance);
-    match args.format {
-        Format::Text => {
-            print!(
-                "{}",
-                table(&input, &loaded.name, loaded.model.dof(), &report)
-            );
-            println!("{}", verdict(&report, args.tolerance));
-        }
-        Format::Json => {
-            let mut v = to_json(&report);
-            v["input"] = json!(input);
-            v["model"] = json!(loaded.name);
-            v["dof"] = json!(loaded.model.dof());
-            v["tolerance"] = json!(args.tolerance);
-            v["pass"] = json!(pass);
-            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-        }
-    }
+    let text = match args.format {
+        Format::Text => format!(
+            "{}{}\n",
+            table(&input, &loaded.name, loaded.model.dof(), &report),
+            verdict(&report, args.tolerance)
+        ),
+        Format::Json => json_text(&ValidateJson {
+            input,
+            model: loaded.name.clone(),
+            dof: loaded.model.dof(),
+            tolerance: args.tolerance,
+            pass,
+            stats: Stats::of(&report),
+        }),
+    };
+    crate::stdio::print(&text)?;
     Ok(if pass { 0 } else { EXIT_FAILED })
 }
 
@@ -160,43 +162,106 @@ pub fn table(input: &str, model: &str, dof: usize, report: &Report) -> String {
     s
 }
 
-/// The report as JSON: rows, roots and per-joint statistics.
-pub fn to_json(report: &Report) -> serde_json::Value {
-    let crba_rms = report.crba.rms(report.rows);
-    let aba_rms = report.aba.rms(report.rows);
-    let joints: Vec<serde_json::Value> = report
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(j, name)| {
-            json!({
-                "joint": name,
-                "crba_max": num(report.crba.max[j]),
-                "crba_rms": num(crba_rms[j]),
-                "aba_max": num(report.aba.max[j]),
-                "aba_rms": num(aba_rms[j]),
-            })
-        })
-        .collect();
-    let roots: Vec<serde_json::Value> = report
-        .roots
-        .iter()
-        .map(|(r, n)| json!({"root": r, "rows": n}))
-        .collect();
-    json!({
-        "rows": report.rows,
-        "roots": roots,
-        "crba_max": num(report.crba.overall_max()),
-        "aba_max": num(report.aba.overall_max()),
-        "joints": joints,
-    })
+/// `validate --format json`: the run and its statistics.
+#[derive(Serialize, Debug)]
+pub struct ValidateJson {
+    /// The input file (`<stdin>` for standard input).
+    pub input: String,
+    /// The `--model` argument.
+    pub model: String,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// The `--tolerance`.
+    pub tolerance: f64,
+    /// Whether both algorithms are within the tolerance.
+    pub pass: bool,
+    /// Rows, roots and per-joint statistics.
+    #[serde(flatten)]
+    pub stats: Stats,
 }
 
-/// A number for JSON (NaN as null).
-pub fn num(x: f64) -> serde_json::Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        serde_json::Value::Null
+/// The statistics of a validation (in `validate --format json` and reproduce's
+/// `summary.json`). Non-finite numbers are written as `null`.
+#[derive(Serialize, Debug)]
+pub struct Stats {
+    /// Rows validated.
+    pub rows: u64,
+    /// The roots used, with their row counts.
+    pub roots: Vec<RootRows>,
+    /// Largest |q̈_CRBA − q̈_input| over all joints.
+    pub crba_max: f64,
+    /// Largest |q̈_ABA − q̈_input| over all joints.
+    pub aba_max: f64,
+    /// Per joint, in model order.
+    pub joints: Vec<JointStats>,
+}
+
+/// A root and the number of rows fixed at it.
+#[derive(Serialize, Debug)]
+pub struct RootRows {
+    /// The link or frame.
+    pub root: String,
+    /// Rows.
+    pub rows: u64,
+}
+
+/// Per-joint largest and RMS differences.
+#[derive(Serialize, Debug)]
+pub struct JointStats {
+    /// The joint.
+    pub joint: String,
+    /// Largest CRBA difference.
+    pub crba_max: f64,
+    /// RMS CRBA difference.
+    pub crba_rms: f64,
+    /// Largest ABA difference.
+    pub aba_max: f64,
+    /// RMS ABA difference.
+    pub aba_rms: f64,
+}
+
+impl RootRows {
+    /// The roots of a report.
+    pub fn of(roots: &[(String, u64)]) -> Vec<RootRows> {
+        roots
+            .iter()
+            .map(|(root, rows)| RootRows {
+                root: root.clone(),
+                rows: *rows,
+            })
+            .collect()
     }
+}
+
+impl Stats {
+    /// The statistics of a report.
+    pub fn of(report: &Report) -> Stats {
+        let crba_rms = report.crba.rms(report.rows);
+        let aba_rms = report.aba.rms(report.rows);
+        Stats {
+            rows: report.rows,
+            roots: RootRows::of(&report.roots),
+            crba_max: report.crba.overall_max(),
+            aba_max: report.aba.overall_max(),
+            joints: report
+                .joints
+                .iter()
+                .enumerate()
+                .map(|(j, name)| JointStats {
+                    joint: name.clone(),
+                    crba_max: report.crba.max[j],
+                    crba_rms: crba_rms[j],
+                    aba_max: report.aba.max[j],
+                    aba_rms: aba_rms[j],
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Pretty JSON and a line break (NaN and infinities as `null`).
+pub fn json_text(value: &impl Serialize) -> String {
+    let mut text = serde_json::to_string_pretty(value).unwrap_or_default();
+    text.push('\n');
+    text
 }

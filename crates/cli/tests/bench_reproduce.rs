@@ -1,0 +1,125 @@
+//! `bench --format json` and `reproduce` (its files and `summary.json`).
+mod common;
+use common::*;
+
+#[test]
+fn bench_reports_json() {
+    let out = run(&[
+        "bench",
+        "--model",
+        "hoap3-upper",
+        "--algo",
+        "rnea,aba,crba,fd-crba",
+        "--batch",
+        "128",
+        "--rounds",
+        "2",
+        "--round-ms",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["model"], "hoap3-upper");
+    assert_eq!(v["dof"], 8);
+    for a in ["rnea", "crba", "fd-crba", "aba"] {
+        assert!(
+            v["algorithms"][a]["ns_per_call"].as_f64().unwrap() > 0.0,
+            "{a}"
+        );
+        assert!(
+            v["algorithms"][a]["ns_per_sample_batch"].as_f64().unwrap() > 0.0,
+            "{a}"
+        );
+    }
+    let out = run(&[
+        "bench",
+        "--algo",
+        "rnea",
+        "--batch",
+        "0",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "1",
+    ]);
+    assert_ok(&out);
+    assert!(stdout(&out).contains("hoap3-right (23 DoF)"));
+    assert_error(
+        &run(&["bench", "--algo", "nope"]),
+        &["unknown algorithm \"nope\""],
+    );
+    // On a URDF file, re-rooted.
+    let dir = temp_dir("bench");
+    let urdf = write_urdf(&dir, "arm.urdf", ARM_URDF);
+    let out = run(&[
+        "bench",
+        "-m",
+        s(&urdf),
+        "--root",
+        "tip",
+        "--batch",
+        "100",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["dof"], 4);
+    let _ = fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn reproduce_writes_the_paper_outputs() {
+    let dir = temp_dir("reproduce");
+    let out_dir = dir.join("out");
+    let started = Instant::now();
+    let out = run(&[
+        "reproduce",
+        "--out",
+        s(&out_dir),
+        "--quick",
+        "--svg-only",
+        "--quiet",
+    ]);
+    assert_ok(&out);
+    eprintln!(
+        "reproduce --quick: {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    let text = stdout(&out);
+    assert!(text.contains("PASS"), "{text}");
+    assert!(text.contains("3.31 ms") && text.contains("5.13 ms"));
+    for f in [
+        "dance.csv",
+        "dance_tau.csv",
+        "dance_qdd_crba.csv",
+        "dance_qdd_aba.csv",
+        "walk.csv",
+        "walk_tau.csv",
+        "walk_qdd_aba.csv",
+        "walk_zmp.csv",
+        "fig8_dance_right_arm_torques.svg",
+        "fig9_dance_right_arm_accelerations.svg",
+        "fig10_walk_step_leg_torques.svg",
+        "walk_zmp.svg",
+        "summary.json",
+        "report.md",
+    ] {
+        assert!(out_dir.join(f).exists(), "{f}");
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&fs::read(out_dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["pass"], true);
+    assert_eq!(v["dance"]["matches_data_dance_csv"], true);
+    assert_eq!(v["walk"]["matches_data_walk_csv"], true);
+    assert_eq!(v["timing"].as_array().unwrap().len(), 8);
+    // No temporary files left.
+    assert!(entries(&out_dir).iter().all(|e| !e.starts_with('.')));
+    let _ = fs::remove_dir_all(&dir);
+}
