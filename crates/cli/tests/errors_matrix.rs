@@ -3,15 +3,16 @@
 //! document's fixtures; the exit code and the whole of stderr must be the documented ones, and
 //! an error must leave every file of the directory as it was (an existing `out.csv`
 //! byte-identical, no new output, no temporary file), with and without an existing `out.csv`.
-//! Every documented id must have a case below and every case a documented row.
+//! Every documented id must have a case below and every case a documented row. A few rows run
+//! with standard input on a pseudo-terminal or standard output into a closed pipe (see
+//! [`mode`]).
+mod common;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_rigidtree")
-}
+use common::bin;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -288,11 +289,14 @@ fn cases() -> Vec<(&'static str, Setup)> {
                 }
             })
         }),
+        ("cli-no-input-terminal", nothing),
+        ("cli-no-input-terminal-validate", nothing),
         ("cli-singular-aba", nothing),
         ("cli-singular-crba", nothing),
         ("cli-singular-validate", nothing),
         // Models and URDF files (the fixtures).
         ("cli-unknown-model", nothing),
+        ("cli-builtin-typo", nothing),
         ("cli-urdf-missing-file", nothing),
         ("cli-urdf-directory", nothing),
         ("cli-urdf-empty-file", nothing),
@@ -328,7 +332,9 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-no-moving-joint", nothing),
         // Model options.
         ("cli-unknown-root", nothing),
+        ("cli-root-typo", nothing),
         ("cli-empty-root", nothing),
+        ("cli-lock-typo", nothing),
         ("cli-lock-unknown-joint", nothing),
         ("cli-lock-syntax", nothing),
         ("cli-lock-not-a-number", nothing),
@@ -342,7 +348,10 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-no-model", nothing),
         ("cli-bad-algo", nothing),
         ("cli-unknown-command", nothing),
+        ("cli-typo-command", nothing),
         ("cli-unknown-flag", nothing),
+        ("cli-typo-flag", nothing),
+        ("cli-threads-where-unused", nothing),
         ("cli-threads-zero", nothing),
         ("cli-threads-not-a-number", nothing),
         ("cli-bad-format", nothing),
@@ -358,7 +367,13 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-plot-no-column", nothing),
         ("cli-plot-range", nothing),
         ("cli-plot-nan-range", nothing),
+        ("cli-plot-from-past-the-data", nothing),
         ("cli-reproduce-out-is-a-file", nothing),
+        ("cli-reproduce-output-is-a-file", nothing),
+        ("cli-closed-stdout", nothing),
+        ("cli-closed-stdout-info", nothing),
+        ("cli-closed-stdout-validate", nothing),
+        ("cli-closed-stdout-generate", nothing),
         // Generators.
         ("cli-walk-com-height", nothing),
         ("cli-walk-period", nothing),
@@ -459,13 +474,49 @@ fn changes(
         .collect()
 }
 
-fn run(dir: &Path, words: &[String]) -> Output {
-    Command::new(bin())
-        .args(&words[1..])
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("run rigidtree")
+/// How a row runs: standard input empty and standard output a pipe read to its end, or one of
+/// them changed as the row's input column says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Mode {
+    Plain,
+    /// Standard input on a pseudo-terminal.
+    Terminal,
+    /// Standard output into a pipe whose reader is closed before the start.
+    ClosedStdout,
+}
+
+fn mode(id: &str) -> Mode {
+    if id.starts_with("cli-no-input-terminal") {
+        Mode::Terminal
+    } else if id.starts_with("cli-closed-stdout") {
+        Mode::ClosedStdout
+    } else {
+        Mode::Plain
+    }
+}
+
+fn run(dir: &Path, words: &[String], mode: Mode) -> Output {
+    let args: Vec<&str> = words[1..].iter().map(String::as_str).collect();
+    match mode {
+        Mode::Plain => Command::new(bin())
+            .args(&args)
+            .current_dir(dir)
+            .stdin(Stdio::null())
+            .output()
+            .expect("run rigidtree"),
+        Mode::Terminal => {
+            let (child, _pty) = common::spawn_on_terminal(&args, dir);
+            child.wait_with_output().expect("run rigidtree")
+        }
+        Mode::ClosedStdout => Command::new(bin())
+            .args(&args)
+            .current_dir(dir)
+            .stdin(Stdio::null())
+            .stdout(common::closed_pipe())
+            .stderr(Stdio::piped())
+            .output()
+            .expect("run rigidtree"),
+    }
 }
 
 /// Compares one run with the row; returns the problems found.
@@ -483,7 +534,8 @@ fn check_run(row: &Row, out: &Output, what: &str) -> Vec<String> {
     if stderr.contains("panicked") || stderr.contains("RUST_BACKTRACE") {
         problems.push(format!("{} ({what}): a panic: {stderr}", row.id));
     }
-    let documented = if row.exit == 0 {
+    let quiet = row.exit == 0 || row.stderr.starts_with('—');
+    let documented = if quiet {
         String::new()
     } else {
         format!("{}\n", row.stderr)
@@ -494,7 +546,7 @@ fn check_run(row: &Row, out: &Output, what: &str) -> Vec<String> {
             row.id, documented, stderr
         ));
     }
-    if row.exit != 0 && stderr.lines().count() != 1 {
+    if !quiet && stderr.lines().count() != 1 {
         problems.push(format!("{} ({what}): stderr is not one line", row.id));
     }
     problems
@@ -544,7 +596,7 @@ fn every_documented_command_line_error_is_exactly_what_the_command_line_says() {
         let dir = base.join(&row.id);
         prepare(&dir, &fixtures, setup);
         let before = snapshot(&dir);
-        let out = run(&dir, &w);
+        let out = run(&dir, &w, mode(&row.id));
         problems.extend(check_run(row, &out, "existing out.csv"));
         if row.exit == 0 {
             if let Err(e) = check_accepted(&row.id, &dir) {
@@ -558,7 +610,7 @@ fn every_documented_command_line_error_is_exactly_what_the_command_line_says() {
         // Again without an existing output: none may appear.
         fs::remove_file(dir.join("out.csv")).unwrap();
         let before = snapshot(&dir);
-        let out = run(&dir, &w);
+        let out = run(&dir, &w, mode(&row.id));
         problems.extend(check_run(row, &out, "no out.csv"));
         for c in changes(&before, &snapshot(&dir)) {
             problems.push(format!("{} (no out.csv): {c}", row.id));

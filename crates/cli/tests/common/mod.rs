@@ -2,7 +2,7 @@
 //! checking its errors, random states and trajectories, a small URDF; standard output into a closed
 //! pipe, and standard input on a pseudo-terminal (with the child as the session leader, so that
 //! a Ctrl-C typed on the terminal reaches it as SIGINT).
-#![allow(dead_code)] // each test file uses a part
+#![allow(dead_code, unused_imports)] // each test file uses a part
 // What the test files use, imported once here (`use common::*`).
 pub use rigidtree_cli::trajectory_csv::{read_trajectory, write_trajectory, Trajectory};
 pub use spatial::model::urdf;
