@@ -102,10 +102,18 @@ mod tests {
 
     #[test]
     fn a_broken_pipe_is_quiet_and_other_errors_are_not() {
-        let e = io_error("<stdout>", "write error", Error::from(ErrorKind::BrokenPipe));
+        let e = io_error(
+            "<stdout>",
+            "write error",
+            Error::from(ErrorKind::BrokenPipe),
+        );
         assert!(e.is_quiet());
         assert_eq!(e.code, EXIT_CLOSED_PIPE);
-        let e = io_error("out.csv", "write error", Error::from(ErrorKind::StorageFull));
+        let e = io_error(
+            "out.csv",
+            "write error",
+            Error::from(ErrorKind::StorageFull),
+        );
         assert!(!e.is_quiet());
         assert_eq!(e.code, EXIT_ERROR);
         let wrapped = trajectory_csv::Error::Io {

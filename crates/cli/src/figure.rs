@@ -4,6 +4,8 @@ use crate::error::CliError;
 use crate::output;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{BackendColor, BackendCoord, BackendTextStyle, DrawingErrorKind};
 use std::path::Path;
 use std::sync::Once;
 
@@ -241,6 +243,7 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()
         .map_err(|e| e.to_string())?;
     let mut labelled = false;
+    let all_points: Vec<(f64, f64)> = points.iter().flatten().copied().collect();
     for (k, (s, pts)) in panel.series.iter().zip(points).enumerate() {
         let c = color(s.color.unwrap_or(k));
         let legend_style = match s.stroke {
@@ -262,9 +265,12 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     if labelled {
+        let (w, h) = chart.plotting_area().dim_in_pixel();
+        let labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
+        let corner = emptiest_corner(&all_points, (x0, x1), (y0, y1), legend_box(&labels, (w, h)));
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(corner)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font((FONT, 15))
@@ -272,6 +278,47 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// The legend's size as fractions of the plotting area (15 px text, a 22 px line sample).
+fn legend_box(labels: &[&str], (w, h): (u32, u32)) -> (f64, f64) {
+    let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let width = 40.0 + 7.5 * chars as f64;
+    let height = 12.0 + 20.0 * labels.len() as f64;
+    (width / w.max(1) as f64, height / h.max(1) as f64)
+}
+
+/// The corner of the plotting area where a legend of `size` (fractions of the area) covers the
+/// fewest points of the curves (ties: upper right, upper left, lower right, lower left).
+fn emptiest_corner(
+    points: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (bw, bh): (f64, f64),
+) -> SeriesLabelPosition {
+    let corners = [
+        (true, true, SeriesLabelPosition::UpperRight),
+        (false, true, SeriesLabelPosition::UpperLeft),
+        (true, false, SeriesLabelPosition::LowerRight),
+        (false, false, SeriesLabelPosition::LowerLeft),
+    ];
+    let (sx, sy) = ((x1 - x0).max(1e-300), (y1 - y0).max(1e-300));
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (right, upper, position) in corners {
+        let covered = points
+            .iter()
+            .filter(|&&(x, y)| {
+                let (u, v) = ((x - x0) / sx, (y - y0) / sy);
+                let in_x = if right { u >= 1.0 - bw } else { u <= bw };
+                let in_y = if upper { v >= 1.0 - bh } else { v <= bh };
+                in_x && in_y
+            })
+            .count();
+        if covered < best.0 {
+            best = (covered, position);
+        }
+    }
+    best.1
 }
 
 /// A tick label: short, no `-0`, round-off next to zero shown as 0.
@@ -325,13 +372,171 @@ pub fn to_svg(fig: &Figure) -> Result<String, String> {
     Ok(text)
 }
 
+/// A bitmap backend that places glyphs by their bearings.
+///
+/// plotters 0.3.7 draws each glyph of an `ab_glyph` font at the pen position without the
+/// glyph's left side bearing, so letters drift apart or together ("tim e (s)"). This wrapper
+/// draws text itself, with each glyph's outline at its true position; everything else goes to
+/// the wrapped backend unchanged.
+struct Glyphs<B> {
+    inner: B,
+    font: ab_glyph::FontRef<'static>,
+}
+
+impl<B: DrawingBackend> Glyphs<B> {
+    fn new(inner: B) -> Result<Glyphs<B>, String> {
+        let font = ab_glyph::FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT)
+            .map_err(|e| format!("the embedded font: {e}"))?;
+        Ok(Glyphs { inner, font })
+    }
+}
+
+/// Calls `pixel(x, y, coverage)` for the glyphs of `text` at `size` px, the pen starting at
+/// (0, 0) and the baseline at `size / 2` (plotters' layout box); each glyph's outline where
+/// its bearing puts it.
+fn glyphs(
+    font: &ab_glyph::FontRef<'_>,
+    text: &str,
+    size: f32,
+    mut pixel: impl FnMut(i32, i32, f32),
+) {
+    use ab_glyph::{Font, ScaleFont};
+    let scaled = font.as_scaled(size);
+    let mut pen = 0.0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = scaled.glyph_id(c);
+        if let Some(p) = prev {
+            pen += scaled.kern(p, id);
+        }
+        prev = Some(id);
+        let glyph = id.with_scale_and_position(size, ab_glyph::point(pen, size / 2.0));
+        if let Some(outline) = font.outline_glyph(glyph) {
+            let b = outline.px_bounds();
+            outline.draw(|x, y, c| pixel(b.min.x as i32 + x as i32, b.min.y as i32 + y as i32, c));
+        }
+        pen += scaled.h_advance(id);
+    }
+}
+
+impl<B: DrawingBackend> DrawingBackend for Glyphs<B> {
+    type ErrorType = B::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.ensure_prepared()
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.present()
+    }
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_pixel(point, color)
+    }
+    fn draw_line<S: plotters_backend::BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_line(from, to, style)
+    }
+    fn draw_rect<S: plotters_backend::BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+    }
+    fn draw_path<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_path(path, style)
+    }
+    fn draw_circle<S: plotters_backend::BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+    fn fill_polygon<S: plotters_backend::BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.fill_polygon(vert, style)
+    }
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+
+    /// As plotters' default (the same layout box, anchors and rotation), with the glyphs
+    /// placed by [`glyphs`].
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let ((min_x, min_y), (max_x, max_y)) = style
+            .layout_box(text)
+            .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+        let (width, height) = (max_x - min_x, max_y - min_y);
+        let dx = match style.anchor().h_pos {
+            HPos::Left => 0,
+            HPos::Right => -width,
+            HPos::Center => -width / 2,
+        };
+        let dy = match style.anchor().v_pos {
+            VPos::Top => 0,
+            VPos::Center => -height / 2,
+            VPos::Bottom => -height,
+        };
+        let transform = style.transform();
+        let (w, h) = self.inner.get_size();
+        let mut pixels = Vec::new();
+        glyphs(&self.font, text, style.size() as f32, |x, y, c| {
+            pixels.push((x, y, c))
+        });
+        for (x, y, c) in pixels {
+            let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
+            let (x, y) = (pos.0 + x, pos.1 + y);
+            if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
+                self.inner.draw_pixel((x, y), color.mix(c as f64))?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The figure as PNG bytes.
 pub fn to_png(fig: &Figure) -> Result<Vec<u8>, String> {
     register_fonts();
     let (w, h) = fig.size();
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let backend = BitMapBackend::with_buffer(&mut rgb, (w, h));
+        let backend = Glyphs::new(BitMapBackend::with_buffer(&mut rgb, (w, h)))?;
         draw(backend.into_drawing_area(), fig)?;
     }
     let mut bytes = Vec::new();
@@ -381,4 +586,60 @@ pub fn save(fig: &Figure, path: &Path) -> Result<(), CliError> {
     }
     .map_err(|e| CliError::new(format!("{name}: cannot draw the figure: {e}")))?;
     output::write_file(path, &bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    fn ink_columns(text: &str, size: f32) -> BTreeSet<i32> {
+        let font = ab_glyph::FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT).unwrap();
+        let mut columns = BTreeSet::new();
+        glyphs(&font, text, size, |x, _, c| {
+            if c > 0.5 {
+                columns.insert(x);
+            }
+        });
+        columns
+    }
+
+    #[test]
+    fn a_glyph_starts_at_the_pen_plus_its_bearing() {
+        // "tim e (s)": plotters drew each glyph at the pen without its left bearing. Here the
+        // "e" after an "m" starts where the "e" alone starts, moved by the advance of the "m".
+        use ab_glyph::{Font, ScaleFont};
+        let size = 100.0;
+        let font = ab_glyph::FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT).unwrap();
+        let scaled = font.as_scaled(size);
+        let (m, e) = (scaled.glyph_id('m'), scaled.glyph_id('e'));
+        let advance = scaled.h_advance(m) + scaled.kern(m, e);
+        let e_alone = *ink_columns("e", size).first().unwrap();
+        assert!(
+            e_alone >= 2,
+            "the e has a left bearing at 100 px: {e_alone}"
+        );
+        let m_alone = ink_columns("m", size);
+        let me = ink_columns("me", size);
+        let e_after_m = *me.difference(&m_alone).next().unwrap();
+        let expected = (advance + e_alone as f32).round() as i32;
+        assert!(
+            (e_after_m - expected).abs() <= 1,
+            "{e_after_m} vs {expected}"
+        );
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_with_the_fewest_points() {
+        // A curve that fills the upper half and the lower right: the lower left is empty.
+        let mut points: Vec<(f64, f64)> = (0..100).map(|k| (k as f64 / 99.0, 0.9)).collect();
+        points.extend((50..100).map(|k| (k as f64 / 99.0, 0.1)));
+        let corner = emptiest_corner(&points, (0.0, 1.0), (0.0, 1.0), (0.3, 0.3));
+        assert_eq!(corner, SeriesLabelPosition::LowerLeft);
+        // Nothing anywhere: the upper right, as before.
+        let corner = emptiest_corner(&[], (0.0, 1.0), (0.0, 1.0), (0.3, 0.3));
+        assert_eq!(corner, SeriesLabelPosition::UpperRight);
+        let (w, h) = legend_box(&["abc", "abcdef"], (400, 300));
+        assert!((w - (40.0 + 45.0) / 400.0).abs() < 1e-12 && (h - 52.0 / 300.0).abs() < 1e-12);
+    }
 }

@@ -13,8 +13,8 @@ mod stdio;
 mod timing;
 
 use clap::{Parser, Subcommand};
-use std::io::IsTerminal;
 use commands::*;
+use std::io::IsTerminal;
 
 /// Rigid-body tree dynamics in spatial algebra: inverse dynamics (RNEA), forward dynamics (CRBA +
 /// sparse LᵀDL, ABA) on trajectory CSV files, the HOAP-3 walk and dance generators, figures,

@@ -269,13 +269,22 @@ mod tests {
     #[test]
     fn close_names_are_a_typo_away() {
         let builtins = BUILTIN_NAMES.iter().copied();
-        assert_eq!(close_names("hoap3-rigth", builtins.clone()), vec!["hoap3-right"]);
-        assert_eq!(close_names("HOAP3-UPPER", builtins.clone()), vec!["hoap3-upper"]);
+        assert_eq!(
+            close_names("hoap3-rigth", builtins.clone()),
+            vec!["hoap3-right"]
+        );
+        assert_eq!(
+            close_names("HOAP3-UPPER", builtins.clone()),
+            vec!["hoap3-upper"]
+        );
         assert_eq!(close_names("hoap4", builtins.clone()), vec!["hoap3"]);
         assert!(close_names("panda", builtins).is_empty());
         assert_eq!(did_you_mean(&[]), "");
         assert_eq!(did_you_mean(&["a"]), "; did you mean \"a\"?");
-        assert_eq!(did_you_mean(&["a", "b", "c"]), "; did you mean \"a\", \"b\" or \"c\"?");
+        assert_eq!(
+            did_you_mean(&["a", "b", "c"]),
+            "; did you mean \"a\", \"b\" or \"c\"?"
+        );
         let chars = |s: &str| s.chars().collect::<Vec<_>>();
         assert_eq!(edit_distance(&chars("kitten"), &chars("sitting")), 3);
         assert_eq!(edit_distance(&chars(""), &chars("abc")), 3);

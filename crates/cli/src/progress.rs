@@ -112,7 +112,16 @@ mod tests {
 
     #[test]
     fn the_text_keeps_its_width_from_bytes_to_gibibytes() {
-        let sizes = [0, 512, 1023, 1024, 999 << 20, 1023 << 20, (1 << 30) + 1, 37 << 30];
+        let sizes = [
+            0,
+            512,
+            1023,
+            1024,
+            999 << 20,
+            1023 << 20,
+            (1 << 30) + 1,
+            37 << 30,
+        ];
         let widths: Vec<usize> = sizes.iter().map(|&b| size(b).chars().count()).collect();
         assert!(widths.iter().all(|&w| w == 10), "{widths:?}");
         assert_eq!(size(1023 << 20), "1023.0 MiB");
@@ -120,6 +129,9 @@ mod tests {
         let a = message(1023 << 20, Some(5 << 30), 9);
         let b = message(2 << 30, Some(5 << 30), 1_000_000);
         assert_eq!(a.chars().count(), b.chars().count());
-        assert_eq!(summary(1_000_000, 2.0), "rigidtree: 1000000 rows in 2.00 s (500000 rows/s)");
+        assert_eq!(
+            summary(1_000_000, 2.0),
+            "rigidtree: 1000000 rows in 2.00 s (500000 rows/s)"
+        );
     }
 }

@@ -24,13 +24,40 @@ fn commands() -> Vec<Vec<String>> {
         v(&["info", "-m", "hoap3-right"]),
         v(&["info", "-m", "hoap3-right", "--format", "json"]),
         v(&["validate", "-m", "hoap3-upper", "-i", &d]),
-        v(&["validate", "-m", "hoap3-upper", "-i", &d, "--format", "json"]),
+        v(&[
+            "validate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            &d,
+            "--format",
+            "json",
+        ]),
         v(&["inverse", "-m", "hoap3-upper", "-i", &d, "-o", "-"]),
         v(&["inverse", "-m", "hoap3-upper", "-i", &d, "--with-state"]),
-        v(&["bench", "-m", "hoap3-upper", "--batch", "8", "--rounds", "1", "--round-ms", "1"]),
         v(&[
-            "bench", "-m", "hoap3-upper", "--batch", "8", "--rounds", "1", "--round-ms", "1",
-            "--format", "json",
+            "bench",
+            "-m",
+            "hoap3-upper",
+            "--batch",
+            "8",
+            "--rounds",
+            "1",
+            "--round-ms",
+            "1",
+        ]),
+        v(&[
+            "bench",
+            "-m",
+            "hoap3-upper",
+            "--batch",
+            "8",
+            "--rounds",
+            "1",
+            "--round-ms",
+            "1",
+            "--format",
+            "json",
         ]),
         v(&["generate", "dance", "-o", "-"]),
         v(&["export-urdf", "-m", "hoap3-right", "-o", "-"]),
@@ -43,11 +70,23 @@ fn commands() -> Vec<Vec<String>> {
 fn forward_input(dir: &Path) -> String {
     let path = dir.join("tau.csv");
     let out = Command::new(bin())
-        .args(["inverse", "-m", "hoap3-upper", "-i", &dance(), "--with-state", "-o"])
+        .args([
+            "inverse",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            &dance(),
+            "--with-state",
+            "-o",
+        ])
         .arg(&path)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     path.to_string_lossy().into_owned()
 }
 
@@ -89,7 +128,13 @@ fn every_command_into_a_pipe_closed_after_10_bytes_ends_quietly_20_times() {
             stdout.read_exact(&mut head).unwrap();
             drop(stdout);
             let out = child.wait_with_output().unwrap();
-            check(args, out.status.code(), &out.stderr, &[0, 141], "closed after 10 bytes");
+            check(
+                args,
+                out.status.code(),
+                &out.stderr,
+                &[0, 141],
+                "closed after 10 bytes",
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -115,7 +160,13 @@ fn every_command_into_a_closed_pipe_exits_141_without_a_word() {
             .stderr(Stdio::piped())
             .output()
             .unwrap();
-        check(args, out.status.code(), &out.stderr, &[141], "closed before the start");
+        check(
+            args,
+            out.status.code(),
+            &out.stderr,
+            &[141],
+            "closed before the start",
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

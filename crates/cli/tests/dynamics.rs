@@ -47,14 +47,9 @@ fn inverse_matches_the_engine_row_by_row() {
         let mut outputs = Vec::new();
         // Small chunks (many chunks, scalar tails), the default, and one thread.
         for extra in [&["--chunk-rows", "7"][..], &[], &["--threads", "1"]] {
-            let mut args: Vec<&str> = Vec::new();
-            if extra.first() == Some(&"--threads") {
-                args.extend(extra);
-            }
-            args.extend(["inverse", "-m", &name, "-i", s(&input), "-o", s(&output)]);
-            if extra.first() == Some(&"--chunk-rows") {
-                args.extend(extra);
-            }
+            let mut args: Vec<&str> =
+                vec!["inverse", "-m", &name, "-i", s(&input), "-o", s(&output)];
+            args.extend(extra);
             assert_ok(&run(&args));
             let t = read_trajectory(&output).unwrap();
             assert_eq!(t.columns, expected_columns, "{name}");

@@ -2,15 +2,6 @@
 mod common;
 use common::*;
 
-/// Largest difference relative to the vector's max-norm (at least 1).
-fn rel_err(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
-}
-
 /// RNEA, CRBA and ABA of two models with the same joints (in any order) agree to 1e-12
 /// (relative to the max-norm of each result).
 fn same_dynamics(a: &Model, b: &Model, seed: u64) {

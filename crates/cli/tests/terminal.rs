@@ -56,7 +56,10 @@ fn no_input_on_a_terminal_is_an_error_at_once() {
         let (out, took) = wait(child, Duration::from_secs(20));
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err, "error: no input: pass -i FILE, or pipe a CSV\n", "{args:?}");
+        assert_eq!(
+            err, "error: no input: pass -i FILE, or pipe a CSV\n",
+            "{args:?}"
+        );
         assert!(out.stdout.is_empty(), "{args:?}");
         assert!(took < Duration::from_secs(10), "{args:?} took {took:?}");
         assert!(entries(&dir).is_empty(), "{args:?}: {:?}", entries(&dir));
@@ -77,8 +80,14 @@ fn one_ctrl_c_ends(tag: &str, args: &[&str], after: Duration) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{args:?}: {err}");
     assert_eq!(err, "error: interrupted: no output written\n", "{args:?}");
-    assert!(took < Duration::from_secs(5), "{args:?}: ended {took:?} after Ctrl-C");
-    assert_eq!(fs::read_to_string(dir.join("out.csv")).unwrap(), "keep me\n");
+    assert!(
+        took < Duration::from_secs(5),
+        "{args:?}: ended {took:?} after Ctrl-C"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.join("out.csv")).unwrap(),
+        "keep me\n"
+    );
     assert_eq!(entries(&dir), vec!["out.csv".to_string()], "{args:?}");
     let _ = fs::remove_dir_all(&dir);
 }

@@ -47,9 +47,9 @@ impl StreamArgs {
     pub fn input(&self) -> Result<&Path, CliError> {
         match &self.input {
             Some(path) => Ok(path),
-            None if std::io::stdin().is_terminal() => Err(CliError::new(
-                "no input: pass -i FILE, or pipe a CSV",
-            )),
+            None if std::io::stdin().is_terminal() => {
+                Err(CliError::new("no input: pass -i FILE, or pipe a CSV"))
+            }
             None => Ok(Path::new("-")),
         }
     }

@@ -116,9 +116,18 @@ fn stem(path: &Path) -> String {
 /// The error of a `--from`/`--to` range that holds no row of any file.
 fn empty_range(args: &PlotArgs, files: &[(String, Trajectory)]) -> CliError {
     let times = files.iter().filter_map(|(_, t)| t.time.as_ref());
-    let first = times.clone().filter_map(|t| t.first()).fold(f64::INFINITY, |a, &b| a.min(b));
-    let last = times.filter_map(|t| t.last()).fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-    let what = if files.len() == 1 { "the data" } else { "the files" };
+    let first = times
+        .clone()
+        .filter_map(|t| t.first())
+        .fold(f64::INFINITY, |a, &b| a.min(b));
+    let last = times
+        .filter_map(|t| t.last())
+        .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    let what = if files.len() == 1 {
+        "the data"
+    } else {
+        "the files"
+    };
     match (args.from, args.to) {
         (Some(from), _) if last.is_finite() && from > last => CliError::new(format!(
             "--from {from} is after the end of {what} ({last} s): no time is in the range"
@@ -238,7 +247,11 @@ pub fn run(args: &PlotArgs, _global: &Global) -> CliResult {
         )));
     }
     let ranged = args.from.is_some() || args.to.is_some();
-    if ranged && panels.iter().all(|p| p.series.iter().all(|s| s.x.is_empty())) {
+    if ranged
+        && panels
+            .iter()
+            .all(|p| p.series.iter().all(|s| s.x.is_empty()))
+    {
         return Err(empty_range(args, &files));
     }
     let refs: Vec<&str> = all_columns.iter().map(String::as_str).collect();

@@ -33,7 +33,13 @@ pub const PAPER_MS: [(&str, f64); 3] = [("RNEA", 3.31), ("CRBA", 3.76), ("ABA", 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
     /// Output directory (created if needed).
-    #[arg(long, short = 'o', visible_alias = "out", value_name = "DIR", default_value = "out")]
+    #[arg(
+        long,
+        short = 'o',
+        visible_alias = "out",
+        value_name = "DIR",
+        default_value = "out"
+    )]
     pub output: PathBuf,
     /// Tolerance of the validation (rad/s²).
     #[arg(long, default_value = "1e-8", allow_negative_numbers = true)]
@@ -594,7 +600,10 @@ fn run_dance(dir: &Path, global: &Global) -> Result<DanceRun, CliError> {
 /// The walk (23 DoF, support-sole root per row): generated, `walk.csv` and `walk_zmp.csv`,
 /// then RNEA, CRBA, ABA and the validation.
 fn run_walk(dir: &Path, global: &Global) -> Result<WalkRun, CliError> {
-    say(global, "walk (hoap3-right, 23 DoF, root column): generating");
+    say(
+        global,
+        "walk (hoap3-right, 23 DoF, root column): generating",
+    );
     let t0 = Instant::now();
     let params = GaitParams::default();
     let result = generate_walk(&params)?;

@@ -3,19 +3,19 @@
 //! pipe, and standard input on a pseudo-terminal (with the child as the session leader, so that
 //! a Ctrl-C typed on the terminal reaches it as SIGINT).
 #![allow(dead_code, unused_imports)] // each test file uses a part
-// What the test files use, imported once here (`use common::*`).
+                                     // What the test files use, imported once here (`use common::*`).
 pub use rigidtree_cli::trajectory_csv::{read_trajectory, write_trajectory, Trajectory};
 pub use spatial::model::urdf;
 pub use spatial::random::Rng;
 pub use spatial::{aba, crba, rnea, Data, Model};
 pub use std::fs;
+use std::fs::File;
 pub use std::io::Write;
+use std::os::fd::{FromRawFd, OwnedFd};
+use std::os::unix::process::CommandExt;
 pub use std::path::{Path, PathBuf};
 pub use std::process::{Child, Command, Output, Stdio};
 pub use std::time::{Duration, Instant};
-use std::fs::File;
-use std::os::fd::{FromRawFd, OwnedFd};
-use std::os::unix::process::CommandExt;
 
 /// The write end of a pipe whose read end is already closed: the first write fails with
 /// `EPIPE` (the test harness ignores SIGPIPE, and so does the child, as every Rust program).
@@ -306,3 +306,11 @@ pub fn upper_csv(rows: usize) -> String {
     String::from_utf8(buf).unwrap()
 }
 
+/// Largest difference relative to the vector's max-norm (at least 1).
+pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
