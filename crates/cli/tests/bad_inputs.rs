@@ -3,6 +3,7 @@
 mod common;
 use common::*;
 
+struct Case {
     name: &'static str,
     input: String,
     args: Vec<String>,
