@@ -81,7 +81,7 @@ fn reproduce_writes_the_paper_outputs() {
     let started = Instant::now();
     let out = run(&[
         "reproduce",
-        "--out",
+        "-o",
         s(&out_dir),
         "--quick",
         "--svg-only",
@@ -119,6 +119,78 @@ fn reproduce_writes_the_paper_outputs() {
     assert_eq!(v["dance"]["matches_data_dance_csv"], true);
     assert_eq!(v["walk"]["matches_data_walk_csv"], true);
     assert_eq!(v["timing"].as_array().unwrap().len(), 8);
+    // The schema of summary.json, as the json! literal wrote it before the typed structs.
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(
+        keys(&v),
+        [
+            "dance",
+            "files",
+            "paper_ms_23dof",
+            "pass",
+            "seconds",
+            "timing",
+            "tolerance",
+            "validation",
+            "walk"
+        ]
+    );
+    assert_eq!(
+        keys(&v["dance"]),
+        [
+            "duration_s",
+            "generation_s",
+            "matches_data_dance_csv",
+            "max_tracking_error_m",
+            "min_singular_value_m",
+            "rate_hz",
+            "rows"
+        ]
+    );
+    assert_eq!(
+        keys(&v["walk"]),
+        [
+            "csv_stride",
+            "duration_s",
+            "fig10_step_s",
+            "generation_s",
+            "matches_data_walk_csv",
+            "roots",
+            "rows",
+            "samples_generated",
+            "zmp_gap_overall_m",
+            "zmp_gap_single_support_m"
+        ]
+    );
+    assert_eq!(
+        keys(&v["validation"][1]),
+        [
+            "aba_max",
+            "crba_max",
+            "dof",
+            "joints",
+            "model",
+            "pass",
+            "roots",
+            "rows",
+            "trajectory"
+        ]
+    );
+    assert_eq!(
+        keys(&v["timing"][0]),
+        [
+            "algorithm",
+            "dof",
+            "model",
+            "ns_per_sample_batch",
+            "us_per_call"
+        ]
+    );
+    assert_eq!(keys(&v["paper_ms_23dof"]), ["aba", "crba", "rnea"]);
     // No temporary files left.
     assert!(entries(&out_dir).iter().all(|e| !e.starts_with('.')));
     let _ = fs::remove_dir_all(&dir);

@@ -95,3 +95,116 @@ fn info_describes_builtins_and_files() {
     assert_eq!(v["gravity"][0], -9.81);
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// The sorted keys of a JSON object.
+fn keys(v: &serde_json::Value) -> Vec<String> {
+    let mut k: Vec<String> = v.as_object().expect("an object").keys().cloned().collect();
+    k.sort();
+    k
+}
+
+#[test]
+fn json_outputs_keep_their_keys() {
+    // The schemas of `info`, `validate` and `bench --format json`, as the json! literals
+    // wrote them before the typed structs.
+    let out = run(&["info", "-m", "hoap3-upper", "--format", "json"]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        keys(&v),
+        [
+            "bodies",
+            "com_at_zero",
+            "dof",
+            "frames",
+            "gravity",
+            "model",
+            "root",
+            "root_mass",
+            "total_mass"
+        ]
+    );
+    assert_eq!(
+        keys(&v["bodies"][0]),
+        [
+            "axis",
+            "effort_limit",
+            "index",
+            "joint",
+            "link",
+            "mass",
+            "parent",
+            "position_limits",
+            "type",
+            "velocity_limit"
+        ]
+    );
+    assert_eq!(keys(&v["frames"][0]), ["name", "on"]);
+
+    let dance = repo().join("data/dance.csv");
+    let out = run(&[
+        "validate",
+        "-m",
+        "hoap3-upper",
+        "-i",
+        s(&dance),
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        keys(&v),
+        [
+            "aba_max",
+            "crba_max",
+            "dof",
+            "input",
+            "joints",
+            "model",
+            "pass",
+            "roots",
+            "rows",
+            "tolerance"
+        ]
+    );
+    assert_eq!(
+        keys(&v["joints"][0]),
+        ["aba_max", "aba_rms", "crba_max", "crba_rms", "joint"]
+    );
+    assert_eq!(keys(&v["roots"][0]), ["root", "rows"]);
+
+    let out = run(&[
+        "bench",
+        "-m",
+        "hoap3-upper",
+        "--batch",
+        "8",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "1",
+        "--algo",
+        "aba",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        keys(&v),
+        [
+            "algorithms",
+            "batch",
+            "dof",
+            "model",
+            "rounds",
+            "seed",
+            "threads"
+        ]
+    );
+    assert_eq!(
+        keys(&v["algorithms"]["aba"]),
+        ["ns_per_call", "ns_per_sample_batch"]
+    );
+}

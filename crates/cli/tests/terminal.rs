@@ -5,7 +5,7 @@
 mod common;
 use common::{spawn_on_terminal, type_ctrl_c};
 use std::fs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::time::{Duration, Instant};
 
@@ -110,4 +110,66 @@ fn one_ctrl_c_ends_a_generator() {
         &["generate", "walk", "--steps", "40", "-o", "out.csv"],
         Duration::from_millis(500),
     );
+}
+
+/// Everything written to the terminal's screen until the child ends.
+fn screen(pty: common::Pty, child: std::process::Child) -> (Output, String) {
+    use std::io::Read;
+    let common::Pty { mut master, slave } = pty;
+    let reader = std::thread::spawn(move || {
+        let mut text = Vec::new();
+        let mut buf = [0u8; 4096];
+        // EIO once the child has closed its side of the terminal.
+        while let Ok(n) = master.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            text.extend_from_slice(&buf[..n]);
+        }
+        String::from_utf8_lossy(&text).into_owned()
+    });
+    let (out, _) = wait(child, Duration::from_secs(60));
+    drop(slave);
+    (out, reader.join().unwrap())
+}
+
+#[test]
+fn a_summary_line_follows_a_run_on_a_terminal_unless_quiet() {
+    let dir = temp_dir("summary");
+    let dance = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/dance.csv");
+    let rows = fs::read_to_string(&dance).unwrap().lines().count() - 1;
+    for quiet in [false, true] {
+        let pty = common::pty();
+        let mut command = std::process::Command::new(common::bin());
+        command
+            .args(["inverse", "-m", "hoap3-upper", "-o", "out.csv", "-i"])
+            .arg(&dance)
+            .current_dir(&dir)
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::from(pty.slave.try_clone().unwrap()));
+        if quiet {
+            command.arg("--quiet");
+        }
+        let child = command.spawn().unwrap();
+        // The command holds a copy of the terminal: without dropping it, the screen never ends.
+        drop(command);
+        let (out, screen) = screen(pty, child);
+        assert_eq!(out.status.code(), Some(0), "{screen}");
+        let line = screen
+            .lines()
+            .find(|l| l.starts_with("rigidtree: "))
+            .map(str::to_string);
+        if quiet {
+            assert_eq!(line, None, "{screen:?}");
+        } else {
+            let line = line.unwrap_or_else(|| panic!("no summary in {screen:?}"));
+            assert!(
+                line.starts_with(&format!("rigidtree: {rows} rows in "))
+                    && line.ends_with(" rows/s)"),
+                "{line:?}"
+            );
+        }
+    }
+    let _ = fs::remove_dir_all(&dir);
 }
