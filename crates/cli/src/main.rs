@@ -39,7 +39,7 @@ struct Cli {
     #[arg(long, short = 'h', global = true, action = clap::ArgAction::Help, help_heading = GLOBAL)]
     help: Option<bool>,
     /// Print the version.
-    #[arg(long, short = 'V', action = clap::ArgAction::Version, help_heading = GLOBAL)]
+    #[arg(long, short = 'V', global = true, action = clap::ArgAction::Version, help_heading = GLOBAL)]
     version: Option<bool>,
     #[command(subcommand)]
     command: Command,

@@ -41,6 +41,9 @@ fn gait() -> GaitParams {
     GaitParams::default()
 }
 
+/// The default `--preview-r` as `--help` shows it (`GaitParams::default().preview_r`).
+const PREVIEW_R: &str = "1e-6";
+
 /// Gait parameters (SI units; defaults are the paper's gait on HOAP-3).
 #[derive(Args, Debug)]
 pub struct WalkArgs {
@@ -63,7 +66,7 @@ pub struct WalkArgs {
     #[arg(long, default_value_t = gait().preview_time, allow_negative_numbers = true)]
     pub preview: f64,
     /// Weight R of the preview controller.
-    #[arg(long, default_value_t = gait().preview_r, allow_negative_numbers = true)]
+    #[arg(long, default_value = PREVIEW_R, allow_negative_numbers = true)]
     pub preview_r: f64,
     /// Swing-foot apex height (m).
     #[arg(long, default_value_t = gait().swing_height, allow_negative_numbers = true)]
@@ -362,4 +365,12 @@ pub fn run(args: &GenerateArgs, global: &Global) -> CliResult {
         }
     }
     Ok(0)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_shown_preview_weight_is_the_default() {
+        assert_eq!(super::PREVIEW_R.parse::<f64>(), Ok(super::gait().preview_r));
+    }
 }
