@@ -4,8 +4,10 @@
 Usage:
     python3 models/generate_hoap3.py            # (re)write models/hoap3.urdf
     python3 models/generate_hoap3.py --check    # exit 1 if the committed file differs
-    python3 models/generate_hoap3.py --verify-sources DIR
-        # also compare every S3 string below with DIR/jrl-umi3218_hoap3_description_1d45fb2/hoap3.urdf
+    python3 models/generate_hoap3.py --check --verify-sources
+        # also compare every S3 string below with the committed copy of S3,
+        # models/sources/jrl-umi3218_hoap3_description_1d45fb2/hoap3.urdf (or DIR/... with
+        # --verify-sources DIR)
 
 Only the Python 3 standard library is used, and the output depends on nothing but the
 tables in this file, so the URDF is reproduced byte for byte on any machine.
@@ -41,6 +43,7 @@ from decimal import Decimal
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUTPUT = os.path.join(HERE, "hoap3.urdf")
+SOURCES = os.path.join(HERE, "sources")
 HALF_PI = math.pi / 2.0
 
 # ---------------------------------------------------------------------------
@@ -455,7 +458,11 @@ def verify_sources(directory):
     """Compare the S3 strings of Tables 1 and 4 with the S3 file itself."""
     import xml.etree.ElementTree as ET
     path = os.path.join(directory, "jrl-umi3218_hoap3_description_1d45fb2", "hoap3.urdf")
-    root = ET.parse(path).getroot()
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        print("S3 source: cannot read %s: %s" % (path, e), file=sys.stderr)
+        return False
     s3 = {j.get("name"): j for j in root.findall("joint")}
     problems = []
     for name, parent, child, xyz, rpy, axis, lower, upper in S3_REVOLUTE:
@@ -480,8 +487,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true",
                     help="do not write; exit 1 if %s differs from the generated text" % OUTPUT)
-    ap.add_argument("--verify-sources", metavar="DIR",
-                    help="also compare the S3 strings with DIR/jrl-umi3218_hoap3_description_1d45fb2/hoap3.urdf")
+    ap.add_argument("--verify-sources", metavar="DIR", nargs="?", const=SOURCES,
+                    help="also compare the S3 strings with DIR/jrl-umi3218_hoap3_description_1d45fb2/hoap3.urdf "
+                         "(DIR defaults to %s, the committed copies of the sources)" % SOURCES)
     args = ap.parse_args(argv)
 
     text = render()

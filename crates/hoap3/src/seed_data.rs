@@ -1,7 +1,7 @@
 //! The paper authors' recorded HOAP-3 trajectories, converted to URDF joint coordinates.
 //!
-//! The raw files come from the first author's repository (miguelgfierro/hoap3_dynamics at f0210fc), copied
-//! to `shared/seed-data/`:
+//! The raw files come from the first author's repository (miguelgfierro/hoap3_dynamics at f0210fc), committed
+//! in `data/seed-raw/` (provenance in `data/README.md`):
 //!
 //! * `circles/q.csv`: both arms drawing loops in front of the body, 8 rows (row `2i-1` = left arm joint `i`,
 //!   row `2i` = right arm joint `i`; joints shoulder pitch, shoulder roll, upper-arm yaw, elbow) × 50 samples,
@@ -605,7 +605,7 @@ pub fn circles(dir: &Path) -> Result<JointTrajectory, SeedError> {
     circles_from_rows(&rows, &path)
 }
 
-/// The two committed files, regenerated from the seed-data directory (`shared/seed-data`): returns
+/// The two committed files, regenerated from the seed-data directory (`data/seed-raw`): returns
 /// `[(CIRCLES_CSV_NAME, bytes), (WALK_CSV_NAME, bytes)]`. The walk file holds every
 /// [`WALK_CSV_DECIMATION`]-th sample (200 Hz) of the 1 kHz spline evaluation.
 pub fn generate_committed_csvs(seed_dir: &Path) -> Result<Vec<(&'static str, Vec<u8>)>, SeedError> {

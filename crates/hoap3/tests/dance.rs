@@ -7,6 +7,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read better in numerical checks
 
+mod common;
+
 use hoap3::dance::*;
 use hoap3::models::{hoap3_upper, joint_order};
 use hoap3::trajectory::JointTrajectory;
@@ -113,40 +115,7 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
 #[test]
 fn committed_dance_csv_matches_generator() {
     let bytes = csv_bytes();
-    let path = csv_path();
-    println!(
-        "dance.csv: {} bytes, {} lines",
-        bytes.len(),
-        bytes.iter().filter(|&&b| b == b'\n').count()
-    );
-    if std::env::var("RIGIDTREE_REGENERATE").as_deref() == Ok("1") {
-        std::fs::write(&path, bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        println!("wrote {}", path.display());
-        return;
-    }
-    let committed = std::fs::read(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (run with RIGIDTREE_REGENERATE=1 to create it)",
-            path.display()
-        )
-    });
-    if &committed != bytes {
-        let a = String::from_utf8_lossy(&committed);
-        let b = String::from_utf8_lossy(bytes);
-        let line = a
-            .lines()
-            .zip(b.lines())
-            .position(|(x, y)| x != y)
-            .map(|i| i + 1);
-        panic!(
-            "{} differs from the generator ({} vs {} bytes; first differing line {:?}); run with \
-             RIGIDTREE_REGENERATE=1 if the change is intended",
-            path.display(),
-            committed.len(),
-            bytes.len(),
-            line
-        );
-    }
+    common::compare_or_regenerate(&csv_path(), bytes);
     assert!(
         bytes.len() < 3_000_000,
         "dance.csv is {} bytes",

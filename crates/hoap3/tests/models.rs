@@ -389,10 +389,12 @@ fn committed_urdf_is_what_the_generator_writes() {
     let status = std::process::Command::new("python3")
         .arg(format!("{dir}/generate_hoap3.py"))
         .arg("--check")
+        .arg("--verify-sources")
         .status()
         .expect("python3 runs");
     assert!(
         status.success(),
-        "models/hoap3.urdf differs from models/generate_hoap3.py's output"
+        "models/hoap3.urdf differs from models/generate_hoap3.py's output, or the script's S3 strings \
+         differ from models/sources/"
     );
 }

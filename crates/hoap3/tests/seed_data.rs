@@ -1,33 +1,21 @@
-//! The authors' recorded HOAP-3 trajectories (`shared/seed-data`): regeneration of the committed CSV files,
+//! The authors' recorded HOAP-3 trajectories (`data/seed-raw/`): regeneration of the committed CSV files,
 //! the spline, the encoder mapping, and sanity bounds on the converted walk and circles.
 //!
-//! The seed data are looked up at `CARGO_MANIFEST_DIR/../../../shared/seed-data` (the `shared/` directory beside
-//! the repository clone). If they are missing, the tests that need them fail, unless `RIGIDTREE_SKIP_SEED=1`.
-//! With `RIGIDTREE_REGENERATE=1` the committed files are rewritten instead of compared.
+//! The raw recordings are committed in `data/seed-raw/` (provenance in `data/README.md`), so these tests need
+//! nothing outside the repository. With `RIGIDTREE_REGENERATE=1` the committed CSV files are rewritten instead of
+//! compared.
 
 #![allow(clippy::needless_range_loop)] // index loops read better in numerical checks
+
+mod common;
 
 use hoap3::seed_data::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-fn seed_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/seed-data");
-    if dir.join("walk_m03/m03.csv").is_file() && dir.join("circles/q.csv").is_file() {
-        return Some(dir);
-    }
-    if std::env::var("RIGIDTREE_SKIP_SEED").as_deref() == Ok("1") {
-        eprintln!(
-            "seed data not found at {}: skipped (RIGIDTREE_SKIP_SEED=1)",
-            dir.display()
-        );
-        return None;
-    }
-    panic!(
-        "seed data not found at {} (expected walk_m03/m03.csv and circles/q.csv in the `shared/seed-data` \
-         directory beside the repository clone); copy it there, or set RIGIDTREE_SKIP_SEED=1 to skip",
-        dir.display()
-    );
+/// `data/seed-raw/`, the raw recordings the committed files are regenerated from.
+fn seed_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/seed-raw")
 }
 
 fn data_dir() -> PathBuf {
@@ -35,20 +23,19 @@ fn data_dir() -> PathBuf {
 }
 
 /// The 1 kHz walk and its report, computed once per test binary.
-fn walk() -> Option<&'static (JointTrajectory, WalkReport)> {
+fn walk() -> &'static (JointTrajectory, WalkReport) {
     static WALK: OnceLock<(JointTrajectory, WalkReport)> = OnceLock::new();
-    let dir = seed_dir()?;
-    Some(WALK.get_or_init(|| {
-        walk_m03_with_report(&dir.join("walk_m03/m03.csv"))
+    WALK.get_or_init(|| {
+        walk_m03_with_report(&seed_dir().join("walk_m03/m03.csv"))
             .unwrap_or_else(|e| panic!("walk conversion: {e}"))
-    }))
+    })
 }
 
 /// The raw counts of `m03.csv`, all 17902 rows.
-fn raw_walk_counts() -> Option<Vec<[i64; 23]>> {
-    let path = seed_dir()?.join("walk_m03/m03.csv");
+fn raw_walk_counts() -> Vec<[i64; 23]> {
+    let path = seed_dir().join("walk_m03/m03.csv");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Some(parse_walk_m03(&text, &path).unwrap_or_else(|e| panic!("{e}")))
+    parse_walk_m03(&text, &path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// URDF limits [deg] of the 23 whole-body joints, from the S3 URDF (`shared/hoap3/README.md` joint table).
@@ -104,46 +91,10 @@ impl Lcg {
 
 #[test]
 fn committed_seed_csvs_match_regenerated() {
-    let Some(dir) = seed_dir() else { return };
     let files =
-        generate_committed_csvs(&dir).unwrap_or_else(|e| panic!("regeneration failed: {e}"));
-    let regenerate = std::env::var("RIGIDTREE_REGENERATE").as_deref() == Ok("1");
+        generate_committed_csvs(&seed_dir()).unwrap_or_else(|e| panic!("regeneration failed: {e}"));
     for (name, bytes) in files {
-        let path = data_dir().join(name);
-        println!(
-            "{}: {} bytes, {} lines",
-            name,
-            bytes.len(),
-            bytes.iter().filter(|&&b| b == b'\n').count()
-        );
-        if regenerate {
-            std::fs::write(&path, &bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            println!("wrote {}", path.display());
-            continue;
-        }
-        let committed = std::fs::read(&path).unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (run with RIGIDTREE_REGENERATE=1 to create it)",
-                path.display()
-            )
-        });
-        if committed != bytes {
-            let a = String::from_utf8_lossy(&committed);
-            let b = String::from_utf8_lossy(&bytes);
-            let line = a
-                .lines()
-                .zip(b.lines())
-                .position(|(x, y)| x != y)
-                .map(|i| i + 1);
-            panic!(
-                "{} differs from the regenerated file ({} vs {} bytes; first differing line {:?}); \
-                 run with RIGIDTREE_REGENERATE=1 if the change is intended",
-                path.display(),
-                committed.len(),
-                bytes.len(),
-                line
-            );
-        }
+        common::compare_or_regenerate(&data_dir().join(name), &bytes);
     }
 }
 
@@ -459,9 +410,7 @@ fn csv_header_and_number_format() {
 
 #[test]
 fn walk_shape_inserted_frames_and_fits() {
-    let (Some((traj, report)), Some(raw)) = (walk(), raw_walk_counts()) else {
-        return;
-    };
+    let ((traj, report), raw) = (walk(), raw_walk_counts());
     assert_eq!(raw.len(), 17902, "m03.csv has 17902 rows at 1 ms");
     // Two rows repeat the previous one while the legs move at 18 counts/ms: inserted frames, dropped.
     assert_eq!(report.dropped_lines, vec![7673, 10234]);
@@ -514,9 +463,7 @@ fn walk_shape_inserted_frames_and_fits() {
 
 #[test]
 fn walk_smoothed_angles_stay_near_the_raw_counts() {
-    let (Some((traj, report)), Some(mut raw)) = (walk(), raw_walk_counts()) else {
-        return;
-    };
+    let ((traj, report), mut raw) = (walk(), raw_walk_counts());
     for &line in report.dropped_lines.iter().rev() {
         raw.remove(line - 1);
     }
@@ -558,9 +505,7 @@ fn walk_accelerations_match_the_100hz_keyframes() {
     // The legs' counts are 100 Hz keyframes (every 10th row once the inserted frames are dropped) linearly
     // interpolated to 1 kHz. Second differences of the keyframes (noise ~0.6 rad/s^2) give the designed peak
     // accelerations; the 25 Hz spline should reproduce them within ~10 %.
-    let (Some((traj, report)), Some(mut raw)) = (walk(), raw_walk_counts()) else {
-        return;
-    };
+    let ((traj, report), mut raw) = (walk(), raw_walk_counts());
     for &line in report.dropped_lines.iter().rev() {
         raw.remove(line - 1);
     }
@@ -596,7 +541,7 @@ fn walk_accelerations_match_the_100hz_keyframes() {
 
 #[test]
 fn walk_within_urdf_limits() {
-    let Some((traj, _)) = walk() else { return };
+    let (traj, _) = walk();
     for (j, name) in traj.joint_names.iter().enumerate() {
         let (lo, hi) = limits_deg(name);
         let mn = traj
@@ -622,7 +567,7 @@ fn walk_within_urdf_limits() {
 
 #[test]
 fn walk_velocity_and_acceleration_peaks() {
-    let Some((traj, _)) = walk() else { return };
+    let (traj, _) = walk();
     let (mut peak_qd, mut peak_qdd) = (0.0f64, 0.0f64);
     for (j, name) in traj.joint_names.iter().enumerate() {
         let pv = traj.qd.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
@@ -662,7 +607,7 @@ fn walk_velocity_and_acceleration_peaks() {
 
 #[test]
 fn circles_mapping_and_derivatives() {
-    let Some(dir) = seed_dir() else { return };
+    let dir = seed_dir();
     let traj = circles(&dir.join("circles")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(traj.len(), 50);
     assert_eq!(traj.time[49], 0.98);

@@ -8,6 +8,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read better in numerical checks
 
+mod common;
+
 use hoap3::models::{hoap3, hoap3_left, hoap3_right, joint_order};
 use hoap3::walk::{
     generate_committed_csv, walk, GaitParams, Phase, Side, WalkError, WalkResult, SOLE_HALF_EXTENTS,
@@ -656,39 +658,12 @@ fn committed_walk_csv_matches_generator() {
     let start = Instant::now();
     let bytes = generate_committed_csv().unwrap();
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/walk.csv");
-    println!(
-        "walk.csv: {} bytes, {} lines, generated in {:.2?}",
-        bytes.len(),
-        bytes.iter().filter(|&&b| b == b'\n').count(),
-        start.elapsed()
-    );
+    println!("walk.csv generated in {:.2?}", start.elapsed());
     assert!(bytes.len() < 5_000_000);
     let text = std::str::from_utf8(&bytes).unwrap();
     let header = text.lines().next().unwrap();
     assert!(header.starts_with("time,q:WAIST_R_LR_joint,") || header.starts_with("time,q:"));
     assert!(header.ends_with(",root"));
     assert_eq!(header.split(',').count(), 1 + 3 * 23 + 1);
-    if std::env::var("RIGIDTREE_REGENERATE").as_deref() == Ok("1") {
-        std::fs::write(&path, &bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        println!("wrote {}", path.display());
-        return;
-    }
-    let committed = std::fs::read(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (run with RIGIDTREE_REGENERATE=1 to create it)",
-            path.display()
-        )
-    });
-    if committed != bytes {
-        let a = String::from_utf8_lossy(&committed);
-        let line = a
-            .lines()
-            .zip(text.lines())
-            .position(|(x, y)| x != y)
-            .map_or(a.lines().count().min(text.lines().count()) + 1, |i| i + 1);
-        panic!(
-            "{} differs from the generator at line {line} (regenerate with RIGIDTREE_REGENERATE=1)",
-            path.display()
-        );
-    }
+    common::compare_or_regenerate(&path, &bytes);
 }
