@@ -1,6 +1,8 @@
 //! The `rigidtree` Python package's native module, `rigidtree._rigidtree` (built by maturin;
 //! see `crates/py/pyproject.toml`). The public Python API is re-exported by
-//! `python/rigidtree/__init__.py` and typed in `__init__.pyi`.
+//! `python/rigidtree/__init__.py`; this module's types are in `python/rigidtree/_rigidtree.pyi`
+//! (checked against the built module by `python -m mypy.stubtest rigidtree` in
+//! `scripts/test-all`).
 //!
 //! Every argument is validated here before any engine call (the engine asserts on lengths), so
 //! no Rust panic reaches Python; batches go through `spatial::batch` with the GIL released.
@@ -37,8 +39,9 @@ fn rigidtree_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
 
 /// Test and benchmark hook: with `name` (`"auto"`, `"scalar"`, `"lanes4"`, `"lanes8"`), makes
 /// every later batch call of the process use that evaluation backend of `spatial::batch`;
-/// returns the backend in use. `"scalar"` makes a batch bit-identical to a loop of single calls;
-/// the lane backends (x86-64 with AVX2 and FMA) agree with it to rounding.
+/// returns the backend in use. `"scalar"` makes every batch a loop of single calls; with the lane
+/// backends (x86-64 with AVX2 and FMA) inverse dynamics, C, G and ABA are still bit for bit that
+/// loop, while the mass matrix and CRBA forward dynamics agree with it to rounding (1e-13).
 #[pyfunction]
 #[pyo3(name = "_batch_backend", signature = (name=None))]
 fn batch_backend(name: Option<&str>) -> PyResult<&'static str> {

@@ -5,7 +5,7 @@ use crate::par::for_each_sample;
 use nalgebra::Vector3;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use spatial::batch::{self, ForwardMethod};
@@ -41,11 +41,13 @@ pub enum Step {
 /// states (shape ``(N, dof)``, any strides or memory order) and returns results of the matching
 /// shape. Inputs may be float64 or any dtype numpy converts to it without loss (bool, integers,
 /// float16/32); complex, object and string arrays are refused. A batch runs in parallel on all
-/// cores with the GIL released (the same Rust batch path as the ``rigidtree`` command line). On
-/// CPUs with AVX2 and FMA the engine evaluates a batch several states at a time in SIMD lanes,
-/// so results agree with a loop of single calls to rounding (about 1e-15 relative for inverse
-/// dynamics and the mass matrix, more for forward dynamics of ill-conditioned models) rather
-/// than bit for bit; they do not depend on the number of threads. Do not modify an input array
+/// cores with the GIL released (the same Rust batch path as the ``rigidtree`` command line) and
+/// does not depend on the number of threads. On CPUs with AVX2 and FMA the engine evaluates a
+/// batch several states at a time in SIMD lanes: inverse dynamics, ``nonlinear_effects``,
+/// ``gravity_torques`` and ABA forward dynamics are still bit for bit those of a loop of single
+/// calls; the mass matrix agrees within ``1e-13 * max|H|`` and CRBA forward dynamics within
+/// 1e-13 as a normwise backward error (the forward error that allows grows with cond(H)); every
+/// other method is bit for bit a loop of single calls. Do not modify an input array
 /// from another thread while a call that uses it is running.
 ///
 /// Errors: a wrong shape, a refused dtype, NaN or infinity raise ``ValueError`` naming the
@@ -343,18 +345,83 @@ fn limit_or(v: Option<f64>, default: f64) -> f64 {
     v.unwrap_or(default)
 }
 
-fn load_urdf(py: Python<'_>, path: &PathBuf) -> PyResult<(SpModel, String)> {
-    let imported = spatial::model::urdf::from_file_with(path, &Default::default())
-        .map_err(|e| model_error(e.to_string()))?;
+/// Reads a URDF file: a missing file is a `FileNotFoundError`, an unreadable one a
+/// `PermissionError` or `OSError` (the message names the file), text that is not UTF-8 a
+/// `ModelError`. A `path` that is URDF text itself is refused without echoing it.
+fn read_urdf_file(path: &PathBuf) -> PyResult<String> {
+    if looks_like_xml(&path.to_string_lossy()) {
+        return Err(model_error(
+            "path: looks like URDF text, not a file name: use Model.from_urdf_string(xml)",
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| {
+        let message = format!("{}: cannot read: {e}", path.display());
+        match e.kind() {
+            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
+            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
+            std::io::ErrorKind::InvalidData => model_error(message),
+            _ => PyOSError::new_err(message),
+        }
+    })
+}
+
+/// Whether `text` starts like XML (`<`, after white space and a byte-order mark).
+fn looks_like_xml(text: &str) -> bool {
+    text.trim_start_matches(|c: char| c.is_whitespace() || c == '\u{feff}')
+        .starts_with('<')
+}
+
+/// Imports URDF `text` (from `file`, if any: errors and warnings are prefixed with it); each
+/// import warning becomes a `UserWarning` pointing at the caller's line.
+fn import_urdf(py: Python<'_>, text: &str, file: Option<&str>) -> PyResult<SpModel> {
+    let imported =
+        spatial::model::urdf::from_str_with(text, &Default::default()).map_err(|mut e| {
+            e.file = file.map(str::to_string);
+            model_error(e.to_string())
+        })?;
     for w in &imported.warnings {
         let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-        let msg = std::ffi::CString::new(format!("{}: {w}", path.display()))
-            .unwrap_or_else(|_| c"URDF import warning".to_owned());
-        PyErr::warn(py, &category, &msg, 2)?;
+        let line = match file {
+            Some(f) => format!("{f}: {w}"),
+            None => w.clone(),
+        };
+        let msg = std::ffi::CString::new(line).unwrap_or_else(|_| c"URDF import warning".to_owned());
+        // Stack level 1: the Python line that called `from_urdf` (a native function has no frame).
+        PyErr::warn(py, &category, &msg, 1)?;
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| model_error(format!("{}: cannot read: {e}", path.display())))?;
-    Ok((imported.model, text))
+    Ok(imported.model)
+}
+
+/// The transformations of `from_urdf` and `from_urdf_string`, in their order: lock, root,
+/// gravity.
+fn load_steps(
+    root: Option<&Bound<'_, PyAny>>,
+    lock: Option<&Bound<'_, PyAny>>,
+    gravity: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<Step>> {
+    let root = match root.filter(|r| !r.is_none()) {
+        Some(r) => Some(convert::str_arg(r, "root")?),
+        None => None,
+    };
+    let mut steps = Vec::new();
+    if let Some(lock) = lock.filter(|l| !l.is_none()) {
+        steps.push(Step::Lock(lock_values(lock)?));
+    }
+    if let Some(root) = root {
+        steps.push(Step::Reroot(root));
+    }
+    if let Some(g) = gravity.filter(|g| !g.is_none()) {
+        steps.push(Step::Gravity(convert::gravity(g)?));
+    }
+    Ok(steps)
+}
+
+/// A model from URDF `text` with `steps` applied (pickled as that text and those steps).
+fn from_text(mut model: SpModel, text: String, steps: Vec<Step>) -> PyResult<PyModel> {
+    for step in &steps {
+        model = apply_step(&model, step)?;
+    }
+    Ok(PyModel::new(model, Some(Source::Urdf(text)), steps))
 }
 
 /// Extracts `{joint name: value}` (any mapping, or an iterable of pairs) with finite values.
@@ -450,7 +517,8 @@ impl PyModel {
     /// Loads a URDF file.
     ///
     /// Args:
-    ///     path: the URDF file (``str`` or ``os.PathLike``).
+    ///     path: the URDF file (``str`` or ``os.PathLike``); for URDF text (e.g. ROS's
+    ///         ``robot_description`` parameter) use ``from_urdf_string``.
     ///     root: if given, the link or frame to fix to the world instead of the URDF's root
     ///         (see ``reroot``).
     ///     lock: if given, ``{joint name: position}`` of joints to weld at that position (see
@@ -458,10 +526,12 @@ impl PyModel {
     ///     gravity: if given, gravity in m/s² in the final root frame; default ``(0, 0, -9.81)``.
     ///
     /// Raises:
-    ///     ModelError: the file cannot be read, or the URDF is malformed or not supported
-    ///         (floating or planar joints, several roots, non-positive inertia, ...), or a
-    ///         ``root``/``lock`` name is unknown. The message is the engine's, naming the
-    ///         element at fault.
+    ///     FileNotFoundError: there is no such file (``PermissionError``, ``OSError``: it cannot
+    ///         be read).
+    ///     ModelError: the URDF is malformed or not supported (floating or planar joints,
+    ///         several roots, non-positive inertia, ...), ``path`` is URDF text rather than a file
+    ///         name, or a ``root``/``lock`` name is unknown. The message is the engine's, naming
+    ///         the file and the element at fault.
     ///
     /// Warnings about the file (``<mimic>`` joints, inertias breaking the triangle
     /// inequality) are issued as ``UserWarning``.
@@ -474,25 +544,38 @@ impl PyModel {
         lock: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyModel> {
-        let root = match root.filter(|r| !r.is_none()) {
-            Some(r) => Some(convert::str_arg(r, "root")?),
-            None => None,
-        };
-        let (mut model, text) = load_urdf(py, &path)?;
-        let mut steps = Vec::new();
-        if let Some(lock) = lock.filter(|l| !l.is_none()) {
-            steps.push(Step::Lock(lock_values(lock)?));
+        let steps = load_steps(root, lock, gravity)?;
+        let text = read_urdf_file(&path)?;
+        let model = import_urdf(py, &text, Some(&path.display().to_string()))?;
+        from_text(model, text, steps)
+    }
+
+    /// Loads a model from URDF text (a ``str``), as ROS hands a ``robot_description`` over;
+    /// ``root``, ``lock`` and ``gravity`` as in ``from_urdf``.
+    ///
+    /// Raises:
+    ///     ModelError: the URDF is malformed or not supported, or a ``root``/``lock`` name is
+    ///         unknown (the message names the line and element, as ``from_urdf``'s without a
+    ///         file name), or ``xml`` is the name of a file rather than URDF text.
+    ///     TypeError: ``xml`` is not a ``str``.
+    #[staticmethod]
+    #[pyo3(signature = (xml, root=None, lock=None, gravity=None))]
+    fn from_urdf_string(
+        py: Python<'_>,
+        xml: &Bound<'_, PyAny>,
+        root: Option<&Bound<'_, PyAny>>,
+        lock: Option<&Bound<'_, PyAny>>,
+        gravity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyModel> {
+        let text = convert::str_arg(xml, "xml")?;
+        let steps = load_steps(root, lock, gravity)?;
+        if !looks_like_xml(&text) && text.len() < 4096 && std::path::Path::new(&text).is_file() {
+            return Err(model_error(
+                "xml: looks like a file name, not URDF text: use Model.from_urdf(path)",
+            ));
         }
-        if let Some(root) = root {
-            steps.push(Step::Reroot(root));
-        }
-        if let Some(g) = gravity.filter(|g| !g.is_none()) {
-            steps.push(Step::Gravity(convert::gravity(g)?));
-        }
-        for step in &steps {
-            model = apply_step(&model, step)?;
-        }
-        Ok(PyModel::new(model, Some(Source::Urdf(text)), steps))
+        let model = import_urdf(py, &text, None)?;
+        from_text(model, text, steps)
     }
 
     /// A built-in HOAP-3 model: ``"hoap3"`` (whole body, fixed at the waist),
@@ -521,7 +604,8 @@ impl PyModel {
     /// current root. Joints between the old and new root are reversed.
     ///
     /// Raises:
-    ///     ModelError: no such link or frame.
+    ///     ModelError: no such link or frame (the message says when the name is a joint's, or
+    ///         lists the close names).
     fn reroot(&self, link: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let step = Step::Reroot(convert::str_arg(link, "link")?);
         Ok(self.derived(apply_step(&self.model, &step)?, step))
@@ -532,7 +616,8 @@ impl PyModel {
     /// child links become frames of the parent body.
     ///
     /// Raises:
-    ///     ModelError: unknown joint name.
+    ///     ModelError: unknown joint name (the message says when the name is a link's, or lists
+    ///         the close joint names).
     ///     ValueError: a position is not a finite number.
     fn lock(&self, positions: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let step = Step::Lock(lock_values(positions)?);
@@ -1185,6 +1270,26 @@ impl PyModel {
             self.model.dof(),
             self.model.total_mass()
         )
+    }
+
+    /// Two models are equal when their content is: the same tree, joints, inertias, limits,
+    /// frames and gravity, whatever their history (a model equals its unpickled copy, and a
+    /// URDF loaded twice gives equal models).
+    /// (Another type compares unequal: pyo3 returns ``NotImplemented`` for it.)
+    fn __eq__(&self, other: &Bound<'_, PyModel>) -> bool {
+        *self.model == *other.get().model
+    }
+
+    /// Consistent with ``==``: a hash of the root, the joint names and the masses.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.model.root_name().hash(&mut h);
+        for b in self.model.bodies() {
+            b.joint_name.hash(&mut h);
+            (b.inertia.mass + 0.0).to_bits().hash(&mut h); // -0 hashes as 0
+        }
+        h.finish()
     }
 
     /// Models are immutable: a copy is the model itself.

@@ -1,7 +1,7 @@
 """Issue 9: pickled models and rigidtree.dask on a local multi-process Dask cluster.
 
 The pickle test needs only rigidtree; the others skip unless dask[dataframe], distributed,
-pandas and pyarrow are installed (``pip install "rigidtree[dask]"``).
+pandas and pyarrow are installed (``pip install "./crates/py[dask]"``).
 """
 
 from __future__ import annotations
@@ -265,4 +265,4 @@ def test_import_error_names_the_extra():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert 'pip install "rigidtree[dask]"' in out.stdout
+    assert 'pip install "./crates/py[dask]"' in out.stdout

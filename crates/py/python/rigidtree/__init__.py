@@ -1,7 +1,8 @@
 """rigidtree: rigid-body tree dynamics (RNEA, CRBA, ABA) from a Rust engine.
 
 The main class is :class:`Model`, an immutable kinematic tree fixed to the world at its root
-link, loaded from URDF (``Model.from_urdf``) or built in (``Model.builtin("hoap3-right")``).
+link, loaded from a URDF file (``Model.from_urdf``) or text (``Model.from_urdf_string``), or
+built in (``Model.builtin("hoap3-right")``).
 The algorithms are its methods::
 
     import numpy as np
@@ -24,7 +25,8 @@ Errors: ``ValueError`` for a wrong shape, dtype, NaN or infinity (naming the arg
 :class:`ModelError` for a bad model description or an unknown name; :class:`DynamicsError` for a
 singular joint-space inertia in forward dynamics or a result that is not finite (inputs so large
 that the computation overflows); :class:`TrajectoryError` for a malformed trajectory CSV file.
-All three are ``ValueError`` subclasses. Every class of bad input and its exact message:
+All three are ``ValueError`` subclasses. A missing URDF or trajectory file raises
+``FileNotFoundError``. Every class of bad input and its exact message:
 ``docs/ERRORS.md`` in the repository.
 
 Trajectory files (the CSV format of the ``rigidtree`` command line) are read and written by
@@ -39,10 +41,16 @@ The HOAP-3 models and the paper's generators (``walk``, ``dance``) are in the su
 
 from __future__ import annotations
 
-import os
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Union
+import os as _os
+from collections.abc import Iterable as _Iterable
+from collections.abc import Mapping as _Mapping
+from collections.abc import Sequence as _Sequence
+from typing import TYPE_CHECKING as _TYPE_CHECKING
+from typing import Optional as _Optional
+from typing import Any as _Any
+from typing import Union as _Union
 
-import numpy as np
+import numpy as _np
 
 from ._rigidtree import (
     DynamicsError,
@@ -53,6 +61,9 @@ from ._rigidtree import (
     _read_trajectory,
     _write_trajectory,
 )
+
+if _TYPE_CHECKING:
+    import numpy.typing as _npt
 
 __all__ = [
     "Model",
@@ -85,13 +96,13 @@ class Trajectory:
 
     def __init__(
         self,
-        columns: Sequence[str],
-        data: "np.typing.ArrayLike",
-        time: Optional["np.typing.ArrayLike"] = None,
-        root: Optional[Sequence[str]] = None,
+        columns: _Sequence[str],
+        data: _npt.ArrayLike,
+        time: _Optional[_npt.ArrayLike] = None,
+        root: _Optional[_Sequence[str]] = None,
     ) -> None:
-        self.columns: List[str] = [str(c) for c in columns]
-        arr = np.asarray(data, dtype=np.float64)
+        self.columns: list[str] = [str(c) for c in columns]
+        arr = _np.asarray(data, dtype=_np.float64)
         if arr.ndim == 1 and arr.size == 0:
             arr = arr.reshape(0, len(self.columns))
         if arr.ndim != 2 or arr.shape[1] != len(self.columns):
@@ -99,16 +110,16 @@ class Trajectory:
                 f"data: expected shape (N, {len(self.columns)}) (one column per name in "
                 f"columns), got {arr.shape}"
             )
-        self.data: np.ndarray = arr
-        self.time: Optional[np.ndarray] = (
-            None if time is None else np.asarray(time, dtype=np.float64)
+        self.data: _np.ndarray = arr
+        self.time: _Optional[_np.ndarray] = (
+            None if time is None else _np.asarray(time, dtype=_np.float64)
         )
         if self.time is not None and self.time.shape != (arr.shape[0],):
             raise ValueError(
                 f"time: expected shape ({arr.shape[0]},) (one per row of data), "
                 f"got {self.time.shape}"
             )
-        self.root: Optional[List[str]] = None if root is None else [str(r) for r in root]
+        self.root: _Optional[list[str]] = None if root is None else [str(r) for r in root]
         if self.root is not None and len(self.root) != arr.shape[0]:
             raise ValueError(
                 f"root: expected {arr.shape[0]} names (one per row of data), got {len(self.root)}"
@@ -117,10 +128,10 @@ class Trajectory:
     @classmethod
     def from_quantities(
         cls,
-        joints: Union[Sequence[str], Model],
-        time: Optional["np.typing.ArrayLike"] = None,
-        root: Optional[Sequence[str]] = None,
-        **quantities: "np.typing.ArrayLike",
+        joints: _Union[_Sequence[str], Model],
+        time: _Optional[_npt.ArrayLike] = None,
+        root: _Optional[_Sequence[str]] = None,
+        **quantities: _npt.ArrayLike,
     ) -> "Trajectory":
         """Builds a trajectory from per-joint arrays.
 
@@ -136,11 +147,11 @@ class Trajectory:
             ``Trajectory.from_quantities(model, time=t, q=Q, qd=QD, qdd=QDD)``
         """
         names = list(joints.joint_names if isinstance(joints, Model) else joints)
-        columns: List[str] = []
+        columns: list[str] = []
         blocks = []
         rows = None
         for quantity, values in quantities.items():
-            arr = np.asarray(values, dtype=np.float64)
+            arr = _np.asarray(values, dtype=_np.float64)
             if arr.ndim != 2 or arr.shape[1] != len(names):
                 raise ValueError(
                     f"{quantity}: expected shape (N, {len(names)}), got {arr.shape}"
@@ -151,8 +162,8 @@ class Trajectory:
             columns.extend(f"{quantity}:{j}" for j in names)
             blocks.append(arr)
         if rows is None:
-            rows = 0 if time is None else len(np.asarray(time))
-        data = np.hstack(blocks) if blocks else np.zeros((rows, 0))
+            rows = 0 if time is None else len(_np.asarray(time))
+        data = _np.hstack(blocks) if blocks else _np.zeros((rows, 0))
         return cls(columns, data, time=time, root=root)
 
     def __len__(self) -> int:
@@ -166,7 +177,7 @@ class Trajectory:
             f"root={'yes' if self.root is not None else 'no'})"
         )
 
-    def column(self, name: str) -> np.ndarray:
+    def column(self, name: str) -> _np.ndarray:
         """The numeric column ``name``, shape ``(N,)`` (a copy).
 
         Raises:
@@ -178,7 +189,7 @@ class Trajectory:
             raise KeyError(f"no column named {name!r}") from None
         return self.data[:, k].copy()
 
-    def values(self, quantity: str, joints: Union[Iterable[str], Model]) -> np.ndarray:
+    def values(self, quantity: str, joints: _Union[_Iterable[str], Model]) -> _np.ndarray:
         """The columns ``"<quantity>:<joint>"`` for every joint, shape ``(N, len(joints))``.
 
         Args:
@@ -196,14 +207,14 @@ class Trajectory:
         missing = [c for c in wanted if c not in index]
         if missing:
             raise KeyError("missing columns " + ", ".join(repr(c) for c in missing))
-        return np.ascontiguousarray(self.data[:, [index[c] for c in wanted]])
+        return _np.ascontiguousarray(self.data[:, [index[c] for c in wanted]])
 
-    def to_dict(self) -> Dict[str, object]:
+    def to_dict(self) -> dict[str, object]:
         """``{"time": ..., "root": ..., "columns": ..., "data": ...}``."""
         return {"time": self.time, "root": self.root, "columns": self.columns, "data": self.data}
 
 
-def read_trajectory(path: Union[str, "os.PathLike[str]"]) -> Trajectory:
+def read_trajectory(path: _Union[str, "_os.PathLike[str]"]) -> Trajectory:
     """Reads a trajectory CSV file (the ``rigidtree`` command line's format) into memory.
 
     The file needs a header row; ``time`` and ``root`` columns are optional; every other column
@@ -213,13 +224,13 @@ def read_trajectory(path: Union[str, "os.PathLike[str]"]) -> Trajectory:
         TrajectoryError: the file breaks the format (the message names file, line and column).
         FileNotFoundError, OSError: the file cannot be read.
     """
-    time, root, columns, data = _read_trajectory(os.fspath(path))
+    time, root, columns, data = _read_trajectory(_os.fspath(path))
     return Trajectory(columns, data, time=time, root=root)
 
 
 def write_trajectory(
-    path: Union[str, "os.PathLike[str]"],
-    trajectory: Union[Trajectory, Mapping[str, object]],
+    path: _Union[str, "_os.PathLike[str]"],
+    trajectory: _Union[Trajectory, _Mapping[str, object]],
 ) -> None:
     """Writes a trajectory CSV file atomically (a failed write leaves no file).
 
@@ -238,17 +249,23 @@ def write_trajectory(
         OSError: the file cannot be written.
     """
     if not isinstance(trajectory, Trajectory):
-        if not isinstance(trajectory, Mapping):
+        if not isinstance(trajectory, _Mapping):
             raise TypeError("trajectory: expected a Trajectory or a mapping")
+        fields: _Mapping[str, _Any] = trajectory
         trajectory = Trajectory(
-            trajectory["columns"],  # type: ignore[arg-type]
-            trajectory["data"],  # type: ignore[arg-type]
-            time=trajectory.get("time"),  # type: ignore[arg-type]
-            root=trajectory.get("root"),  # type: ignore[arg-type]
+            fields["columns"],
+            fields["data"],
+            time=fields.get("time"),
+            root=fields.get("root"),
         )
     _write_trajectory(
-        os.fspath(path), trajectory.time, trajectory.root, trajectory.columns, trajectory.data
+        _os.fspath(path), trajectory.time, trajectory.root, trajectory.columns, trajectory.data
     )
 
 
 from . import hoap3  # noqa: E402  (the submodule needs Model defined above)
+
+
+def __dir__() -> list[str]:
+    """``dir(rigidtree)``: the public API only (``__all__``), not the helpers it imports."""
+    return sorted(__all__)

@@ -1,6 +1,6 @@
 """Trajectory dynamics on Dask DataFrames: many trajectory files, one cluster.
 
-Optional: ``pip install "rigidtree[dask]"`` (Dask with its DataFrame support, ``distributed``,
+Optional: ``pip install "./crates/py[dask]"`` (Dask with its DataFrame support, ``distributed``,
 pandas and pyarrow). Dask is imported when a function of this module is first called, so
 ``import rigidtree.dask`` works without it and the call raises an :class:`ImportError` that says
 what to install.
@@ -37,11 +37,15 @@ partition ends may differ in the last bits (normwise backward error within 1e-13
 from __future__ import annotations
 
 import glob as _glob
-import os
-import pickle
-from typing import Any, Iterable, List, Optional, Sequence, Union
+import os as _os
+import pickle as _pickle
+from collections.abc import Iterable as _Iterable
+from collections.abc import Sequence as _Sequence
+from typing import Any as _Any
+from typing import Optional as _Optional
+from typing import Union as _Union
 
-import numpy as np
+import numpy as _np
 
 from . import Model, read_trajectory
 
@@ -54,11 +58,11 @@ __all__ = [
 ]
 
 _INSTALL_HINT = (
-    'rigidtree.dask needs Dask: pip install "rigidtree[dask]" '
+    'rigidtree.dask needs Dask: pip install "./crates/py[dask]" '
     '(or: pip install "dask[dataframe]" distributed pandas pyarrow)'
 )
 
-_Paths = Union[str, "os.PathLike[str]", Iterable[Union[str, "os.PathLike[str]"]]]
+_Paths = _Union[str, "_os.PathLike[str]", _Iterable[_Union[str, "_os.PathLike[str]"]]]
 
 
 def _dask():
@@ -76,7 +80,7 @@ def _dask():
 # Reading and writing
 
 
-def trajectory_frame(trajectory, trajectory_id: Optional[str] = None, id_column: str = "trajectory"):
+def trajectory_frame(trajectory, trajectory_id: _Optional[str] = None, id_column: str = "trajectory"):
     """A :class:`rigidtree.Trajectory` as a pandas DataFrame with the file's column names.
 
     Columns: ``time`` and ``root`` (when present), the numeric columns in file order, then
@@ -96,13 +100,13 @@ def trajectory_frame(trajectory, trajectory_id: Optional[str] = None, id_column:
     return frame
 
 
-def _expand(paths: _Paths) -> List[str]:
-    if isinstance(paths, (str, os.PathLike)):
-        p = os.fspath(paths)
-        if os.path.isdir(p):
+def _expand(paths: _Paths) -> list[str]:
+    if isinstance(paths, (str, _os.PathLike)):
+        p = _os.fspath(paths)
+        if _os.path.isdir(p):
             found = sorted(
-                os.path.join(p, f)
-                for f in os.listdir(p)
+                _os.path.join(p, f)
+                for f in _os.listdir(p)
                 if f.endswith((".csv", ".parquet", ".pq"))
             )
         elif _glob.has_magic(p):
@@ -110,14 +114,14 @@ def _expand(paths: _Paths) -> List[str]:
         else:
             found = [p]
     else:
-        found = [os.fspath(p) for p in paths]
+        found = [_os.fspath(p) for p in paths]
     if not found:
-        raise FileNotFoundError(f"no trajectory files match {os.fspath(paths)!r}"
-                                if isinstance(paths, (str, os.PathLike)) else "no trajectory files given")
+        raise FileNotFoundError(f"no trajectory files match {_os.fspath(paths)!r}"
+                                if isinstance(paths, (str, _os.PathLike)) else "no trajectory files given")
     return found
 
 
-def _file_format(path: str, fmt: Optional[str]) -> str:
+def _file_format(path: str, fmt: _Optional[str]) -> str:
     if fmt is not None:
         if fmt not in ("csv", "parquet"):
             raise ValueError(f"format: expected 'csv', 'parquet' or None, got {fmt!r}")
@@ -125,10 +129,10 @@ def _file_format(path: str, fmt: Optional[str]) -> str:
     return "parquet" if path.endswith((".parquet", ".pq")) else "csv"
 
 
-def _read_one(path: str, fmt: Optional[str], id_column: Optional[str], expected):
+def _read_one(path: str, fmt: _Optional[str], id_column: _Optional[str], expected):
     """One trajectory file as a pandas frame (a task of ``read_trajectories``)."""
     _, _, pd = _dask()
-    stem = os.path.splitext(os.path.basename(path))[0]
+    stem = _os.path.splitext(_os.path.basename(path))[0]
     if _file_format(path, fmt) == "parquet":
         frame = pd.read_parquet(path)
         frame = frame.reset_index(drop=True)
@@ -151,8 +155,8 @@ def _read_one(path: str, fmt: Optional[str], id_column: Optional[str], expected)
 
 def read_trajectories(
     paths: _Paths,
-    id_column: Optional[str] = "trajectory",
-    format: Optional[str] = None,
+    id_column: _Optional[str] = "trajectory",
+    format: _Optional[str] = None,
 ):
     """Reads many trajectory files into one Dask DataFrame, one partition per file.
 
@@ -186,7 +190,7 @@ def read_trajectories(
     )
 
 
-def write_parquet(df, directory: Union[str, "os.PathLike[str]"], **kwargs: Any) -> List[str]:
+def write_parquet(df, directory: _Union[str, "_os.PathLike[str]"], **kwargs: _Any) -> list[str]:
     """Writes a Dask DataFrame as Parquet, one file per partition, and returns the file paths.
 
     Files are ``<directory>/part-00000.parquet``, ``part-00001.parquet``, ... in partition
@@ -195,11 +199,11 @@ def write_parquet(df, directory: Union[str, "os.PathLike[str]"], **kwargs: Any) 
     with :func:`read_trajectories` (the id column, when present, is kept).
     """
     _dask()
-    directory = os.fspath(directory)
+    directory = _os.fspath(directory)
     kwargs.setdefault("write_index", False)
     kwargs.setdefault("name_function", lambda i: f"part-{i:05d}.parquet")
     df.to_parquet(directory, **kwargs)
-    return [os.path.join(directory, kwargs["name_function"](i)) for i in range(df.npartitions)]
+    return [_os.path.join(directory, kwargs["name_function"](i)) for i in range(df.npartitions)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -210,12 +214,12 @@ def _model_key(model):
     """The model as one delayed graph key (a Delayed or distributed Future is used as it is)."""
     dask, _, _ = _dask()
     if isinstance(model, Model):
-        token = dask.base.tokenize(pickle.dumps(model))
+        token = dask.base.tokenize(_pickle.dumps(model))
         return dask.delayed(model, name=f"rigidtree-model-{token}", pure=True)
     return model
 
 
-def _passthrough(df, id_column: Optional[str], passthrough: Optional[Sequence[str]]) -> List[str]:
+def _passthrough(df, id_column: _Optional[str], passthrough: _Optional[_Sequence[str]]) -> list[str]:
     if passthrough is not None:
         missing = [c for c in passthrough if c not in df.columns]
         if missing:
@@ -224,27 +228,27 @@ def _passthrough(df, id_column: Optional[str], passthrough: Optional[Sequence[st
     return [c for c in ("time", "root", id_column) if c is not None and c in df.columns]
 
 
-def _check_columns(df, quantities: Sequence[str], joints: Sequence[str]) -> None:
+def _check_columns(df, quantities: _Sequence[str], joints: _Sequence[str]) -> None:
     have = set(df.columns)
     missing = [f"{q}:{j}" for q in quantities for j in joints if f"{q}:{j}" not in have]
     if missing:
         raise KeyError("missing columns " + ", ".join(map(repr, missing)))
 
 
-def _gather(frame, quantity: str, joints: Sequence[str]) -> np.ndarray:
+def _gather(frame, quantity: str, joints: _Sequence[str]) -> _np.ndarray:
     cols = [f"{quantity}:{j}" for j in joints]
-    return np.ascontiguousarray(frame[cols].to_numpy(dtype=np.float64))
+    return _np.ascontiguousarray(frame[cols].to_numpy(dtype=_np.float64))
 
 
-def _apply(frame, model, method: str, inputs: Sequence[str], output: str,
-           joints: Sequence[str], passthrough: Sequence[str], kwargs: dict):
+def _apply(frame, model, method: str, inputs: _Sequence[str], output: str,
+           joints: _Sequence[str], passthrough: _Sequence[str], kwargs: dict):
     """One partition: one batched model call (a task of inverse/forward_dynamics)."""
     _, _, pd = _dask()
     args = [_gather(frame, q, joints) for q in inputs]
     if len(frame):
         values = getattr(model, method)(*args, **kwargs)
     else:
-        values = np.zeros((0, len(joints)))
+        values = _np.zeros((0, len(joints)))
     out = pd.DataFrame({c: frame[c] for c in passthrough}, index=frame.index)
     result = pd.DataFrame(values, columns=[f"{output}:{j}" for j in joints], index=frame.index)
     return pd.concat([out, result], axis=1)
@@ -261,7 +265,7 @@ def _run(df, model, method, inputs, output, id_column, passthrough, kwargs):
         [
             df._meta[keep],
             pd.DataFrame(
-                {f"{output}:{j}": pd.Series([], dtype=np.float64) for j in joints},
+                {f"{output}:{j}": pd.Series([], dtype=_np.float64) for j in joints},
                 index=df._meta.index,
             ),
         ],
@@ -284,8 +288,8 @@ def _run(df, model, method, inputs, output, id_column, passthrough, kwargs):
 def inverse_dynamics(
     df,
     model: Model,
-    id_column: Optional[str] = "trajectory",
-    passthrough: Optional[Sequence[str]] = None,
+    id_column: _Optional[str] = "trajectory",
+    passthrough: _Optional[_Sequence[str]] = None,
 ):
     """RNEA on every row of a Dask DataFrame: columns ``q:``, ``qd:``, ``qdd:<joint>`` → ``tau:``.
 
@@ -312,8 +316,8 @@ def forward_dynamics(
     df,
     model: Model,
     method: str = "aba",
-    id_column: Optional[str] = "trajectory",
-    passthrough: Optional[Sequence[str]] = None,
+    id_column: _Optional[str] = "trajectory",
+    passthrough: _Optional[_Sequence[str]] = None,
 ):
     """Forward dynamics on every row: columns ``q:``, ``qd:``, ``tau:<joint>`` → ``qdd:<joint>``.
 
@@ -325,3 +329,8 @@ def forward_dynamics(
         raise ValueError(f"method: expected 'aba' or 'crba', got {method!r}")
     return _run(df, model, "forward_dynamics", ("q", "qd", "tau"), "qdd", id_column,
                 passthrough, {"method": method})
+
+
+def __dir__() -> list[str]:
+    """``dir(rigidtree.dask)``: the public API only (``__all__``)."""
+    return sorted(__all__)

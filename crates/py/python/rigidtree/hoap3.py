@@ -17,17 +17,19 @@ Both return a :class:`Motion`, whose ``q``, ``qd``, ``qdd`` feed ``Model`` metho
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any as _Any
+from typing import Optional as _Optional
 
-import numpy as np
+import numpy as _np
 
-from . import Model, Trajectory  # bound in __init__ before this submodule is imported
-from . import _rigidtree  # type: ignore  # the native module has no stub of its own
+from . import _rigidtree
+from ._rigidtree import Model
+from . import Trajectory  # bound in __init__ before this submodule is imported
 
 __all__ = ["MODELS", "model", "Motion", "walk", "dance", "walk_defaults", "dance_defaults"]
 
 #: The names accepted by :func:`model` and ``Model.builtin``.
-MODELS: Tuple[str, ...] = ("hoap3", "hoap3-upper", "hoap3-right", "hoap3-left")
+MODELS: tuple[str, ...] = ("hoap3", "hoap3-upper", "hoap3-right", "hoap3-left")
 
 
 def model(name: str = "hoap3") -> Model:
@@ -56,15 +58,15 @@ class Motion:
 
     __slots__ = ("joint_names", "time", "q", "qd", "qdd", "root", "diagnostics")
 
-    def __init__(self, raw: Dict[str, Any]) -> None:
+    def __init__(self, raw: dict[str, _Any]) -> None:
         raw = dict(raw)
-        self.joint_names: List[str] = list(raw.pop("joint_names"))
-        self.time: np.ndarray = raw.pop("time")
-        self.q: np.ndarray = raw.pop("q")
-        self.qd: np.ndarray = raw.pop("qd")
-        self.qdd: np.ndarray = raw.pop("qdd")
-        self.root: Optional[List[str]] = raw.pop("root")
-        self.diagnostics: Dict[str, Any] = raw
+        self.joint_names: list[str] = list(raw.pop("joint_names"))
+        self.time: _np.ndarray = raw.pop("time")
+        self.q: _np.ndarray = raw.pop("q")
+        self.qd: _np.ndarray = raw.pop("qd")
+        self.qdd: _np.ndarray = raw.pop("qdd")
+        self.root: _Optional[list[str]] = raw.pop("root")
+        self.diagnostics: dict[str, _Any] = raw
 
     def __len__(self) -> int:
         """The number of samples ``N``."""
@@ -91,12 +93,12 @@ class Motion:
         )
 
 
-def walk_defaults() -> Dict[str, Any]:
+def walk_defaults() -> dict[str, _Any]:
     """The default :func:`walk` parameters (the paper's gait on HOAP-3)."""
     return dict(_rigidtree._walk_defaults())
 
 
-def walk(**params: Any) -> Motion:
+def walk(**params: _Any) -> Motion:
     """Generates the paper's walk: footsteps → ZMP reference → preview-control CoM → whole-body
     IK → q, q̇, q̈ of the 23 joints of ``Model.builtin("hoap3-right")`` (its joint order), with
     the support sole as ``root`` per sample. For the dynamics of a sample whose root is
@@ -119,12 +121,12 @@ def walk(**params: Any) -> Motion:
     return Motion(_rigidtree._walk(params))
 
 
-def dance_defaults() -> Dict[str, Any]:
+def dance_defaults() -> dict[str, _Any]:
     """The default :func:`dance` parameters."""
     return dict(_rigidtree._dance_defaults())
 
 
-def dance(**params: Any) -> Motion:
+def dance(**params: _Any) -> Motion:
     """Generates the upper-body dance: 12 hand-target primitives through the paper's
     null-space arm IK, q, q̇, q̈ of the 8 joints of ``Model.builtin("hoap3-upper")`` (right arm,
     then left arm).
@@ -141,3 +143,8 @@ def dance(**params: Any) -> Motion:
         ValueError: an unknown or out-of-range parameter, or an IK failure, with the reason.
     """
     return Motion(_rigidtree._dance(params))
+
+
+def __dir__() -> list[str]:
+    """``dir(rigidtree.hoap3)``: the public API only (``__all__``)."""
+    return sorted(__all__)

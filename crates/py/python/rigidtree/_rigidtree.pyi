@@ -1,0 +1,165 @@
+"""Types of rigidtree's native module (built from crates/py/src by maturin).
+
+The public names are re-exported by ``rigidtree``; the underscore functions are the native
+halves of ``rigidtree.read_trajectory``, ``rigidtree.write_trajectory`` and the generators of
+``rigidtree.hoap3``. ``python -m mypy.stubtest rigidtree`` checks this file against the built
+module.
+"""
+
+import os
+from collections.abc import Mapping
+from typing import Any, Literal, Optional, Union, final, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Array = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+_Path = Union[str, os.PathLike[str]]
+_Backend = Literal["auto", "scalar", "lanes4", "lanes8"]
+
+class ModelError(ValueError):
+    """A model description or transformation is invalid (bad URDF, unknown name)."""
+
+class DynamicsError(ValueError):
+    """Singular joint-space inertia in forward dynamics, a result that is not finite (the
+    inputs are too large), or no ZMP."""
+
+    joint: Optional[str]
+    sample: Optional[int]
+
+class TrajectoryError(ValueError):
+    """A trajectory CSV file breaks the format."""
+
+@final
+class Model:
+    """An immutable rigid-body tree fixed to the world at its root link."""
+
+    @staticmethod
+    def from_urdf(
+        path: _Path,
+        root: Optional[str] = None,
+        lock: Optional[Mapping[str, float]] = None,
+        gravity: Optional[_ArrayLike] = None,
+    ) -> Model: ...
+    @staticmethod
+    def from_urdf_string(
+        xml: str,
+        root: Optional[str] = None,
+        lock: Optional[Mapping[str, float]] = None,
+        gravity: Optional[_ArrayLike] = None,
+    ) -> Model: ...
+    @staticmethod
+    def builtin(name: str) -> Model: ...
+    @staticmethod
+    def builtin_names() -> list[str]: ...
+    def reroot(self, link: str) -> Model: ...
+    def lock(self, positions: Mapping[str, float]) -> Model: ...
+    def with_gravity(self, gravity: _ArrayLike) -> Model: ...
+    def to_urdf(self, robot_name: str = "rigidtree") -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def nbodies(self) -> int: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def link_names(self) -> list[str]: ...
+    @property
+    def frame_names(self) -> list[str]: ...
+    @property
+    def root(self) -> str: ...
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def gravity(self) -> _Array: ...
+    @property
+    def joint_limits(self) -> dict[str, tuple[float, float]]: ...
+    @property
+    def position_limits(self) -> _Array: ...
+    @property
+    def velocity_limits(self) -> _Array: ...
+    @property
+    def effort_limits(self) -> _Array: ...
+    def joint_index(self, name: str) -> int: ...
+    def inverse_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
+    ) -> _Array: ...
+    def rnea(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
+    ) -> _Array: ...
+    def mass_matrix(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array: ...
+    def crba(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array: ...
+    def nonlinear_effects(
+        self, q: _ArrayLike, qd: _ArrayLike, *, out: Optional[_Array] = None
+    ) -> _Array: ...
+    def gravity_torques(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array: ...
+    def forward_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        method: Literal["aba", "crba"] = "aba",
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
+    ) -> _Array: ...
+    def aba(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        f_ext: Optional[_ArrayLike] = None,
+        *,
+        out: Optional[_Array] = None,
+    ) -> _Array: ...
+    @overload
+    def forward_kinematics(self, q: _ArrayLike, frame: None = None) -> dict[str, _Array]: ...
+    @overload
+    def forward_kinematics(self, q: _ArrayLike, frame: str) -> _Array: ...
+    def center_of_mass(self, q: _ArrayLike) -> _Array: ...
+    def zmp(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        origin: Optional[_ArrayLike] = None,
+        normal: Optional[_ArrayLike] = None,
+    ) -> _Array: ...
+    def support_wrench(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _Array: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __copy__(self) -> Model: ...
+    def __deepcopy__(self, memo: object) -> Model: ...
+    def __reduce__(self) -> tuple[Any, tuple[str, str, list[tuple[str, Any]]]]: ...
+
+def _model_from_recipe(kind: str, payload: str, steps: list[tuple[str, Any]]) -> Model: ...
+def _read_trajectory(
+    path: _Path,
+) -> tuple[Optional[_Array], Optional[list[str]], list[str], _Array]: ...
+def _write_trajectory(
+    path: _Path,
+    time: Optional[_ArrayLike],
+    root: Optional[list[str]],
+    columns: list[str],
+    data: _ArrayLike,
+) -> None: ...
+def _walk(params: dict[str, Any]) -> dict[str, Any]: ...
+def _walk_defaults() -> dict[str, Any]: ...
+def _dance(params: dict[str, Any]) -> dict[str, Any]: ...
+def _dance_defaults() -> dict[str, Any]: ...
+def _batch_backend(name: Optional[_Backend] = None) -> _Backend: ...
