@@ -385,7 +385,8 @@ fn import_urdf(py: Python<'_>, text: &str, file: Option<&str>) -> PyResult<SpMod
             Some(f) => format!("{f}: {w}"),
             None => w.clone(),
         };
-        let msg = std::ffi::CString::new(line).unwrap_or_else(|_| c"URDF import warning".to_owned());
+        let msg =
+            std::ffi::CString::new(line).unwrap_or_else(|_| c"URDF import warning".to_owned());
         // Stack level 1: the Python line that called `from_urdf` (a native function has no frame).
         PyErr::warn(py, &category, &msg, 1)?;
     }

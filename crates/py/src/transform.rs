@@ -16,7 +16,7 @@ pub fn reroot(model: &Model, link: &str) -> PyResult<Model> {
                      {:?}",
                     model.bodies()[i].name
                 ),
-                None => close_names_hint(link, &link_and_frame_names(model)),
+                None => close_names_hint(link, &link_and_frame_names(model), "links and frames"),
             };
             model_error(format!(
                 "reroot({link:?}): no link or frame named {link:?}{hint}"
@@ -38,10 +38,12 @@ pub fn lock(model: &Model, values: &[(String, f64)]) -> PyResult<Model> {
                     ": that is a link; lock takes joint names, e.g. the joint that moves it, {:?}",
                     model.bodies()[i].joint_name
                 ),
-                Some(_) => ": that is a link or frame no joint moves; lock takes joint names".into(),
+                Some(_) => {
+                    ": that is a link or frame no joint moves; lock takes joint names".into()
+                }
                 None => {
                     let joints: Vec<&str> = model.joint_names().collect();
-                    close_names_hint(&name, &joints)
+                    close_names_hint(&name, &joints, "joints")
                 }
             };
             model_error(format!("lock: no joint named {name:?}{hint}"))
@@ -59,9 +61,9 @@ fn link_and_frame_names(model: &Model) -> Vec<&str> {
 }
 
 /// ` (close: "a", "b")` with the candidates within a small edit distance of `name` (at most
-/// five, closest first), or, when none is close, ` (names: …)` with all of them if there are at
+/// five, closest first), or, when none is close, ` (<what>: …)` with all of them if there are at
 /// most twelve, else the empty string.
-fn close_names_hint(name: &str, candidates: &[&str]) -> String {
+fn close_names_hint(name: &str, candidates: &[&str], what: &str) -> String {
     let close = close_names(name, candidates);
     let quoted = |names: &[&str]| {
         names
@@ -73,7 +75,7 @@ fn close_names_hint(name: &str, candidates: &[&str]) -> String {
     if !close.is_empty() {
         format!(" (close: {})", quoted(&close))
     } else if candidates.len() <= 12 {
-        format!(" (names: {})", quoted(candidates))
+        format!(" ({what}: {})", quoted(candidates))
     } else {
         String::new()
     }

@@ -69,6 +69,23 @@ def test_batch_matches_loop_with_default_backend(model, states, name):
     np.testing.assert_array_equal(fn(*args), batch)  # deterministic
 
 
+#: Computed by the lanes in the scalar algorithms' order of operations: bit for bit single calls.
+BIT_IDENTICAL_WITH_LANES = ["rnea", "inverse_dynamics", "nonlinear_effects", "gravity_torques", "aba"]
+
+
+@pytest.mark.parametrize("name", BIT_IDENTICAL_WITH_LANES)
+@pytest.mark.parametrize("n", [300, 1000])
+def test_default_backend_is_bit_identical_for_rnea_c_g_aba(model, name, n):
+    """What the docs promise: with the default backend (lanes where the CPU has AVX2 + FMA),
+    inverse dynamics, C, G and ABA batches equal a loop of single calls bit for bit (1000
+    states: past the single-thread threshold, so the parallel blocks are covered too)."""
+    from conftest import random_states
+
+    fn, nargs = METHODS[name](model)
+    args = random_states(model, n, seed=n)[:nargs]
+    np.testing.assert_array_equal(fn(*args), single_loop(fn, *args))
+
+
 def test_batch_backend_hook():
     assert _rigidtree._batch_backend() in {"scalar", "lanes4", "lanes8"}
     with pytest.raises(ValueError, match="backend"):

@@ -4,7 +4,7 @@
 //! See the [module overview](super) for the equations and the parameter choices.
 use super::footsteps::{FootstepPlan, Phase, Side, Timeline};
 use super::leg_ik::{IkFailure, WholeBodyIk};
-use super::preview::{PreviewController, PreviewError, PreviewParams};
+use super::preview::{CartTrajectoryXY, PreviewController, PreviewError, PreviewParams};
 use crate::models::{hoap3_left, hoap3_right, joint_order, BuiltinError, LEFT_ARM, RIGHT_ARM};
 use crate::spline::{SplineError, UniformCubicSpline};
 use crate::trajectory::JointTrajectory;
@@ -329,40 +329,136 @@ fn rate_of(dt: f64) -> f64 {
     }
 }
 
-/// Generates the walk (see the module overview).
+/// Generates the walk (see the module overview): footsteps, then each stage below in turn.
 pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
     let timeline = validate(params)?;
-    let dt = params.dt;
-    let rate = rate_of(dt);
-    let time = |k: usize| k as f64 / rate;
+    let rate = rate_of(params.dt);
     let plan = FootstepPlan::new(
         params.steps,
         params.step_length,
         params.step_width,
         params.swing_height,
         params.first_swing,
-        dt,
+        params.dt,
         timeline,
     );
     let n = plan.len;
+    let (zmp_reference, cart) = preview_com(params, &plan)?;
+    let mut ik = WholeBodyIk::new()?;
+    let postures = solve_postures(params, &plan, &cart, rate, &mut ik)?;
+    let right = hoap3_right()?;
+    let left = hoap3_left()?;
+    let names = joint_order(&right);
+    let (q, qd, qdd) = spline_derivatives(&names, ik.model(), &postures.q, rate)?;
+    let (multibody_zmp, support) = support_zmp(
+        &right,
+        &left,
+        &names,
+        &plan,
+        &postures.feet,
+        [&q, &qd, &qdd],
+        rate,
+    )?;
+    let roots = support.iter().map(|s| s.sole_frame().to_string()).collect();
 
-    // --- ZMP reference and preview-control CoM. ---
-    let zmp_reference: Vec<Vector3<f64>> = (0..n).map(|k| plan.zmp_reference(k)).collect();
+    let diagnostics = WalkDiagnostics {
+        zmp_reference,
+        cart_zmp: (0..n)
+            .map(|k| Vector3::new(cart.x.zmp[k], cart.y.zmp[k], 0.0))
+            .collect(),
+        multibody_zmp,
+        com_reference: postures.com_reference,
+        com: postures.com,
+        com_velocity: (0..n)
+            .map(|k| Vector3::new(cart.x.vel[k], cart.y.vel[k], 0.0))
+            .collect(),
+        com_acceleration: (0..n)
+            .map(|k| Vector3::new(cart.x.acc[k], cart.y.acc[k], 0.0))
+            .collect(),
+        pelvis: postures.pelvis,
+        feet: postures.feet,
+        phase: (0..n).map(|k| plan.phase(k)).collect(),
+        support,
+    };
+    let trajectory = JointTrajectory {
+        time: (0..n).map(|k| k as f64 / rate).collect(),
+        joint_names: names,
+        q,
+        qd,
+        qdd,
+        root: Some(roots),
+    };
+    Ok(WalkResult {
+        params: params.clone(),
+        plan,
+        trajectory,
+        diagnostics,
+        iterations: (ik.leg_iterations, ik.com_iterations),
+    })
+}
+
+/// ZMP reference and preview-control CoM: the plan's reference ZMP per sample and the cart-table
+/// trajectory the preview controller tracks it with.
+fn preview_com(
+    params: &GaitParams,
+    plan: &FootstepPlan,
+) -> Result<(Vec<Vector3<f64>>, CartTrajectoryXY), WalkError> {
+    let zmp_reference: Vec<Vector3<f64>> = (0..plan.len).map(|k| plan.zmp_reference(k)).collect();
     let ref_x: Vec<f64> = zmp_reference.iter().map(|p| p.x).collect();
     let ref_y: Vec<f64> = zmp_reference.iter().map(|p| p.y).collect();
-    let preview = PreviewParams::new(dt, params.com_height, params.preview_time).with_weights(
-        1.0,
-        0.0,
-        params.preview_r,
-    );
+    let preview = PreviewParams::new(params.dt, params.com_height, params.preview_time)
+        .with_weights(1.0, 0.0, params.preview_r);
     let ctrl = PreviewController::new(&preview)?;
-    let cart = ctrl.run_xy(&ref_x, &ref_y);
+    Ok((zmp_reference, ctrl.run_xy(&ref_x, &ref_y)))
+}
 
-    // --- Whole-body IK. ---
-    let mut ik = WholeBodyIk::new()?;
+/// The whole-body IK's output per sample (IK model joint order).
+struct Postures {
+    q: Vec<Vec<f64>>,
+    pelvis: Vec<Vector3<f64>>,
+    com_reference: Vec<Vector3<f64>>,
+    com: Vec<Vector3<f64>>,
+    feet: Vec<[Vector3<f64>; 2]>,
+}
+
+/// The CoM-height error: the requested height and the straight-leg one, with `reason`.
+fn infeasible(params: &GaitParams, straight_leg: f64, reason: String) -> WalkError {
+    WalkError::ComHeightInfeasible {
+        requested: params.com_height,
+        straight_leg,
+        reason,
+    }
+}
+
+/// An IK failure at sample `k`: soles out of reach is an infeasible CoM height, anything else
+/// an IK error at that time.
+fn ik_error(params: &GaitParams, straight_leg: f64, time: f64, f: IkFailure) -> WalkError {
+    match f {
+        IkFailure::LegsDidNotConverge { residual } => infeasible(
+            params,
+            straight_leg,
+            format!(
+                "the soles are out of reach of the legs at t = {time:.3} s (IK residual \
+                 {residual:.2e})"
+            ),
+        ),
+        other => WalkError::Ik {
+            time,
+            failure: other,
+        },
+    }
+}
+
+/// The start posture (arms as given, knees bent, pelvis lowered to the CoM height, then
+/// solved and calibrated for the first sample): `(q, pelvis, straight-leg CoM height)`.
+fn start_posture(
+    params: &GaitParams,
+    plan: &FootstepPlan,
+    cart: &CartTrajectoryXY,
+    ik: &mut WholeBodyIk,
+) -> Result<(Vec<f64>, Vector3<f64>, f64), WalkError> {
     let ik_model = ik.model().clone();
-    let dof = ik_model.dof();
-    let mut q = vec![0.0; dof];
+    let mut q = vec![0.0; ik_model.dof()];
     for (s, arm) in [(1.0, RIGHT_ARM), (-1.0, LEFT_ARM)] {
         for (j, name) in arm.iter().enumerate() {
             let i = ik_model.joint_index(name).expect("arm joint");
@@ -376,18 +472,14 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
         let (feet, com) = ik.world_feet_and_com(&Vector3::zeros(), &q);
         com.z - feet[0].z
     };
-    let infeasible = |reason: String| WalkError::ComHeightInfeasible {
-        requested: params.com_height,
-        straight_leg,
-        reason,
-    };
     if params.com_height >= straight_leg {
         return Err(infeasible(
+            params,
+            straight_leg,
             "the CoM cannot be higher than with straight legs".into(),
         ));
     }
     let legs = ik.leg_joints();
-    let knees = [legs[0][3], legs[1][3]];
     // Initial guess: knees bent forward (LFE = AFE = −KN/2 keeps the sole level), pelvis lowered
     // by the CoM's distance below the straight-leg height.
     for leg in legs {
@@ -407,25 +499,36 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
         ik.world_feet_and_com(&Vector3::zeros(), &qs)
     };
     // Pelvis relative to the straight-leg posture: CoM and feet aligned, lowered by the height gap.
-    let mut pelvis = Vector3::new(
+    let pelvis = Vector3::new(
         com0.x - straight_com.x,
         com0.y - straight_com.y,
         -straight_feet[0].z - (straight_leg - params.com_height),
     );
-    let reach = |k: usize, f: IkFailure| match f {
-        IkFailure::LegsDidNotConverge { residual } => infeasible(format!(
-            "the soles are out of reach of the legs at t = {:.3} s (IK residual {residual:.2e})",
-            time(k)
-        )),
-        other => WalkError::Ik {
-            time: time(k),
-            failure: other,
-        },
-    };
-    ik.com_for_pelvis(&pelvis, &feet0, &mut q)
-        .map_err(|f| reach(0, f))?;
-    ik.calibrate(&pelvis, &feet0, &q).map_err(|f| reach(0, f))?;
+    let reach = |f: IkFailure| ik_error(params, straight_leg, 0.0, f);
+    ik.com_for_pelvis(&pelvis, &feet0, &mut q).map_err(reach)?;
+    ik.calibrate(&pelvis, &feet0, &q).map_err(reach)?;
+    Ok((q, pelvis, straight_leg))
+}
 
+/// Whole-body IK from the start posture: every sample solved for the cart CoM and the planned
+/// feet, warm-started by linear extrapolation; the knees and the joint limits are checked at
+/// every sample.
+fn solve_postures(
+    params: &GaitParams,
+    plan: &FootstepPlan,
+    cart: &CartTrajectoryXY,
+    rate: f64,
+    ik: &mut WholeBodyIk,
+) -> Result<Postures, WalkError> {
+    let time = |k: usize| k as f64 / rate;
+    let n = plan.len;
+    let (mut q, mut pelvis, straight_leg) = start_posture(params, plan, cart, ik)?;
+    let ik_model = ik.model().clone();
+    let knees = {
+        let legs = ik.leg_joints();
+        [legs[0][3], legs[1][3]]
+    };
+    let reach = |k: usize, f: IkFailure| ik_error(params, straight_leg, time(k), f);
     let limits: Vec<[f64; 2]> = ik_model
         .bodies()
         .iter()
@@ -435,32 +538,39 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
                 .unwrap_or([f64::NEG_INFINITY, f64::INFINITY])
         })
         .collect();
-    let mut qs: Vec<Vec<f64>> = Vec::with_capacity(n);
-    let mut pelvis_path: Vec<Vector3<f64>> = Vec::with_capacity(n);
-    let mut com_reference = Vec::with_capacity(n);
-    let mut com_achieved = Vec::with_capacity(n);
-    let mut feet_path = Vec::with_capacity(n);
+    let mut out = Postures {
+        q: Vec::with_capacity(n),
+        pelvis: Vec::with_capacity(n),
+        com_reference: Vec::with_capacity(n),
+        com: Vec::with_capacity(n),
+        feet: Vec::with_capacity(n),
+    };
     for k in 0..n {
         let target = Vector3::new(cart.x.pos[k], cart.y.pos[k], params.com_height);
         let feet = plan.feet(k);
         // Warm start: linear extrapolation of the last two samples.
         if k >= 2 {
-            pelvis = 2.0 * pelvis_path[k - 1] - pelvis_path[k - 2];
-            for i in 0..dof {
-                q[i] = 2.0 * qs[k - 1][i] - qs[k - 2][i];
+            pelvis = 2.0 * out.pelvis[k - 1] - out.pelvis[k - 2];
+            let (last, before) = (&out.q[k - 1], &out.q[k - 2]);
+            for (qi, (a, b)) in q.iter_mut().zip(last.iter().zip(before)) {
+                *qi = 2.0 * a - b;
             }
         }
         ik.solve_pelvis(&target, &feet, &mut pelvis, &mut q)
             .map_err(|f| reach(k, f))?;
         for (s, &kn) in knees.iter().enumerate() {
             if q[kn] < params.min_knee {
-                return Err(infeasible(format!(
-                    "the {} knee would straighten to {:.1}° (< min_knee {:.1}°) at t = {:.3} s",
-                    ["right", "left"][s],
-                    q[kn].to_degrees(),
-                    params.min_knee.to_degrees(),
-                    time(k)
-                )));
+                return Err(infeasible(
+                    params,
+                    straight_leg,
+                    format!(
+                        "the {} knee would straighten to {:.1}° (< min_knee {:.1}°) at t = {:.3} s",
+                        ["right", "left"][s],
+                        q[kn].to_degrees(),
+                        params.min_knee.to_degrees(),
+                        time(k)
+                    ),
+                ));
             }
         }
         for (i, r) in limits.iter().enumerate() {
@@ -474,36 +584,39 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
             }
         }
         let (_, com) = ik.world_feet_and_com(&pelvis, &q);
-        com_reference.push(target);
-        com_achieved.push(com);
-        feet_path.push(feet);
-        pelvis_path.push(pelvis);
-        qs.push(q.clone());
+        out.com_reference.push(target);
+        out.com.push(com);
+        out.feet.push(feet);
+        out.pelvis.push(pelvis);
+        out.q.push(q.clone());
     }
+    Ok(out)
+}
 
-    // --- Output order, spline derivatives. ---
-    let right = hoap3_right()?;
-    let left = hoap3_left()?;
-    let names = joint_order(&right);
-    let map = |m: &Model| -> Result<Vec<usize>, WalkError> {
-        names
-            .iter()
-            .map(|nm| {
-                m.joint_index(nm)
-                    .ok_or_else(|| WalkError::Model(BuiltinError::Model(format!("no joint {nm}"))))
-            })
-            .collect()
-    };
-    let from_ik = map(&ik_model)?; // output column c = IK joint from_ik[c]
-    let into_left = {
-        // left-model joint i = output column left_from_out[i]
-        let m = map(&left)?;
-        let mut inv = vec![0; m.len()];
-        for (c, &i) in m.iter().enumerate() {
-            inv[i] = c;
-        }
-        inv
-    };
+/// For each model of `m`'s joints in the order of `names`: its index in `m`.
+fn joint_map(m: &Model, names: &[String]) -> Result<Vec<usize>, WalkError> {
+    names
+        .iter()
+        .map(|nm| {
+            m.joint_index(nm)
+                .ok_or_else(|| WalkError::Model(BuiltinError::Model(format!("no joint {nm}"))))
+        })
+        .collect()
+}
+
+/// Per-sample rows of one quantity (q, q̇ or q̈) in output joint order.
+type Rows = Vec<Vec<f64>>;
+
+/// Output order, spline derivatives: the IK postures reordered to `names`, and q, q̇, q̈ of the
+/// not-a-knot cubic spline through each joint's samples at `rate`.
+fn spline_derivatives(
+    names: &[String],
+    ik_model: &Model,
+    postures: &[Vec<f64>],
+    rate: f64,
+) -> Result<(Rows, Rows, Rows), WalkError> {
+    let n = postures.len();
+    let from_ik = joint_map(ik_model, names)?; // output column c = IK joint from_ik[c]
     let nj = names.len();
     let mut out_q = vec![vec![0.0; nj]; n];
     let mut out_qd = vec![vec![0.0; nj]; n];
@@ -511,7 +624,7 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
     let mut column = vec![0.0; n];
     for (c, &i) in from_ik.iter().enumerate() {
         for k in 0..n {
-            column[k] = qs[k][i];
+            column[k] = postures[k][i];
         }
         let spline = UniformCubicSpline::not_a_knot(0.0, rate, &column)?;
         for k in 0..n {
@@ -521,78 +634,60 @@ pub fn walk(params: &GaitParams) -> Result<WalkResult, WalkError> {
             out_qdd[k][c] = d2;
         }
     }
+    Ok((out_q, out_qd, out_qdd))
+}
 
-    // --- Multibody ZMP on the support-rooted model. ---
-    let mut data_r = Data::new(&right);
-    let mut data_l = Data::new(&left);
+/// Multibody ZMP on the support-rooted model: per sample, the ZMP of `right` or `left` (the
+/// plan's support side; `[q, q̇, q̈]` in the order of `names`, which is `right`'s) on the ground,
+/// in world coordinates, and the support side.
+fn support_zmp(
+    right: &Model,
+    left: &Model,
+    names: &[String],
+    plan: &FootstepPlan,
+    feet: &[[Vector3<f64>; 2]],
+    [q, qd, qdd]: [&Rows; 3],
+    rate: f64,
+) -> Result<(Vec<Vector3<f64>>, Vec<Side>), WalkError> {
+    let n = q.len();
+    let into_left = {
+        // left-model joint i = output column left_from_out[i]
+        let m = joint_map(left, names)?;
+        let mut inv = vec![0; m.len()];
+        for (c, &i) in m.iter().enumerate() {
+            inv[i] = c;
+        }
+        inv
+    };
+    let nj = names.len();
+    let mut data_r = Data::new(right);
+    let mut data_l = Data::new(left);
     let (mut ql, mut qdl, mut qddl) = (vec![0.0; nj], vec![0.0; nj], vec![0.0; nj]);
     let origin = Vector3::zeros();
     let normal = Vector3::z();
     let mut multibody_zmp = Vec::with_capacity(n);
     let mut support = Vec::with_capacity(n);
-    let mut roots = Vec::with_capacity(n);
     for k in 0..n {
         let side = plan.root(k);
         let local = match side {
-            Side::Right => zmp(
-                &right,
-                &mut data_r,
-                &out_q[k],
-                &out_qd[k],
-                &out_qdd[k],
-                &origin,
-                &normal,
-            ),
+            Side::Right => zmp(right, &mut data_r, &q[k], &qd[k], &qdd[k], &origin, &normal),
             Side::Left => {
                 for (i, &c) in into_left.iter().enumerate() {
-                    ql[i] = out_q[k][c];
-                    qdl[i] = out_qd[k][c];
-                    qddl[i] = out_qdd[k][c];
+                    ql[i] = q[k][c];
+                    qdl[i] = qd[k][c];
+                    qddl[i] = qdd[k][c];
                 }
-                zmp(&left, &mut data_l, &ql, &qdl, &qddl, &origin, &normal)
+                zmp(left, &mut data_l, &ql, &qdl, &qddl, &origin, &normal)
             }
         }
-        .map_err(|_| WalkError::NoNormalForce { time: time(k) })?;
+        .map_err(|_| WalkError::NoNormalForce {
+            time: k as f64 / rate,
+        })?;
         // The support sole is level and unrotated at its foothold.
-        multibody_zmp.push(feet_path[k][side.index()] + local);
+        multibody_zmp.push(feet[k][side.index()] + local);
         support.push(side);
-        roots.push(side.sole_frame().to_string());
     }
-
-    let diagnostics = WalkDiagnostics {
-        zmp_reference,
-        cart_zmp: (0..n)
-            .map(|k| Vector3::new(cart.x.zmp[k], cart.y.zmp[k], 0.0))
-            .collect(),
-        multibody_zmp,
-        com_reference,
-        com: com_achieved,
-        com_velocity: (0..n)
-            .map(|k| Vector3::new(cart.x.vel[k], cart.y.vel[k], 0.0))
-            .collect(),
-        com_acceleration: (0..n)
-            .map(|k| Vector3::new(cart.x.acc[k], cart.y.acc[k], 0.0))
-            .collect(),
-        pelvis: pelvis_path,
-        feet: feet_path,
-        phase: (0..n).map(|k| plan.phase(k)).collect(),
-        support,
-    };
-    let trajectory = JointTrajectory {
-        time: (0..n).map(time).collect(),
-        joint_names: names,
-        q: out_q,
-        qd: out_qd,
-        qdd: out_qdd,
-        root: Some(roots),
-    };
-    Ok(WalkResult {
-        params: params.clone(),
-        plan,
-        trajectory,
-        diagnostics,
-        iterations: (ik.leg_iterations, ik.com_iterations),
-    })
+    Ok((multibody_zmp, support))
 }
 
 /// The bytes of the committed `data/walk.csv`: the default walk ([`GaitParams::default`]),
