@@ -172,6 +172,10 @@ CASES: Dict[str, Setup] = {
     # Models and URDF files (the fixtures).
     "py-urdf-missing-file": None,
     "py-urdf-directory": None,
+    "py-urdf-text-as-path": None,
+    "py-urdf-string-file-name": None,
+    "py-urdf-string-malformed": None,
+    "py-urdf-string-type": None,
     "py-urdf-empty-file": None,
     "py-urdf-not-xml": None,
     "py-urdf-unclosed-element": None,
@@ -207,8 +211,12 @@ CASES: Dict[str, Setup] = {
     "py-unknown-builtin": None,
     # Model transformations.
     "py-unknown-root": None,
+    "py-unknown-root-close": None,
+    "py-root-is-a-joint": None,
     "py-unknown-root-urdf": None,
     "py-lock-unknown-joint": None,
+    "py-lock-close-joint": None,
+    "py-lock-is-a-link": None,
     "py-lock-nan": None,
     "py-lock-inf": None,
     "py-lock-not-a-number": None,

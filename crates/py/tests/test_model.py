@@ -181,18 +181,21 @@ def test_docstrings():
 
 
 def test_stub_covers_the_runtime_api():
-    """Every public Model member exists in __init__.pyi and vice versa; py.typed is shipped."""
+    """Every public Model member exists in the native module's stub _rigidtree.pyi and vice
+    versa, and every name of rigidtree.__all__ is defined in it or in __init__.py; py.typed is
+    shipped. (scripts/test-all also runs mypy.stubtest, which checks the signatures.)"""
     import ast
     from pathlib import Path
 
     pkg = Path(rigidtree.__file__).parent
     assert (pkg / "py.typed").is_file()
-    tree = ast.parse((pkg / "__init__.pyi").read_text())
+    tree = ast.parse((pkg / "_rigidtree.pyi").read_text())
     classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
     stub = {f.name for f in classes["Model"].body if isinstance(f, ast.FunctionDef) and not f.name.startswith("_")}
     runtime = {n for n in dir(rigidtree.Model) if not n.startswith("_")}
     assert stub == runtime
-    top = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    init = ast.parse((pkg / "__init__.py").read_text())
+    top = {n.name for t in (tree, init) for n in t.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
     assert top >= set(rigidtree.__all__) - {"hoap3", "__version__"}
 
 
