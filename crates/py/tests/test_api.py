@@ -71,7 +71,9 @@ def test_from_urdf_string_errors_name_the_line_without_a_file():
     with pytest.raises(ModelError) as e:
         Model.from_urdf_string(bad)
     message = str(e.value)
-    assert message.startswith("malformed URDF: line 2"), message
+    assert message == (
+        'malformed URDF: line 3, column 1: </robot> does not close <link name="a"> (line 2, column 3)'
+    )
 
 
 def test_missing_urdf_is_file_not_found(tmp_path):
@@ -103,7 +105,7 @@ def test_reroot_lists_close_names():
     m = Model.builtin("hoap3")
     with pytest.raises(ModelError) as e:
         m.reroot("R_FOTO")
-    assert str(e.value) == 'reroot("R_FOTO"): no link or frame named "R_FOTO" (close: "R_FOOT", "L_FOOT")'
+    assert str(e.value) == 'reroot("R_FOTO"): no link or frame named "R_FOTO" (close: "R_FOOT")'
     # Nothing close on a big model: no list at all.
     with pytest.raises(ModelError) as e:
         m.reroot("NOWHERE_NEAR")
@@ -122,7 +124,9 @@ def test_lock_a_link_name_says_it_is_a_link():
         m.lock({"WAIST": 0.0})
     with pytest.raises(ModelError) as e:
         m.lock({"R_LFE_R_KN_jiont": 0.3})
-    assert str(e.value) == 'lock: no joint named "R_LFE_R_KN_jiont" (close: "R_LFE_R_KN_joint")'
+    assert str(e.value) == (
+        'lock: no joint named "R_LFE_R_KN_jiont" (close: "R_LFE_R_KN_joint", "L_LFE_L_KN_joint")'
+    )
 
 
 def test_root_option_while_loading_gets_the_same_hint(urdf_path):

@@ -13,6 +13,22 @@ from typing import Any, Literal, Optional, Union, final, overload
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "Model",
+    "ModelError",
+    "DynamicsError",
+    "TrajectoryError",
+    "_model_from_recipe",
+    "_read_trajectory",
+    "_write_trajectory",
+    "_walk",
+    "_walk_defaults",
+    "_dance",
+    "_dance_defaults",
+    "_batch_backend",
+    "__version__",
+]
+
 __version__: str
 
 _Array = npt.NDArray[np.float64]
@@ -141,7 +157,7 @@ class Model:
         normal: Optional[_ArrayLike] = None,
     ) -> _Array: ...
     def support_wrench(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _Array: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __copy__(self) -> Model: ...
     def __deepcopy__(self, memo: object) -> Model: ...
