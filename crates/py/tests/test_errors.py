@@ -212,8 +212,8 @@ def test_bad_urdf_gives_model_error(tmp_path, case):
     assert str(p) in str(e)
 
 
-def test_missing_urdf_gives_model_error(tmp_path):
-    e = call_raises(rigidtree.Model.from_urdf, tmp_path / "nope.urdf", exc=rigidtree.ModelError)
+def test_missing_urdf_gives_file_not_found_error(tmp_path):
+    e = call_raises(rigidtree.Model.from_urdf, tmp_path / "nope.urdf", exc=FileNotFoundError)
     assert "nope.urdf" in str(e)
 
 
