@@ -293,14 +293,25 @@ fn negative_mass_is_refused() {
 }
 
 #[test]
-fn an_indefinite_inertia_is_refused() {
-    refused(
-        &bad_inertia_robot(
-            r#"<inertia ixx="0.01" ixy="0.5" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>"#,
-            "1",
-        ),
-        "\"bad\"",
+fn an_indefinite_inertia_is_a_warning_unless_strict() {
+    // Principal moments 0.6, −0.4, 0.1: loaded as written (as Pinocchio and RBDL do), with a
+    // warning naming the link and the moments; refused in strict mode.
+    let text = bad_inertia_robot(
+        r#"<inertia ixx="0.01" ixy="0.5" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>"#,
+        "1",
     );
+    let imported = urdf::from_str_with(&text, &UrdfOptions::default()).unwrap();
+    assert_eq!(imported.warnings.len(), 1, "{:?}", imported.warnings);
+    let w = &imported.warnings[0];
+    assert!(
+        w.contains("link \"bad\": rotational inertia not positive semi-definite (principal moments")
+            && w.contains("-4.900e-1"),
+        "{w}"
+    );
+    let written = imported.model.bodies()[0].inertia.inertia_about_com();
+    assert_eq!(written[(0, 1)], 0.5, "kept as written");
+    let err = urdf::from_str_with(&text, &UrdfOptions { strict: true }).unwrap_err();
+    assert_eq!(&err.to_string(), w);
 }
 
 #[test]
@@ -371,7 +382,10 @@ fn exported_models_reimport_with_the_same_dynamics() {
             &[("WAIST_CHEST_joint".into(), 0.2)],
         )
         .unwrap(),
-        upright,
+        upright.clone(),
+        upright.with_gravity(nalgebra::Vector3::new(0.0, 0.0, 0.0)),
+        upright.with_gravity(nalgebra::Vector3::new(0.0, 0.0, -1.62)),
+        upright.with_gravity(nalgebra::Vector3::new(0.0, 0.0, 9.81)),
     ];
     for seed in 0..5 {
         let m = random_tree(
@@ -388,6 +402,8 @@ fn exported_models_reimport_with_the_same_dynamics() {
         let text = to_urdf(model, "exported");
         let back = urdf::from_str(&text).unwrap_or_else(|e| panic!("case {k}: {e}\n{text}"));
         assert_eq!(back.dof(), model.dof());
+        assert_eq!(back.gravity(), model.gravity(), "case {k}: gravity");
+        assert_eq!(back.root_name(), model.root_name(), "case {k}: root");
         assert!((back.total_mass() - model.total_mass()).abs() < 1e-12);
         let mut rng = Rng::new(k as u64);
         for _ in 0..3 {

@@ -4,12 +4,19 @@ use crate::error::CliResult;
 use crate::model_args::ModelArgs;
 use crate::output;
 use clap::Args;
-use spatial::model::export::to_urdf;
+use spatial::model::export::export;
 use std::path::PathBuf;
 
 /// Writes the model as URDF, e.g. a built-in model or a re-rooted or reduced one, for other
-/// tools. Re-importing it gives the same dynamics; gravity not along −z of the root becomes a
-/// `world` link.
+/// tools.
+///
+/// Re-importing the file into rigidtree gives the same model: the same dynamics, the same gravity
+/// vector and link frames (kept in a `<rigidtree>` element that other URDF readers skip). Other
+/// tools get the same dynamics except where a warning on standard error says otherwise: gravity
+/// of another size than 9.81 m/s² (they assume 9.81), gravity not along −z of the root (the file
+/// adds a `world` root link, z up), links of re-rooted bodies (written at their joint frames).
+/// Left out: mimic tags (mimic joints were imported as independent joints), visuals, collisions,
+/// transmissions and gazebo blocks.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
     #[command(flatten)]
@@ -26,7 +33,12 @@ pub struct ExportArgs {
 pub fn run(args: &ExportArgs, global: &Global) -> CliResult {
     let loaded = args.model.load(global.quiet)?;
     let robot = args.name.clone().unwrap_or(loaded.robot_name.clone());
-    let text = to_urdf(&loaded.model, &robot);
-    output::write_file(&args.output, text.as_bytes())?;
+    let exported = export(&loaded.model, &robot);
+    output::write_file(&args.output, exported.urdf.as_bytes())?;
+    if !global.quiet {
+        for w in &exported.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
     Ok(0)
 }

@@ -3,7 +3,7 @@ use super::{Body, Frame, Joint, JointLimits, Model, ModelError};
 use crate::algebra::{Inertia, Transform};
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
-use alloc::{format, vec};
+use alloc::vec;
 use nalgebra::Vector3;
 
 /// A body to add: its joint connects it to the link named `parent` (a body or the root).
@@ -250,7 +250,11 @@ impl ModelBuilder {
     }
 }
 
-/// Mass ≥ 0, finite entries, symmetric positive semi-definite rotational inertia about the CoM.
+/// Mass ≥ 0, finite entries, symmetric rotational inertia about the CoM. Whether that inertia is
+/// physically plausible (positive semi-definite, the triangle inequality) is the importer's
+/// policy, not the builder's: see [`indefinite_inertia`] and [`triangle_inequality_violation`]
+/// (the URDF import warns, as Pinocchio and RBDL load such files; a joint-space inertia that is
+/// then not positive definite is reported by the factorisations' pivot errors).
 pub(crate) fn check_inertia(link: &str, inertia: &Inertia) -> Result<(), ModelError> {
     if !inertia.is_finite() {
         return Err(ModelError::NotFinite {
@@ -265,30 +269,32 @@ pub(crate) fn check_inertia(link: &str, inertia: &Inertia) -> Result<(), ModelEr
         });
     }
     let ic = inertia.inertia_about_com();
-    // Ī's size too: Ī − m[c]×[c]×ᵀ loses digits for point masses far from the origin.
-    let scale = ic
-        .diagonal()
-        .abs()
-        .max()
-        .max(inertia.rotational.diagonal().abs().max())
-        .max(f64::MIN_POSITIVE);
-    if (ic - ic.transpose()).abs().max() > 1e-9 * scale {
+    if (ic - ic.transpose()).abs().max() > 1e-9 * inertia_scale(inertia) {
         return Err(ModelError::InvalidInertia {
             link: link.into(),
             reason: "not symmetric".into(),
         });
     }
-    let eig = ic.symmetric_eigenvalues();
-    if eig.min() < -1e-9 * scale {
-        return Err(ModelError::InvalidInertia {
-            link: link.into(),
-            reason: format!(
-                "not positive semi-definite (principal moments {:.3e}, {:.3e}, {:.3e})",
-                eig[0], eig[1], eig[2]
-            ),
-        });
-    }
     Ok(())
+}
+
+/// Ī's size too: Ī − m[c]×[c]×ᵀ loses digits for point masses far from the origin.
+fn inertia_scale(inertia: &Inertia) -> f64 {
+    inertia
+        .inertia_about_com()
+        .diagonal()
+        .abs()
+        .max()
+        .max(inertia.rotational.diagonal().abs().max())
+        .max(f64::MIN_POSITIVE)
+}
+
+/// The principal moments of the rotational inertia about the CoM when it is not positive
+/// semi-definite (one below −1e-9 of the inertia's size), if so.
+#[cfg_attr(not(feature = "std"), allow(dead_code))] // used by the URDF reader (std)
+pub fn indefinite_inertia(inertia: &Inertia) -> Option<[f64; 3]> {
+    let eig = inertia.inertia_about_com().symmetric_eigenvalues();
+    (eig.min() < -1e-9 * inertia_scale(inertia)).then_some([eig[0], eig[1], eig[2]])
 }
 
 /// Principal moments of inertia that break the triangle inequality (I₁ + I₂ ≥ I₃), if any.

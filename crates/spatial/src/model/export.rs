@@ -1,28 +1,55 @@
 //! Export of a model (after re-rooting or locking) as a plain URDF that other tools load with the
-//! same dynamics.
+//! same dynamics, and that rigidtree re-imports as the same model.
 //!
 //! Every body becomes a link whose frame is the body's joint frame, with its `<inertial>` (CoM and
 //! inertia about the CoM, in that frame) and its joint (`revolute`, or `continuous` when it has no
 //! position limits; `prismatic`), origin = the joint placement, axis, limits. Named frames become
-//! massless links on `fixed` joints. URDF has no gravity: when the model's gravity is not along
-//! −z of its root, a massless root link `world` is added whose z is up, welded to the model's root.
-//! Re-rooted bodies whose link frame differs from their joint frame are written at the joint frame
-//! (the dynamics do not depend on it).
-use super::{rotation_about, rpy_from_rotation, JointKind, Model};
+//! massless links on `fixed` joints; locked joints are already fixed (their angle is in the
+//! placements).
+//!
+//! What URDF cannot say goes into a `<rigidtree>` element that other URDF readers skip and
+//! [`urdf`](super::urdf) reads back:
+//! - `gravity="gx gy gz"`, the model's gravity vector (m/s², root coordinates). URDF has no
+//!   gravity: other tools assume 9.81 m/s² down their −z. When the model's gravity is not along
+//!   −z of its root, a massless root link (`world`, or `world_1`… if that name is taken) whose z
+//!   is up is welded to the model's root, so other tools get the direction right;
+//!   `world_link="…"` names it, and rigidtree drops it again on import.
+//! - `<link_frame link="…" xyz rpy/>`: a re-rooted body whose link frame differs from its joint
+//!   frame is written at the joint frame (the dynamics do not depend on it); the link frame is
+//!   kept here.
+//!
+//! [`export`] returns, beside the text, one warning per thing other tools will see differently.
+//! Left out: `<mimic>` tags (mimic joints are imported as independent joints), visuals,
+//! collisions, transmissions and `<gazebo>` blocks (the model keeps no geometry).
+use super::{rotation_about, rpy_from_rotation, JointKind, Model, STANDARD_GRAVITY};
 use crate::algebra::{Inertia, Transform};
 use nalgebra::Vector3;
 use std::fmt::Write;
+
+/// What the file leaves out, as the comment at its top and the CLI's help say.
+pub const LEFT_OUT: &str = "mimic tags (mimic joints were imported as independent joints), \
+visuals, collisions, transmissions and gazebo blocks (the model keeps no geometry)";
+
+/// An exported URDF and what other tools will see differently from rigidtree.
+#[derive(Clone, Debug)]
+pub struct Export {
+    /// The URDF text.
+    pub urdf: String,
+    /// One line per difference for other URDF readers (empty when there is none).
+    pub warnings: Vec<String>,
+}
 
 fn num(x: f64) -> String {
     format!("{}", x + 0.0)
 }
 
-fn origin(x: &Transform) -> String {
+/// `xyz="…" rpy="…"` of a transform, as URDF origins write it.
+fn pose_attributes(x: &Transform) -> String {
     let pose = x.to_pose();
     let rpy = rpy_from_rotation(&pose.rotation);
     let t = pose.translation;
     format!(
-        r#"<origin xyz="{} {} {}" rpy="{} {} {}"/>"#,
+        r#"xyz="{} {} {}" rpy="{} {} {}""#,
         num(t.x),
         num(t.y),
         num(t.z),
@@ -30,6 +57,14 @@ fn origin(x: &Transform) -> String {
         num(rpy[1]),
         num(rpy[2])
     )
+}
+
+fn origin(x: &Transform) -> String {
+    format!("<origin {}/>", pose_attributes(x))
+}
+
+fn vector(v: &Vector3<f64>) -> String {
+    format!("{} {} {}", num(v.x), num(v.y), num(v.z))
 }
 
 fn link(out: &mut String, name: &str, inertia: Option<&Inertia>) {
@@ -71,19 +106,39 @@ fn xml(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// The model as URDF text (`robot name` given).
+/// The model as URDF text (`robot name` given); see [`export`] for the warnings.
 pub fn to_urdf(model: &Model, robot_name: &str) -> String {
+    export(model, robot_name).urdf
+}
+
+/// A name for the added root link that no link or frame of the model has.
+fn unused_name(model: &Model, base: &str) -> String {
+    let taken = |n: &str| model.locate(n).is_some();
+    if !taken(base) {
+        return base.to_string();
+    }
+    (1..)
+        .map(|k| format!("{base}_{k}"))
+        .find(|n| !taken(n))
+        .expect("an unused name")
+}
+
+/// The model as URDF text and what other tools will see differently.
+pub fn export(model: &Model, robot_name: &str) -> Export {
     let mut out = String::new();
+    let mut warnings = Vec::new();
     writeln!(out, r#"<?xml version="1.0"?>"#).unwrap();
     writeln!(
         out,
-        "<!-- Written by rigidtree from a model rooted at {}. -->",
-        xml(model.root_name())
+        "<!-- Written by rigidtree from a model rooted at {}. Left out: {}. -->",
+        xml(model.root_name()),
+        LEFT_OUT
     )
     .unwrap();
     writeln!(out, r#"<robot name="{}">"#, xml(robot_name)).unwrap();
     let g = model.gravity();
     let down = -Vector3::z() * g.norm();
+    let mut world_link = None;
     if g.norm() > 0.0 && (g - down).norm() > 1e-12 * g.norm() {
         // R maps root coordinates to world coordinates with R g = −|g| z.
         let from = g.normalize();
@@ -94,15 +149,78 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
         } else {
             rotation_about(&axis.normalize(), from.dot(&to).clamp(-1.0, 1.0).acos())
         };
-        link(&mut out, "world", None);
+        let world = unused_name(model, "world");
+        link(&mut out, &world, None);
         let weld = Transform::from_pose(&r, &Vector3::zeros());
         writeln!(
             out,
-            r#"  <joint name="world_to_{0}" type="fixed"><parent link="world"/><child link="{0}"/>{1}</joint>"#,
+            r#"  <joint name="{0}_to_{1}" type="fixed"><parent link="{0}"/><child link="{1}"/>{2}</joint>"#,
+            xml(&world),
             xml(model.root_name()),
             origin(&weld)
         )
         .unwrap();
+        warnings.push(format!(
+            "gravity is not along -z of the root link \"{}\": the file adds a root link \"{world}\" \
+             (z up) for other tools; rigidtree drops it on import",
+            model.root_name()
+        ));
+        world_link = Some(world);
+    }
+    if (g.norm() - STANDARD_GRAVITY).abs() > 1e-12 * STANDARD_GRAVITY {
+        warnings.push(format!(
+            "gravity is {} m/s^2 ({} in root coordinates): other tools will assume 9.81 m/s^2 \
+             (only rigidtree reads the <rigidtree gravity> element)",
+            num(g.norm()),
+            vector(&g)
+        ));
+    }
+    let offsets: Vec<_> = model
+        .bodies()
+        .iter()
+        .filter(|b| b.link_offset != Transform::IDENTITY)
+        .collect();
+    if !offsets.is_empty() {
+        warnings.push(format!(
+            "{} re-rooted link(s) ({}{}) are written at their joint frames: other tools place \
+             those links there (the dynamics are the same; rigidtree restores the link frames)",
+            offsets.len(),
+            offsets
+                .iter()
+                .take(3)
+                .map(|b| format!("\"{}\"", b.name))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if offsets.len() > 3 { ", …" } else { "" }
+        ));
+    }
+    let default_gravity = g == Vector3::new(0.0, 0.0, -STANDARD_GRAVITY);
+    if !default_gravity || !offsets.is_empty() {
+        writeln!(
+            out,
+            "  <!-- For rigidtree (other URDF readers skip this element): the gravity vector in root \
+             coordinates, the root link added for other tools, the link frames of re-rooted bodies. -->"
+        )
+        .unwrap();
+        write!(out, r#"  <rigidtree gravity="{}""#, vector(&g)).unwrap();
+        if let Some(w) = &world_link {
+            write!(out, r#" world_link="{}""#, xml(w)).unwrap();
+        }
+        if offsets.is_empty() {
+            writeln!(out, "/>").unwrap();
+        } else {
+            writeln!(out, ">").unwrap();
+            for b in &offsets {
+                writeln!(
+                    out,
+                    r#"    <link_frame link="{}" {}/>"#,
+                    xml(&b.name),
+                    pose_attributes(&b.link_offset)
+                )
+                .unwrap();
+            }
+            writeln!(out, "  </rigidtree>").unwrap();
+        }
     }
     link(&mut out, model.root_name(), Some(model.root_inertia()));
     for b in model.bodies() {
@@ -156,5 +274,8 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
         .unwrap();
     }
     writeln!(out, "</robot>").unwrap();
-    out
+    Export {
+        urdf: out,
+        warnings,
+    }
 }

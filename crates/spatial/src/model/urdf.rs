@@ -1,19 +1,44 @@
-//! URDF import (feature `urdf`, through urdf-rs).
+//! URDF import (feature `urdf`).
 //!
 //! - `revolute`, `continuous` (revolute without position limits, one coordinate) and `prismatic`
 //!   joints become bodies; `fixed` joints weld their child link into the parent body: inertias
 //!   are combined exactly and the child is kept as a named [`Frame`](super::Frame).
 //! - The root link (the one link that is no joint's child) is fixed to the world.
-//! - `<inertial>` origins (xyz and rpy) are honoured; links without `<inertial>` are massless.
-//! - Visual, collision, `<transmission>` and `<gazebo>` elements are ignored.
-//! - Refused with an error naming the element: floating and planar (and spherical) joints,
-//!   several roots or a cycle, a zero axis, negative mass, a rotational inertia that is not
-//!   positive semi-definite, NaN or infinite numbers, a missing file. XML that urdf-rs refuses
-//!   (an unclosed or mismatched element, a missing attribute, a number that does not parse) is
-//!   an error naming the line, the column and the element.
-//! - Warned about: a `<mimic>` joint (loaded as an independent joint) and an inertia that breaks
-//!   the triangle inequality (an error with [`UrdfOptions::strict`]).
-use super::builder::{check_inertia, triangle_inequality_violation};
+//! - Only what the dynamics reads can make a file invalid: the links' `<inertial>` (`<origin>`,
+//!   `<mass>`, `<inertia>`) and the joints' `type`, `<origin>`, `<axis>`, `<limit>`,
+//!   `<parent>`, `<child>` and `<mimic>`. Everything else — `<visual>`, `<collision>`,
+//!   `<material>`, `<texture>`, `<gazebo>`, `<transmission>`, `<sensor>`, `<dynamics>`,
+//!   `<safety_controller>`, `<calibration>`, unknown elements and attributes, comments,
+//!   processing instructions, a DOCTYPE — is skipped unread.
+//! - Defaults as urdfdom's: origins 0, axis `1 0 0`, limits absent; an `<inertia>` without its
+//!   products (`ixy`, `ixz`, `iyz`) has them 0, an `<inertial>` without `<inertia>` is a point
+//!   mass, a link without `<inertial>` is massless.
+//! - Refused, naming the line, the column and the element: XML that does not parse; a missing
+//!   `name`, `type`, `<parent>`, `<child>` or `<mass>`; a number that does not parse (a xacro
+//!   expression `${…}` says to run xacro first); floating, planar and spherical joints (models are
+//!   fixed-base trees: the message points to `--root`); a zero axis; negative mass; NaN or
+//!   infinite numbers; reversed limits; duplicate names, unknown links, a link with two parents.
+//!   Refused as a whole: no link, several roots, a cycle, a missing file.
+//! - Warned about (an error with [`UrdfOptions::strict`]): a rotational inertia that breaks the
+//!   triangle inequality or is not positive semi-definite (kept as written, so results agree with
+//!   Pinocchio and RBDL, which load such files; a joint-space inertia that is then not positive
+//!   definite is reported by the factorisations' pivot errors). Warned about always: a `<mimic>`
+//!   joint (loaded as an independent joint).
+//! - A `<rigidtree>` element (written by [`export`](super::export), ignored by other URDF readers)
+//!   restores what URDF cannot say: the gravity vector, the link frames of re-rooted bodies and
+//!   which root link the export added for other tools.
+//!
+//! The XML is read with quick-xml's pull parser ([`xml`]), not with the urdf-rs crate that this
+//! reader replaces: urdf-rs deserialises every element strictly (a `<texture/>` or a `<mesh/>`
+//! without `filename` refused the whole robot, with a message naming neither the line nor the
+//! element) and recursed per nesting level. quick-xml rather than roxmltree: roxmltree is a
+//! strict XML parser and refuses what urdfdom (TinyXML) and therefore Pinocchio load — comments
+//! containing `--` (`<!-- ---- -->` rules are common), undeclared namespace prefixes (old
+//! `<gazebo>` blocks), an XML declaration after a blank line; quick-xml checks the syntax of each
+//! tag and leaves the rest to the reader, which is what a URDF loader needs.
+mod xml;
+
+use super::builder::{check_inertia, indefinite_inertia, triangle_inequality_violation};
 use super::{
     rotation_from_rpy, BodySpec, FrameSpec, Joint, JointKind, JointLimits, Model, ModelBuilder,
 };
@@ -22,11 +47,13 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::path::Path;
+use xml::Document;
 
 /// Import options.
 #[derive(Clone, Debug, Default)]
 pub struct UrdfOptions {
-    /// Treat an inertia that breaks the triangle inequality as an error, not a warning.
+    /// Treat an implausible rotational inertia (not positive semi-definite, or breaking the
+    /// triangle inequality) as an error, not a warning.
     pub strict: bool,
 }
 
@@ -35,7 +62,7 @@ pub struct UrdfOptions {
 pub struct UrdfError {
     /// The file, if the URDF came from one.
     pub file: Option<String>,
-    /// What is wrong, naming the link or joint.
+    /// What is wrong, naming the line, the column and the link or joint.
     pub message: String,
 }
 
@@ -55,7 +82,7 @@ impl std::error::Error for UrdfError {}
 pub struct Imported {
     /// The model.
     pub model: Model,
-    /// Warnings, one line each (mimic joints, triangle inequality).
+    /// Warnings, one line each (mimic joints, implausible inertias).
     pub warnings: Vec<String>,
 }
 
@@ -86,6 +113,19 @@ pub fn from_str(text: &str) -> Result<Model, UrdfError> {
     from_str_with(text, &UrdfOptions::default()).map(|i| i.model)
 }
 
+/// Imports URDF text with options.
+pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, UrdfError> {
+    if text.trim().is_empty() {
+        return Err(malformed("empty file: a URDF is a <robot> element"));
+    }
+    let doc = Document::parse(text).map_err(malformed)?;
+    let robot = read_robot(&doc)?;
+    let tree = Tree::new(&doc, &robot)?;
+    let mut warnings = Vec::new();
+    let model = assemble(&doc, &robot, &tree, options, &mut warnings)?;
+    Ok(Imported { model, warnings })
+}
+
 fn err(message: impl Into<String>) -> UrdfError {
     UrdfError {
         file: None,
@@ -93,322 +133,560 @@ fn err(message: impl Into<String>) -> UrdfError {
     }
 }
 
-fn finite3(v: &[f64; 3], element: &str, what: &str) -> Result<Vector3<f64>, UrdfError> {
+/// An error in the XML or in the shape of an element (a missing attribute, a number that does
+/// not parse): `malformed URDF: line L, column C: <element>: what`.
+fn malformed(message: impl fmt::Display) -> UrdfError {
+    err(format!("malformed URDF: {message}"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// The elements the dynamics reads, with where they are.
+
+/// `<origin xyz rpy>` (both default 0) and the element it came from.
+#[derive(Clone, Copy, Default)]
+struct Pose {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    element: Option<usize>,
+}
+
+/// A `<link>`: its name and its `<inertial>`.
+struct LinkElement {
+    name: String,
+    element: usize,
+    inertial: Option<Inertial>,
+}
+
+/// An `<inertial>`: origin, mass, the six tensor entries `ixx ixy ixz iyy iyz izz`.
+struct Inertial {
+    element: usize,
+    origin: Pose,
+    mass: f64,
+    mass_element: usize,
+    tensor: [f64; 6],
+    tensor_element: Option<usize>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum JointType {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+    Floating,
+    Planar,
+    Spherical,
+}
+
+const JOINT_TYPES: [(&str, JointType); 7] = [
+    ("revolute", JointType::Revolute),
+    ("continuous", JointType::Continuous),
+    ("prismatic", JointType::Prismatic),
+    ("fixed", JointType::Fixed),
+    ("floating", JointType::Floating),
+    ("planar", JointType::Planar),
+    ("spherical", JointType::Spherical),
+];
+
+/// A `<joint>`.
+struct JointElement {
+    name: String,
+    element: usize,
+    kind: JointType,
+    parent: String,
+    parent_element: usize,
+    child: String,
+    child_element: usize,
+    origin: Pose,
+    axis: [f64; 3],
+    axis_element: Option<usize>,
+    /// lower, upper, effort, velocity (absent: 0, as urdfdom).
+    limit: [f64; 4],
+    limit_element: Option<usize>,
+    mimic: bool,
+}
+
+/// The `<rigidtree>` element of an export.
+#[derive(Default)]
+struct Extras {
+    gravity: Option<Vector3<f64>>,
+    /// A root link that the export added for other tools (gravity along their −z).
+    world_link: Option<String>,
+    /// `L_X_B` of re-rooted bodies, by link name.
+    link_offsets: HashMap<String, Transform>,
+}
+
+struct Robot {
+    links: Vec<LinkElement>,
+    joints: Vec<JointElement>,
+    extras: Extras,
+}
+
+fn read_robot(doc: &Document) -> Result<Robot, UrdfError> {
+    let root = 0;
+    if doc.elements[root].name != "robot" {
+        return Err(malformed(doc.error(root, "the root element is not <robot>")));
+    }
+    let links = doc
+        .children(root, "link")
+        .map(|l| read_link(doc, l))
+        .collect::<Result<Vec<_>, _>>()?;
+    let joints = doc
+        .children(root, "joint")
+        .map(|j| read_joint(doc, j))
+        .collect::<Result<Vec<_>, _>>()?;
+    let extras = match doc.child(root, "rigidtree") {
+        Some(e) => read_extras(doc, e)?,
+        None => Extras::default(),
+    };
+    Ok(Robot {
+        links,
+        joints,
+        extras,
+    })
+}
+
+fn read_pose(doc: &Document, parent: usize) -> Result<Pose, UrdfError> {
+    let Some(o) = doc.child(parent, "origin") else {
+        return Ok(Pose::default());
+    };
+    Ok(Pose {
+        xyz: doc.vector3(o, "xyz").map_err(malformed)?.unwrap_or_default(),
+        rpy: doc.vector3(o, "rpy").map_err(malformed)?.unwrap_or_default(),
+        element: Some(o),
+    })
+}
+
+/// A child element that must be there.
+fn required_child(doc: &Document, e: usize, name: &str) -> Result<usize, UrdfError> {
+    doc.child(e, name)
+        .ok_or_else(|| malformed(doc.error(e, format_args!("no <{name}> element"))))
+}
+
+fn read_link(doc: &Document, l: usize) -> Result<LinkElement, UrdfError> {
+    let name = doc.required(l, "name").map_err(malformed)?.into_owned();
+    let inertial = match doc.child(l, "inertial") {
+        None => None,
+        Some(i) => {
+            let m = required_child(doc, i, "mass")?;
+            let mass = doc.number(m, "value").map_err(malformed)?;
+            let mass = mass
+                .ok_or_else(|| malformed(doc.error(m, "no value attribute")))?;
+            let mut tensor = [0.0; 6];
+            let tensor_element = doc.child(i, "inertia");
+            if let Some(t) = tensor_element {
+                for (k, (entry, required)) in [
+                    ("ixx", true),
+                    ("ixy", false),
+                    ("ixz", false),
+                    ("iyy", true),
+                    ("iyz", false),
+                    ("izz", true),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    match doc.number(t, entry).map_err(malformed)? {
+                        Some(v) => tensor[k] = v,
+                        None if required => {
+                            return Err(malformed(
+                                doc.error(t, format_args!("no {entry} attribute")),
+                            ))
+                        }
+                        None => {}
+                    }
+                }
+            }
+            Some(Inertial {
+                element: i,
+                origin: read_pose(doc, i)?,
+                mass,
+                mass_element: m,
+                tensor,
+                tensor_element,
+            })
+        }
+    };
+    Ok(LinkElement {
+        name,
+        element: l,
+        inertial,
+    })
+}
+
+fn read_joint(doc: &Document, j: usize) -> Result<JointElement, UrdfError> {
+    let name = doc.required(j, "name").map_err(malformed)?.into_owned();
+    let type_name = doc.required(j, "type").map_err(malformed)?;
+    let kind = JOINT_TYPES
+        .iter()
+        .find(|(t, _)| *t == type_name.trim())
+        .map(|(_, k)| *k)
+        .ok_or_else(|| {
+            let expected = JOINT_TYPES
+                .iter()
+                .map(|(t, _)| format!("`{t}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            malformed(doc.error_at(
+                j,
+                doc.at(j, "type"),
+                format_args!("type=\"{type_name}\" is unknown (expected one of {expected})"),
+            ))
+        })?;
+    let link_of = |element: &str| -> Result<(String, usize), UrdfError> {
+        let e = required_child(doc, j, element)?;
+        let link = doc.required(e, "link").map_err(malformed)?.into_owned();
+        Ok((link, e))
+    };
+    let (parent, parent_element) = link_of("parent")?;
+    let (child, child_element) = link_of("child")?;
+    let axis_element = doc.child(j, "axis");
+    let axis = match axis_element {
+        Some(a) => doc.vector3(a, "xyz").map_err(malformed)?,
+        None => None,
+    };
+    let limit_element = doc.child(j, "limit");
+    let mut limit = [0.0; 4];
+    if let Some(l) = limit_element {
+        for (k, entry) in ["lower", "upper", "effort", "velocity"].iter().enumerate() {
+            if let Some(v) = doc.number(l, entry).map_err(malformed)? {
+                limit[k] = v;
+            }
+        }
+    }
+    Ok(JointElement {
+        name,
+        element: j,
+        kind,
+        parent,
+        parent_element,
+        child,
+        child_element,
+        origin: read_pose(doc, j)?,
+        axis: axis.unwrap_or([1.0, 0.0, 0.0]),
+        axis_element,
+        limit,
+        limit_element,
+        mimic: doc.child(j, "mimic").is_some(),
+    })
+}
+
+fn read_extras(doc: &Document, e: usize) -> Result<Extras, UrdfError> {
+    let gravity = doc.vector3(e, "gravity").map_err(malformed)?;
+    if let Some(g) = gravity {
+        if !g.iter().all(|x| x.is_finite()) {
+            return Err(err(located(doc, e, "<rigidtree>: gravity is not a finite number")));
+        }
+    }
+    let world_link = doc.string(e, "world_link").map_err(malformed)?;
+    let mut link_offsets = HashMap::new();
+    for f in doc.children(e, "link_frame") {
+        let link = doc.required(f, "link").map_err(malformed)?.into_owned();
+        let pose = Pose {
+            xyz: doc.vector3(f, "xyz").map_err(malformed)?.unwrap_or_default(),
+            rpy: doc.vector3(f, "rpy").map_err(malformed)?.unwrap_or_default(),
+            element: Some(f),
+        };
+        let x = pose_transform(doc, &pose, &format!("<link_frame link=\"{link}\">"))?;
+        link_offsets.insert(link, x);
+    }
+    Ok(Extras {
+        gravity: gravity.map(Vector3::from),
+        world_link: world_link.map(|w| w.into_owned()),
+        link_offsets,
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checks of the values, each error at the element it is about.
+
+/// `line L, column C: what`, at element `e`.
+fn located(doc: &Document, e: usize, what: impl fmt::Display) -> String {
+    format!("{}: {what}", doc.position(doc.elements[e].at))
+}
+
+fn finite3(
+    doc: &Document,
+    v: &[f64; 3],
+    at: usize,
+    element: &str,
+    what: &str,
+) -> Result<Vector3<f64>, UrdfError> {
     if v.iter().all(|x| x.is_finite()) {
-        Ok(Vector3::new(v[0], v[1], v[2]))
+        Ok(Vector3::from(*v))
     } else {
-        Err(err(format!("{element}: {what} is not a finite number")))
+        Err(err(located(
+            doc,
+            at,
+            format_args!("{element}: {what} is not a finite number"),
+        )))
     }
 }
 
-fn pose_transform(pose: &urdf_rs::Pose, element: &str) -> Result<Transform, UrdfError> {
-    let xyz = finite3(&pose.xyz.0, element, "origin xyz")?;
-    let rpy = finite3(&pose.rpy.0, element, "origin rpy")?;
+fn pose_transform(doc: &Document, pose: &Pose, element: &str) -> Result<Transform, UrdfError> {
+    let at = pose.element.unwrap_or(0);
+    let xyz = finite3(doc, &pose.xyz, at, element, "origin xyz")?;
+    let rpy = finite3(doc, &pose.rpy, at, element, "origin rpy")?;
     Ok(Transform::from_pose(
         &rotation_from_rpy(rpy.x, rpy.y, rpy.z),
         &xyz,
     ))
 }
 
-/// The inertia of a URDF link in its own frame.
+/// The inertia of a URDF link in its own frame; an implausible rotational inertia is a warning
+/// (an error when strict).
 fn link_inertia(
-    link: &urdf_rs::Link,
+    doc: &Document,
+    link: &LinkElement,
     options: &UrdfOptions,
     warnings: &mut Vec<String>,
 ) -> Result<Inertia, UrdfError> {
+    let Some(inertial) = &link.inertial else {
+        return Ok(Inertia::ZERO);
+    };
     let name = format!("link \"{}\"", link.name);
-    let inertial = &link.inertial;
-    let m = inertial.mass.value;
+    let m = inertial.mass;
+    let at_mass = |what: String| err(located(doc, inertial.mass_element, what));
     if !m.is_finite() {
-        return Err(err(format!("{name}: mass is not a finite number")));
+        return Err(at_mass(format!("{name}: mass is not a finite number")));
     }
     if m < 0.0 {
-        return Err(err(format!("{name}: negative mass {m}")));
+        return Err(at_mass(format!("{name}: negative mass {m}")));
     }
-    let i = &inertial.inertia;
-    let t = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-    if !t.iter().all(|x| x.is_finite()) {
-        return Err(err(format!("{name}: inertia is not a finite number")));
+    let tensor_at = inertial.tensor_element.unwrap_or(inertial.element);
+    let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.tensor;
+    if !inertial.tensor.iter().all(|x| x.is_finite()) {
+        return Err(err(located(
+            doc,
+            tensor_at,
+            format_args!("{name}: inertia is not a finite number"),
+        )));
     }
-    let tensor = Matrix3::new(
-        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-    );
-    let com = finite3(&inertial.origin.xyz.0, &name, "inertial origin xyz")?;
-    let rpy = finite3(&inertial.origin.rpy.0, &name, "inertial origin rpy")?;
+    let tensor = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let origin = &inertial.origin;
+    let at = origin.element.unwrap_or(inertial.element);
+    let com = finite3(doc, &origin.xyz, at, &name, "inertial origin xyz")?;
+    let rpy = finite3(doc, &origin.rpy, at, &name, "inertial origin rpy")?;
     let r = rotation_from_rpy(rpy.x, rpy.y, rpy.z);
     let inertia = Inertia::from_com(m, com, r * tensor * r.transpose());
-    check_inertia(&link.name, &inertia).map_err(|e| err(e.to_string()))?;
-    if let Some(p) = triangle_inequality_violation(&inertia) {
-        let msg = format!(
-            "{name}: principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality",
+    check_inertia(&link.name, &inertia).map_err(|e| err(located(doc, tensor_at, e)))?;
+    let implausible = if let Some(p) = indefinite_inertia(&inertia) {
+        Some(format!(
+            "{name}: rotational inertia not positive semi-definite (principal moments {:.3e}, {:.3e}, {:.3e})",
             p[0], p[1], p[2]
-        );
+        ))
+    } else {
+        triangle_inequality_violation(&inertia).map(|p| {
+            format!(
+                "{name}: principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality",
+                p[0], p[1], p[2]
+            )
+        })
+    };
+    if let Some(message) = implausible {
+        let message = located(doc, tensor_at, message);
         if options.strict {
-            return Err(err(msg));
+            return Err(err(message));
         }
-        warnings.push(msg);
+        warnings.push(message);
     }
     Ok(inertia)
 }
 
-/// Imports URDF text with options.
-pub fn from_str_with(text: &str, options: &UrdfOptions) -> Result<Imported, UrdfError> {
-    check_nesting(text)?;
-    let robot = urdf_rs::read_from_string(text).map_err(|e| malformed(text, &e.to_string()))?;
-    let mut warnings = Vec::new();
-    if robot.links.is_empty() {
-        return Err(err("the URDF has no link"));
-    }
-    let mut link_names = HashSet::new();
-    for l in &robot.links {
-        if !link_names.insert(l.name.as_str()) {
-            return Err(err(format!("duplicate link \"{}\"", l.name)));
+/// The moving joint's kind, axis and limits; `None` for a fixed joint.
+fn moving_joint(
+    doc: &Document,
+    j: &JointElement,
+) -> Result<Option<(Joint, JointLimits)>, UrdfError> {
+    let jname = format!("joint \"{}\"", j.name);
+    let kind = match j.kind {
+        JointType::Fixed => return Ok(None),
+        JointType::Revolute | JointType::Continuous => JointKind::Revolute,
+        JointType::Prismatic => JointKind::Prismatic,
+        JointType::Floating => {
+            return Err(err(located(
+                doc,
+                j.element,
+                format_args!(
+                    "{jname}: floating joints are not supported: models are fixed-base trees \
+                     (bolted to the world at their root link); remove the joint so that link \
+                     \"{}\" is the root, and choose the link bolted to the world with --root",
+                    j.child
+                ),
+            )))
         }
-    }
-    let mut joint_names = HashSet::new();
-    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
-    for j in &robot.joints {
-        if !joint_names.insert(j.name.as_str()) {
-            return Err(err(format!("duplicate joint \"{}\"", j.name)));
+        other => {
+            return Err(err(located(
+                doc,
+                j.element,
+                format_args!(
+                    "{jname}: {} joints are not supported",
+                    format!("{other:?}").to_lowercase()
+                ),
+            )))
         }
-        for l in [&j.parent.link, &j.child.link] {
-            if !link_names.contains(l.as_str()) {
-                return Err(err(format!("joint \"{}\": unknown link \"{l}\"", j.name)));
-            }
-        }
-        if let Some(other) = parent_joint.insert(j.child.link.as_str(), j) {
-            return Err(err(format!(
-                "link \"{}\" is the child of two joints, \"{}\" and \"{}\" (a closed loop)",
-                j.child.link, other.name, j.name
+    };
+    let axis_at = j.axis_element.unwrap_or(j.element);
+    let axis = finite3(doc, &j.axis, axis_at, &jname, "axis")?;
+    let joint = Joint::with_kind(kind, axis)
+        .ok_or_else(|| err(located(doc, axis_at, format_args!("{jname}: axis is zero"))))?;
+    let limit_at = j.limit_element.unwrap_or(j.element);
+    let [lower, upper, effort, velocity] = j.limit;
+    for (what, v) in [
+        ("lower limit", lower),
+        ("upper limit", upper),
+        ("effort limit", effort),
+        ("velocity limit", velocity),
+    ] {
+        if v.is_nan() {
+            return Err(err(located(
+                doc,
+                limit_at,
+                format_args!("{jname}: {what} is not a number"),
             )));
         }
     }
-    let roots: Vec<&str> = robot
-        .links
-        .iter()
-        .map(|l| l.name.as_str())
-        .filter(|l| !parent_joint.contains_key(l))
-        .collect();
-    match roots.len() {
-        1 => {}
-        0 => return Err(err(cycle_message(&robot.links, &parent_joint))),
-        _ => {
-            return Err(err(format!(
-                "several root links: {}",
-                roots
-                    .iter()
-                    .map(|r| format!("\"{r}\""))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )))
-        }
-    }
-    let root = roots[0];
-    // Every link must reach the root by following parents (else there is a cycle).
-    for l in &robot.links {
-        let mut cur = l.name.as_str();
-        let mut steps = 0;
-        while let Some(j) = parent_joint.get(cur) {
-            cur = j.parent.link.as_str();
-            steps += 1;
-            if steps > robot.links.len() {
-                return Err(err(format!("link \"{}\" is on a cycle of joints", l.name)));
+    let position = match j.kind {
+        JointType::Continuous => None,
+        _ if lower.is_finite() && upper.is_finite() && !(lower == 0.0 && upper == 0.0) => {
+            if lower > upper {
+                return Err(err(located(
+                    doc,
+                    limit_at,
+                    format_args!("{jname}: lower limit {lower} is above upper limit {upper}"),
+                )));
             }
+            Some([lower, upper])
         }
-    }
-    let links: HashMap<&str, &urdf_rs::Link> =
-        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
-
-    // For every link: the moving body (or root) it belongs to, and its placement in that body.
-    // Resolved in depth-first order from the root following document order of the joints.
-    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
-    for j in &robot.joints {
-        children.entry(j.parent.link.as_str()).or_default().push(j);
-    }
-    struct Owner<'a> {
-        body: &'a str,
-        placement: Transform, // owner body frame → this link frame
-    }
-    let mut owner: HashMap<&str, Owner> = HashMap::new();
-    owner.insert(
-        root,
-        Owner {
-            body: root,
-            placement: Transform::IDENTITY,
+        _ => None,
+    };
+    let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
+    Ok(Some((
+        joint,
+        JointLimits {
+            position,
+            velocity: positive(velocity),
+            effort: positive(effort),
         },
-    );
-    let mut inertia: HashMap<&str, Inertia> = HashMap::new();
-    inertia.insert(root, link_inertia(links[root], options, &mut warnings)?);
-    let mut bodies: Vec<BodySpec> = Vec::new();
-    let mut frames: Vec<FrameSpec> = Vec::new();
-    let mut stack: Vec<&str> = vec![root];
-    let mut order: Vec<&str> = Vec::new();
-    while let Some(link) = stack.pop() {
-        order.push(link);
-        if let Some(js) = children.get(link) {
-            for j in js.iter().rev() {
-                stack.push(j.child.link.as_str());
-            }
-        }
-        if link == root {
-            continue;
-        }
-        let j = parent_joint[link];
-        let jname = format!("joint \"{}\"", j.name);
-        let origin = pose_transform(&j.origin, &jname)?;
-        let parent_owner = &owner[j.parent.link.as_str()];
-        let placement = origin.compose(&parent_owner.placement);
-        let parent_body = parent_owner.body;
-        let own = link_inertia(links[link], options, &mut warnings)?;
-        if j.mimic.is_some() {
-            warnings.push(format!(
-                "{jname}: <mimic> is not supported yet; loaded as an independent joint"
-            ));
-        }
-        let kind = match j.joint_type {
-            urdf_rs::JointType::Fixed => None,
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                Some(JointKind::Revolute)
-            }
-            urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
-            ref other => {
-                return Err(err(format!(
-                    "{jname}: {} joints are not supported",
-                    format!("{other:?}").to_lowercase()
-                )))
-            }
-        };
-        match kind {
-            None => {
-                // Weld: the link's inertia moves into its owner body, the link becomes a frame.
-                let into_owner = own.transform_to_parent(&placement);
-                *inertia.get_mut(parent_body).expect("owner inertia") += into_owner;
-                owner.insert(
-                    link,
-                    Owner {
-                        body: parent_body,
-                        placement,
-                    },
-                );
-                frames.push(FrameSpec {
-                    name: link.to_string(),
-                    parent: parent_body.to_string(),
-                    placement,
-                });
-            }
-            Some(kind) => {
-                let axis = finite3(&j.axis.xyz.0, &jname, "axis")?;
-                let joint = Joint::with_kind(kind, axis)
-                    .ok_or_else(|| err(format!("{jname}: axis is zero")))?;
-                let lim = &j.limit;
-                for (what, v) in [
-                    ("lower limit", lim.lower),
-                    ("upper limit", lim.upper),
-                    ("effort limit", lim.effort),
-                    ("velocity limit", lim.velocity),
-                ] {
-                    if v.is_nan() {
-                        return Err(err(format!("{jname}: {what} is not a number")));
-                    }
-                }
-                let position = match j.joint_type {
-                    urdf_rs::JointType::Continuous => None,
-                    _ if lim.lower.is_finite()
-                        && lim.upper.is_finite()
-                        && !(lim.lower == 0.0 && lim.upper == 0.0) =>
-                    {
-                        if lim.lower > lim.upper {
-                            return Err(err(format!(
-                                "{jname}: lower limit {} is above upper limit {}",
-                                lim.lower, lim.upper
-                            )));
-                        }
-                        Some([lim.lower, lim.upper])
-                    }
-                    _ => None,
-                };
-                let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
-                let limits = JointLimits {
-                    position,
-                    velocity: positive(lim.velocity),
-                    effort: positive(lim.effort),
-                };
-                owner.insert(
-                    link,
-                    Owner {
-                        body: link,
-                        placement: Transform::IDENTITY,
-                    },
-                );
-                inertia.insert(link, own);
-                bodies.push(BodySpec {
-                    name: link.to_string(),
-                    joint_name: j.name.clone(),
-                    joint,
-                    parent: parent_body.to_string(),
-                    placement,
-                    inertia: Inertia::ZERO,
-                    limits,
-                });
-            }
-        }
-    }
-    let _ = order;
-    let mut builder = ModelBuilder::new(root).root_inertia(inertia[root]);
-    for mut b in bodies {
-        b.inertia = inertia[b.name.as_str()];
-        builder.push_body(b);
-    }
-    for f in frames {
-        builder.push_frame(f);
-    }
-    let model = builder.build().map_err(|e| err(e.to_string()))?;
-    Ok(Imported { model, warnings })
+    )))
 }
 
-/// Real URDFs nest fewer than ten elements deep; the XML parser below recurses per level, so a
-/// pathological depth would overflow the stack (an abort, not an error). Refuse it first.
-const MAX_NESTING: usize = 256;
+// ---------------------------------------------------------------------------------------------
+// The tree: unique names, one parent per link, one root, no cycle.
 
-fn check_nesting(text: &str) -> Result<(), UrdfError> {
-    let bytes = text.as_bytes();
-    let mut depth: usize = 0;
-    let mut i = 0;
-    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
-        let start = i + k;
-        let end = bytes[start..]
-            .iter()
-            .position(|&b| b == b'>')
-            .map_or(bytes.len(), |e| start + e);
-        let tag = &bytes[start..end];
-        match tag.get(1) {
-            Some(b'/') => depth = depth.saturating_sub(1),
-            Some(b'!') | Some(b'?') => {}
-            _ if tag.last() == Some(&b'/') => {}
-            _ => {
-                depth += 1;
-                if depth > MAX_NESTING {
-                    return Err(err(format!(
-                        "malformed URDF: elements nested deeper than {MAX_NESTING} levels"
+struct Tree<'r> {
+    root: &'r str,
+    /// The joint whose child each link is.
+    parent_joint: HashMap<&'r str, &'r JointElement>,
+    /// The joints hanging from each link, in document order.
+    children: HashMap<&'r str, Vec<&'r JointElement>>,
+    links: HashMap<&'r str, &'r LinkElement>,
+}
+
+impl<'r> Tree<'r> {
+    fn new(doc: &Document, robot: &'r Robot) -> Result<Self, UrdfError> {
+        if robot.links.is_empty() {
+            return Err(err("the URDF has no link"));
+        }
+        let mut links = HashMap::new();
+        for l in &robot.links {
+            if links.insert(l.name.as_str(), l).is_some() {
+                return Err(err(located(
+                    doc,
+                    l.element,
+                    format_args!("duplicate link \"{}\"", l.name),
+                )));
+            }
+        }
+        let mut joint_names = HashSet::new();
+        let mut parent_joint: HashMap<&str, &JointElement> = HashMap::new();
+        let mut children: HashMap<&str, Vec<&JointElement>> = HashMap::new();
+        for j in &robot.joints {
+            if !joint_names.insert(j.name.as_str()) {
+                return Err(err(located(
+                    doc,
+                    j.element,
+                    format_args!("duplicate joint \"{}\"", j.name),
+                )));
+            }
+            for (l, at) in [(&j.parent, j.parent_element), (&j.child, j.child_element)] {
+                if !links.contains_key(l.as_str()) {
+                    return Err(err(located(
+                        doc,
+                        at,
+                        format_args!("joint \"{}\": unknown link \"{l}\"", j.name),
                     )));
                 }
             }
+            if let Some(other) = parent_joint.insert(j.child.as_str(), j) {
+                return Err(err(located(
+                    doc,
+                    j.child_element,
+                    format_args!(
+                        "link \"{}\" is the child of two joints, \"{}\" and \"{}\" (a closed loop)",
+                        j.child, other.name, j.name
+                    ),
+                )));
+            }
+            children.entry(j.parent.as_str()).or_default().push(j);
         }
-        i = end.min(bytes.len().saturating_sub(1)) + 1;
-        if i >= bytes.len() {
-            break;
+        let roots: Vec<&str> = robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|l| !parent_joint.contains_key(l))
+            .collect();
+        match roots.len() {
+            1 => {}
+            0 => return Err(err(cycle_message(&robot.links, &parent_joint))),
+            _ => {
+                return Err(err(format!(
+                    "several root links: {}",
+                    roots
+                        .iter()
+                        .map(|r| format!("\"{r}\""))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )))
+            }
         }
+        // Every link must reach the root by following parents (else there is a cycle).
+        for l in &robot.links {
+            let mut cur = l.name.as_str();
+            let mut steps = 0;
+            while let Some(j) = parent_joint.get(cur) {
+                cur = j.parent.as_str();
+                steps += 1;
+                if steps > robot.links.len() {
+                    return Err(err(format!("link \"{}\" is on a cycle of joints", l.name)));
+                }
+            }
+        }
+        Ok(Tree {
+            root: roots[0],
+            parent_joint,
+            children,
+            links,
+        })
     }
-    Ok(())
-}
 
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
+    /// The links in depth-first order from `from`, following the document order of the joints.
+    fn depth_first(&self, from: &'r str) -> Vec<&'r str> {
+        let mut order = Vec::with_capacity(self.links.len());
+        let mut stack = vec![from];
+        while let Some(link) = stack.pop() {
+            order.push(link);
+            if let Some(js) = self.children.get(link) {
+                stack.extend(js.iter().rev().map(|j| j.child.as_str()));
+            }
+        }
+        order
+    }
 }
 
 /// "no root link" with the cycle named: every link is some joint's child, so following parents
 /// from any link comes back to a link already seen.
-fn cycle_message(links: &[urdf_rs::Link], parent_joint: &HashMap<&str, &urdf_rs::Joint>) -> String {
+fn cycle_message(links: &[LinkElement], parent_joint: &HashMap<&str, &JointElement>) -> String {
     let mut seen: HashMap<&str, usize> = HashMap::new();
     let mut path: Vec<&str> = Vec::new();
     let mut cur = links.first().map(|l| l.name.as_str());
@@ -432,354 +710,104 @@ fn cycle_message(links: &[urdf_rs::Link], parent_joint: &HashMap<&str, &urdf_rs:
         }
         seen.insert(link, path.len());
         path.push(link);
-        cur = parent_joint.get(link).map(|j| j.parent.link.as_str());
+        cur = parent_joint.get(link).map(|j| j.parent.as_str());
     }
     "no root link: the joints form a cycle".into()
 }
 
-/// The error for a URDF that urdf-rs refuses. Its XML builder and its deserializer do not say
-/// where the problem is; for those messages the text is scanned here (only after the failure,
-/// so a file urdf-rs accepts is never refused by this scan) to name the line, the column and
-/// the element.
-fn malformed(text: &str, message: &str) -> UrdfError {
-    let message = one_line(message);
-    let located = if text.trim().is_empty() {
-        Some("empty file: a URDF is a <robot> element".to_string())
-    } else if message.contains("Line:") {
-        None // the XML parser's own message names the line and column
-    } else {
-        locate(text, &message)
+// ---------------------------------------------------------------------------------------------
+// Links and joints into bodies and frames.
+
+/// The root the model is built from: the URDF's root, or below a link the export added.
+fn model_root<'r>(robot: &Robot, tree: &Tree<'r>) -> &'r str {
+    let Some(world) = robot.extras.world_link.as_deref() else {
+        return tree.root;
     };
-    match located {
-        Some(m) => err(format!("malformed URDF: {}", one_line(&m))),
-        None => err(format!("malformed URDF: {message}")),
-    }
-}
-
-/// One element of the text: name, start offset, attributes (name, value, value offset) and its
-/// parent element.
-struct Element<'a> {
-    name: &'a str,
-    at: usize,
-    attributes: Vec<(&'a str, &'a str, usize)>,
-    parent: Option<usize>,
-}
-
-impl Element<'_> {
-    fn attribute(&self, name: &str) -> Option<&str> {
-        self.attributes
-            .iter()
-            .find(|(n, _, _)| *n == name)
-            .map(|(_, v, _)| *v)
-    }
-
-    /// `<joint name="j">`, or `<mass>` for an element without a name.
-    fn label(&self) -> String {
-        match self.attribute("name") {
-            Some(n) => format!("<{} name=\"{n}\">", self.name),
-            None => format!("<{}>", self.name),
-        }
-    }
-}
-
-/// `line L, column C` (both from 1; columns count characters) of a byte offset.
-fn position(text: &str, at: usize) -> String {
-    let mut at = at.min(text.len());
-    while !text.is_char_boundary(at) {
-        at -= 1;
-    }
-    let before = &text[..at];
-    let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |k| k + 1);
-    let column = before[line_start..].chars().count() + 1;
-    format!("line {line}, column {column}")
-}
-
-/// The elements of `text` in document order, or the first structural problem (an unclosed tag,
-/// comment or quote, a closing tag that does not match) as a message naming its position.
-/// Linear in the text, no recursion, no panic on any input.
-fn scan_elements(text: &str) -> Result<Vec<Element<'_>>, String> {
-    let bytes = text.as_bytes();
-    let mut elements: Vec<Element> = Vec::new();
-    let mut open: Vec<usize> = Vec::new();
-    let mut i = 0;
-    let name_end = |from: usize| {
-        let mut k = from;
-        while k < bytes.len()
-            && !bytes[k].is_ascii_whitespace()
-            && !matches!(bytes[k], b'>' | b'/' | b'=' | b'<')
+    match tree.children.get(tree.root).map(Vec::as_slice) {
+        Some([only])
+            if tree.root == world
+                && only.kind == JointType::Fixed
+                && tree.links[world].inertial.is_none() =>
         {
-            k += 1;
+            only.child.as_str()
         }
-        k
-    };
-    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
-        let start = i + k;
-        let rest = &text[start..];
-        let skip_to = |end: &str, what: &str| -> Result<usize, String> {
-            rest.find(end)
-                .map(|e| start + e + end.len())
-                .ok_or_else(|| format!("{}: {what} is not closed", position(text, start)))
-        };
-        if rest.starts_with("<!--") {
-            i = skip_to("-->", "the comment")?;
-        } else if rest.starts_with("<![CDATA[") {
-            i = skip_to("]]>", "the CDATA section")?;
-        } else if rest.starts_with("<?") {
-            i = skip_to("?>", "the processing instruction")?;
-        } else if rest.starts_with("<!") {
-            i = skip_to(">", "the declaration")?;
-        } else if rest.starts_with("</") {
-            let end = name_end(start + 2);
-            let name = &text[start + 2..end];
-            let close = bytes[end..]
-                .iter()
-                .position(|&b| b == b'>')
-                .map(|e| end + e);
-            let Some(close) = close else {
-                return Err(format!("{}: </{name} is not closed", position(text, start)));
-            };
-            match open.pop() {
-                None => {
-                    return Err(format!(
-                        "{}: </{name}> closes no open element",
-                        position(text, start)
-                    ))
-                }
-                Some(e) if elements[e].name != name => {
-                    return Err(format!(
-                        "{}: </{name}> does not close {} ({})",
-                        position(text, start),
-                        elements[e].label(),
-                        position(text, elements[e].at)
-                    ))
-                }
-                Some(_) => {}
-            }
-            i = close + 1;
-        } else {
-            let end = name_end(start + 1);
-            let name = &text[start + 1..end];
-            if name.is_empty() {
-                return Err(format!(
-                    "{}: \"<\" does not start a tag",
-                    position(text, start)
-                ));
-            }
-            let mut element = Element {
-                name,
-                at: start,
-                attributes: Vec::new(),
-                parent: open.last().copied(),
-            };
-            let mut k = end;
-            let self_closing;
-            loop {
-                while k < bytes.len() && bytes[k].is_ascii_whitespace() {
-                    k += 1;
-                }
-                match bytes.get(k) {
-                    None | Some(b'<') => {
-                        return Err(format!(
-                            "{}: the tag <{name} is not closed by \">\"",
-                            position(text, start)
-                        ))
-                    }
-                    Some(b'>') => {
-                        self_closing = false;
-                        k += 1;
-                        break;
-                    }
-                    Some(b'/') if bytes.get(k + 1) == Some(&b'>') => {
-                        self_closing = true;
-                        k += 2;
-                        break;
-                    }
-                    Some(_) => {
-                        let a_end = name_end(k).max(k + 1);
-                        let a_name = &text[k..a_end.min(text.len())];
-                        let mut v = a_end;
-                        while v < bytes.len() && bytes[v].is_ascii_whitespace() {
-                            v += 1;
-                        }
-                        if bytes.get(v) != Some(&b'=') {
-                            return Err(format!(
-                                "{}: <{name}: {a_name:?} is not an attribute (name=\"value\")",
-                                position(text, k)
-                            ));
-                        }
-                        v += 1;
-                        while v < bytes.len() && bytes[v].is_ascii_whitespace() {
-                            v += 1;
-                        }
-                        match bytes.get(v) {
-                            Some(&q) if q == b'"' || q == b'\'' => {
-                                let Some(close) = bytes[v + 1..].iter().position(|&b| b == q)
-                                else {
-                                    return Err(format!(
-                                        "{}: the quoted value of attribute \"{a_name}\" is not closed",
-                                        position(text, v)
-                                    ));
-                                };
-                                let value = &text[v + 1..v + 1 + close];
-                                element.attributes.push((a_name, value, v + 1));
-                                k = v + 1 + close + 1;
-                            }
-                            _ => {
-                                return Err(format!(
-                                    "{}: the value of attribute \"{a_name}\" is not quoted",
-                                    position(text, v)
-                                ))
-                            }
-                        }
-                    }
-                }
-            }
-            elements.push(element);
-            if !self_closing {
-                open.push(elements.len() - 1);
-            }
-            i = k;
-        }
-        if i >= bytes.len() {
-            break;
-        }
+        _ => tree.root,
     }
-    if let Some(&e) = open.last() {
-        return Err(format!(
-            "{}: {} is not closed",
-            position(text, elements[e].at),
-            elements[e].label()
-        ));
-    }
-    if elements.is_empty() {
-        return Err("no XML element: a URDF is a <robot> element".into());
-    }
-    Ok(elements)
 }
 
-/// Required attributes and child elements of the URDF elements urdf-rs insists on.
-const REQUIRED: &[(&str, &[&str], &[&str])] = &[
-    ("link", &["name"], &[]),
-    ("joint", &["name", "type"], &["parent", "child"]),
-    ("inertial", &[], &["mass", "inertia"]),
-    ("limit", &["effort", "velocity"], &[]),
-    ("axis", &["xyz"], &[]),
-    ("parent", &["link"], &[]),
-    ("child", &["link"], &[]),
-    ("mass", &["value"], &[]),
-    ("inertia", &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"], &[]),
-    ("mesh", &["filename"], &[]),
-    ("box", &["size"], &[]),
-    ("cylinder", &["radius", "length"], &[]),
-    ("sphere", &["radius"], &[]),
-    ("material", &["name"], &[]),
-];
-
-/// Attributes holding one number.
-const SCALAR: &[&str] = &[
-    "value",
-    "ixx",
-    "ixy",
-    "ixz",
-    "iyy",
-    "iyz",
-    "izz",
-    "lower",
-    "upper",
-    "effort",
-    "velocity",
-    "damping",
-    "friction",
-    "radius",
-    "length",
-    "multiplier",
-    "offset",
-    "soft_lower_limit",
-    "soft_upper_limit",
-    "k_position",
-    "k_velocity",
-    "rising",
-    "falling",
-];
-
-/// Attributes holding several numbers separated by white space.
-const VECTOR: &[&str] = &["xyz", "rpy", "size", "scale", "rgba", "quat_xyzw"];
-
-/// Where urdf-rs's location-less message comes from, as `line L, column C: <element>: what`.
-fn locate(text: &str, message: &str) -> Option<String> {
-    let elements = match scan_elements(text) {
-        Ok(elements) => elements,
-        Err(problem) => return Some(problem),
-    };
-    let what = message.strip_prefix("custom: ").unwrap_or(message);
-    let at = |e: &Element, offset: usize, what: String| {
-        Some(format!("{}: {}: {what}", position(text, offset), e.label()))
-    };
-    if let Some(field) = between(what, "missing field `", "`") {
-        let has_child: HashSet<(usize, &str)> = elements
-            .iter()
-            .filter_map(|c| c.parent.map(|p| (p, c.name)))
-            .collect();
-        for (index, e) in elements.iter().enumerate() {
-            let Some((_, attributes, children)) = REQUIRED.iter().find(|r| r.0 == e.name) else {
-                continue;
-            };
-            let lacks_attribute = attributes.contains(&field) && e.attribute(field).is_none();
-            let lacks_child = children.contains(&field) && !has_child.contains(&(index, field));
-            if lacks_attribute {
-                return at(e, e.at, format!("no {field} attribute"));
-            }
-            if lacks_child {
-                return at(e, e.at, format!("no <{field}> element"));
-            }
+fn assemble(
+    doc: &Document,
+    robot: &Robot,
+    tree: &Tree,
+    options: &UrdfOptions,
+    warnings: &mut Vec<String>,
+) -> Result<Model, UrdfError> {
+    let root = model_root(robot, tree);
+    // For every link: the moving body (or root) it belongs to, and its placement in that body
+    // (owner body frame → this link frame).
+    let mut owner: HashMap<&str, (&str, Transform)> = HashMap::new();
+    owner.insert(root, (root, Transform::IDENTITY));
+    let mut inertia: HashMap<&str, Inertia> = HashMap::new();
+    inertia.insert(
+        root,
+        link_inertia(doc, tree.links[root], options, warnings)?,
+    );
+    let mut bodies: Vec<BodySpec> = Vec::new();
+    let mut frames: Vec<FrameSpec> = Vec::new();
+    for link in tree.depth_first(root).into_iter().skip(1) {
+        let j = tree.parent_joint[link];
+        let jname = format!("joint \"{}\"", j.name);
+        let origin = pose_transform(doc, &j.origin, &jname)?;
+        let (parent_body, parent_placement) = owner[j.parent.as_str()];
+        let placement = origin.compose(&parent_placement);
+        let own = link_inertia(doc, tree.links[link], options, warnings)?;
+        if j.mimic {
+            warnings.push(located(
+                doc,
+                j.element,
+                format_args!("{jname}: <mimic> is not supported yet; loaded as an independent joint"),
+            ));
         }
-    } else if what.starts_with("invalid float literal")
-        || what.contains("is not a valid float")
-        || what.contains("cannot parse float")
-    {
-        for e in &elements {
-            for (name, value, offset) in &e.attributes {
-                let bad = if SCALAR.contains(name) {
-                    value.trim().parse::<f64>().is_err()
-                } else {
-                    VECTOR.contains(name)
-                        && value.split_whitespace().any(|v| v.parse::<f64>().is_err())
-                };
-                if bad {
-                    return at(e, *offset, format!("{name}=\"{value}\" is not a number"));
-                }
+        match moving_joint(doc, j)? {
+            None => {
+                // Weld: the link's inertia moves into its owner body, the link becomes a frame.
+                let into_owner = own.transform_to_parent(&placement);
+                *inertia.get_mut(parent_body).expect("owner inertia") += into_owner;
+                owner.insert(link, (parent_body, placement));
+                frames.push(FrameSpec {
+                    name: link.to_string(),
+                    parent: parent_body.to_string(),
+                    placement,
+                });
             }
-        }
-    } else if let Some(value) = between(what, " for [", "]") {
-        // "Wrong vector element count, expected 3 found 2 for [0 0 x]"
-        let problem = what.split(" for [").next().unwrap_or(what).to_lowercase();
-        for e in &elements {
-            for (name, v, offset) in &e.attributes {
-                if v.trim() == value.trim() {
-                    return at(e, *offset, format!("{name}=\"{v}\": {problem}"));
-                }
-            }
-        }
-    } else if let Some(variant) = between(what, "unknown variant `", "`") {
-        for e in &elements {
-            for (name, value, offset) in &e.attributes {
-                if value.trim() == variant {
-                    let expected = what.split_once(", expected").map_or("", |(_, x)| x);
-                    return at(
-                        e,
-                        *offset,
-                        format!("{name}=\"{value}\" is unknown (expected{expected})"),
-                    );
-                }
+            Some((joint, limits)) => {
+                owner.insert(link, (link, Transform::IDENTITY));
+                inertia.insert(link, own);
+                bodies.push(BodySpec {
+                    name: link.to_string(),
+                    joint_name: j.name.clone(),
+                    joint,
+                    parent: parent_body.to_string(),
+                    placement,
+                    inertia: Inertia::ZERO,
+                    limits,
+                });
             }
         }
     }
-    None
-}
-
-/// The text between the first `open` and the next `close`.
-fn between<'a>(s: &'a str, open: &str, close: &str) -> Option<&'a str> {
-    let (_, rest) = s.split_once(open)?;
-    rest.split_once(close).map(|(inner, _)| inner)
+    let mut builder = ModelBuilder::new(root).root_inertia(inertia[root]);
+    if let Some(g) = robot.extras.gravity {
+        builder = builder.gravity(g);
+    }
+    for mut b in bodies {
+        b.inertia = inertia[b.name.as_str()];
+        match robot.extras.link_offsets.get(&b.name) {
+            Some(x) => builder.push_body_with_link_offset(b, *x),
+            None => builder.push_body(b),
+        }
+    }
+    for f in frames {
+        builder.push_frame(f);
+    }
+    builder.build().map_err(|e| err(e.to_string()))
 }
