@@ -27,7 +27,8 @@ pub struct ModelArgs {
     /// Gravity in root coordinates (m/s²), e.g. 0,0,-9.81 (default: the model's).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub gravity: Option<String>,
-    /// Refuse URDF inertias that break the triangle inequality (otherwise a warning).
+    /// Refuse URDF inertias that are not positive semi-definite or break the triangle inequality
+    /// (otherwise a warning).
     #[arg(long)]
     pub strict_urdf: bool,
 }

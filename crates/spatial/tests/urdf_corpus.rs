@@ -124,7 +124,7 @@ fn a_tiny_indefinite_inertia_is_a_warning_with_the_values_kept() {
     assert_eq!(imported.warnings.len(), 1, "{:?}", imported.warnings);
     let w = &imported.warnings[0];
     assert!(
-        w.starts_with("line 13, column 7: link \"sensor_link\": rotational inertia not positive semi-definite (principal moments "),
+        w.starts_with("line 15, column 7: link \"sensor_link\": rotational inertia not positive semi-definite (principal moments "),
         "{w}"
     );
     let mut moments: Vec<f64> = w
