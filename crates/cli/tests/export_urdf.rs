@@ -21,7 +21,12 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// The model the CLI builds: --lock, then --root, then --gravity.
-fn expected(builtin: &str, lock_arg: Option<(&str, f64)>, root: Option<&str>, g: Option<[f64; 3]>) -> Model {
+fn expected(
+    builtin: &str,
+    lock_arg: Option<(&str, f64)>,
+    root: Option<&str>,
+    g: Option<[f64; 3]>,
+) -> Model {
     let mut m = hoap3::models::builtin(builtin).unwrap();
     if let Some((j, v)) = lock_arg {
         m = lock(&m, &[(j.to_string(), v)]).unwrap();
@@ -37,7 +42,10 @@ fn expected(builtin: &str, lock_arg: Option<(&str, f64)>, root: Option<&str>, g:
 
 fn rel_err(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }
 
 /// RNEA and CRBA of two models with the same joint order, at seeded states.
@@ -78,12 +86,22 @@ fn every_builtin_and_transform_round_trips() {
         ("hoap3", "WAIST_R_LR_joint", "R_FOOT"),
     ] {
         cases.push((builtin, None, None, None));
-        for g in [[0.0, 0.0, 0.0], [0.0, 0.0, -1.62], [0.0, 0.0, -9.81], [1.5, -2.0, 3.0]] {
+        for g in [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, -1.62],
+            [0.0, 0.0, -9.81],
+            [1.5, -2.0, 3.0],
+        ] {
             cases.push((builtin, None, None, Some(g)));
         }
         cases.push((builtin, None, Some(root), None));
         cases.push((builtin, Some((lock_joint, 0.3)), None, None));
-        cases.push((builtin, Some((lock_joint, -0.2)), Some(root), Some([0.0, 0.0, -1.62])));
+        cases.push((
+            builtin,
+            Some((lock_joint, -0.2)),
+            Some(root),
+            Some([0.0, 0.0, -1.62]),
+        ));
     }
     for (k, (builtin, lock_arg, root, g)) in cases.into_iter().enumerate() {
         let path = dir.join(format!("case{k}.urdf"));
@@ -101,8 +119,13 @@ fn every_builtin_and_transform_round_trips() {
             cmd.arg(format!("--gravity={g}"));
         }
         let out = cmd.output().unwrap();
-        let what = format!("case {k}: {builtin} lock {lock_text:?} root {root:?} gravity {g_text:?}");
-        assert!(out.status.success(), "{what}: {}", String::from_utf8_lossy(&out.stderr));
+        let what =
+            format!("case {k}: {builtin} lock {lock_text:?} root {root:?} gravity {g_text:?}");
+        assert!(
+            out.status.success(),
+            "{what}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let want = expected(builtin, lock_arg, root, g);
         let back = urdf::from_file(&path).unwrap_or_else(|e| panic!("{what}: {e}"));
         assert_eq!(back.gravity(), want.gravity(), "{what}: gravity");
@@ -120,7 +143,9 @@ fn every_builtin_and_transform_round_trips() {
         let (mut dw, mut db) = (Data::new(&want), Data::new(&back));
         forward_kinematics(&want, &mut dw, &q);
         forward_kinematics(&back, &mut db, &q);
-        for name in ["R_FOOT", "L_HAND", "HEAD", "CHEST", "WAIST", "R_KN", "L_EB", "R_SAA"] {
+        for name in [
+            "R_FOOT", "L_HAND", "HEAD", "CHEST", "WAIST", "R_KN", "L_EB", "R_SAA",
+        ] {
             let (Some(lw), Some(lb)) = (want.locate(name), back.locate(name)) else {
                 assert!(want.locate(name).is_none(), "{what}: {name} lost");
                 continue;
@@ -149,7 +174,13 @@ fn the_gravity_element_is_what_other_readers_skip() {
     let dir = scratch("element");
     let path = dir.join("moon.urdf");
     let out = rigidtree()
-        .args(["export-urdf", "-m", "hoap3-right", "--gravity=0,0,-1.62", "-o"])
+        .args([
+            "export-urdf",
+            "-m",
+            "hoap3-right",
+            "--gravity=0,0,-1.62",
+            "-o",
+        ])
         .arg(&path)
         .output()
         .unwrap();
@@ -158,15 +189,25 @@ fn the_gravity_element_is_what_other_readers_skip() {
         String::from_utf8_lossy(&out.stderr),
         "warning: gravity is 1.62 m/s^2 (0 0 -1.62 in root coordinates): other tools will \
          assume 9.81 m/s^2 (only rigidtree reads the <rigidtree gravity> element)\n\
-         warning: 12 re-rooted link(s) (\"R_AAA\", \"R_AFE\", \"R_KN\", …) are \
+         warning: 6 re-rooted link(s) (\"R_AFE\", \"R_KN\", \"R_LFE\", …) are \
          written at their joint frames: other tools place those links there (the dynamics are \
          the same; rigidtree restores the link frames)\n"
     );
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains(r#"<rigidtree gravity="0 0 -1.62">"#), "{text}");
+    assert!(
+        text.contains(r#"<rigidtree gravity="0 0 -1.62">"#),
+        "{text}"
+    );
     // --quiet: no warnings.
     let out = rigidtree()
-        .args(["--quiet", "export-urdf", "-m", "hoap3-right", "--gravity=0,0,-1.62", "-o"])
+        .args([
+            "--quiet",
+            "export-urdf",
+            "-m",
+            "hoap3-right",
+            "--gravity=0,0,-1.62",
+            "-o",
+        ])
         .arg(&path)
         .output()
         .unwrap();
@@ -177,7 +218,10 @@ fn the_gravity_element_is_what_other_readers_skip() {
 
 #[test]
 fn help_says_what_the_export_leaves_out() {
-    let out = rigidtree().args(["export-urdf", "--help"]).output().unwrap();
+    let out = rigidtree()
+        .args(["export-urdf", "--help"])
+        .output()
+        .unwrap();
     let help = String::from_utf8_lossy(&out.stdout);
     assert!(help.contains("Left out: mimic tags"), "{help}");
     assert!(help.contains("same gravity vector"), "{help}");

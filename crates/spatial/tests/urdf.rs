@@ -304,8 +304,9 @@ fn an_indefinite_inertia_is_a_warning_unless_strict() {
     assert_eq!(imported.warnings.len(), 1, "{:?}", imported.warnings);
     let w = &imported.warnings[0];
     assert!(
-        w.contains("link \"bad\": rotational inertia not positive semi-definite (principal moments")
-            && w.contains("-4.900e-1"),
+        w.contains(
+            "link \"bad\": rotational inertia not positive semi-definite (principal moments"
+        ) && w.contains("-4.900e-1"),
         "{w}"
     );
     let written = imported.model.bodies()[0].inertia.inertia_about_com();

@@ -78,7 +78,10 @@ fn solidworks_exporter_output_loads() {
     assert_eq!(m.bodies()[0].limits, Default::default());
     assert_eq!(m.bodies()[1].joint.kind(), JointKind::Prismatic);
     assert_eq!(m.bodies()[1].limits.position, Some([-0.05, 0.2]));
-    assert!(close(m.bodies()[0].inertia.inertia_about_com()[(1, 2)], 1.5e-4));
+    assert!(close(
+        m.bodies()[0].inertia.inertia_about_com()[(1, 2)],
+        1.5e-4
+    ));
 }
 
 #[test]
@@ -147,7 +150,10 @@ fn a_tiny_indefinite_inertia_is_a_warning_with_the_values_kept() {
     )
     .unwrap_err()
     .to_string();
-    assert!(strict.ends_with(&format!("tiny_indefinite_inertia.urdf: {w}")), "{strict}");
+    assert!(
+        strict.ends_with(&format!("tiny_indefinite_inertia.urdf: {w}")),
+        "{strict}"
+    );
 }
 
 /// The message of a refused text.

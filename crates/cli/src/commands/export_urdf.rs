@@ -8,16 +8,17 @@ use spatial::model::export::export;
 use std::path::PathBuf;
 
 /// Writes the model as URDF, e.g. a built-in model or a re-rooted or reduced one, for other
-/// tools.
-///
-/// Re-importing the file into rigidtree gives the same model: the same dynamics, the same gravity
-/// vector and link frames (kept in a `<rigidtree>` element that other URDF readers skip). Other
-/// tools get the same dynamics except where a warning on standard error says otherwise: gravity
-/// of another size than 9.81 m/s² (they assume 9.81), gravity not along −z of the root (the file
-/// adds a `world` root link, z up), links of re-rooted bodies (written at their joint frames).
-/// Left out: mimic tags (mimic joints were imported as independent joints), visuals, collisions,
-/// transmissions and gazebo blocks.
+/// tools. The after-help says what re-imports and what is left out.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Re-importing the file into rigidtree gives the same model: the same \
+dynamics, the same gravity vector and link frames (kept in a <rigidtree> element that other URDF \
+readers skip). Other tools get the same dynamics, except where a warning on standard error says \
+otherwise: gravity of another size than 9.81 m/s² (they assume 9.81), gravity not along -z of \
+the root (the file adds a `world` root link, z up, for them), links of re-rooted bodies (written \
+at their joint frames).\n\nLeft out: mimic tags (mimic joints were imported as independent \
+joints), visuals, collisions, transmissions and gazebo blocks."
+)]
 pub struct ExportArgs {
     #[command(flatten)]
     pub model: ModelArgs,

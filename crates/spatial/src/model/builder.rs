@@ -2,8 +2,8 @@
 use super::{Body, Frame, Joint, JointLimits, Model, ModelError};
 use crate::algebra::{Inertia, Transform};
 use alloc::string::{String, ToString};
-use alloc::vec::Vec;
 use alloc::vec;
+use alloc::vec::Vec;
 use nalgebra::Vector3;
 
 /// A body to add: its joint connects it to the link named `parent` (a body or the root).

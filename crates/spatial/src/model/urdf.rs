@@ -225,7 +225,9 @@ struct Robot {
 fn read_robot(doc: &Document) -> Result<Robot, UrdfError> {
     let root = 0;
     if doc.elements[root].name != "robot" {
-        return Err(malformed(doc.error(root, "the root element is not <robot>")));
+        return Err(malformed(
+            doc.error(root, "the root element is not <robot>"),
+        ));
     }
     let links = doc
         .children(root, "link")
@@ -251,8 +253,14 @@ fn read_pose(doc: &Document, parent: usize) -> Result<Pose, UrdfError> {
         return Ok(Pose::default());
     };
     Ok(Pose {
-        xyz: doc.vector3(o, "xyz").map_err(malformed)?.unwrap_or_default(),
-        rpy: doc.vector3(o, "rpy").map_err(malformed)?.unwrap_or_default(),
+        xyz: doc
+            .vector3(o, "xyz")
+            .map_err(malformed)?
+            .unwrap_or_default(),
+        rpy: doc
+            .vector3(o, "rpy")
+            .map_err(malformed)?
+            .unwrap_or_default(),
         element: Some(o),
     })
 }
@@ -270,8 +278,7 @@ fn read_link(doc: &Document, l: usize) -> Result<LinkElement, UrdfError> {
         Some(i) => {
             let m = required_child(doc, i, "mass")?;
             let mass = doc.number(m, "value").map_err(malformed)?;
-            let mass = mass
-                .ok_or_else(|| malformed(doc.error(m, "no value attribute")))?;
+            let mass = mass.ok_or_else(|| malformed(doc.error(m, "no value attribute")))?;
             let mut tensor = [0.0; 6];
             let tensor_element = doc.child(i, "inertia");
             if let Some(t) = tensor_element {
@@ -375,7 +382,11 @@ fn read_extras(doc: &Document, e: usize) -> Result<Extras, UrdfError> {
     let gravity = doc.vector3(e, "gravity").map_err(malformed)?;
     if let Some(g) = gravity {
         if !g.iter().all(|x| x.is_finite()) {
-            return Err(err(located(doc, e, "<rigidtree>: gravity is not a finite number")));
+            return Err(err(located(
+                doc,
+                e,
+                "<rigidtree>: gravity is not a finite number",
+            )));
         }
     }
     let world_link = doc.string(e, "world_link").map_err(malformed)?;
@@ -383,8 +394,14 @@ fn read_extras(doc: &Document, e: usize) -> Result<Extras, UrdfError> {
     for f in doc.children(e, "link_frame") {
         let link = doc.required(f, "link").map_err(malformed)?.into_owned();
         let pose = Pose {
-            xyz: doc.vector3(f, "xyz").map_err(malformed)?.unwrap_or_default(),
-            rpy: doc.vector3(f, "rpy").map_err(malformed)?.unwrap_or_default(),
+            xyz: doc
+                .vector3(f, "xyz")
+                .map_err(malformed)?
+                .unwrap_or_default(),
+            rpy: doc
+                .vector3(f, "rpy")
+                .map_err(malformed)?
+                .unwrap_or_default(),
             element: Some(f),
         };
         let x = pose_transform(doc, &pose, &format!("<link_frame link=\"{link}\">"))?;
@@ -765,7 +782,9 @@ fn assemble(
             warnings.push(located(
                 doc,
                 j.element,
-                format_args!("{jname}: <mimic> is not supported yet; loaded as an independent joint"),
+                format_args!(
+                    "{jname}: <mimic> is not supported yet; loaded as an independent joint"
+                ),
             ));
         }
         match moving_joint(doc, j)? {

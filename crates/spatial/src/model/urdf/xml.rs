@@ -164,7 +164,10 @@ impl<'a> Document<'a> {
             })?;
             let key = a.key.into_inner();
             let (Some(k), Some(v)) = (offset_in(text, key), offset_in(text, &a.value)) else {
-                return Err(format!("{}: <{name}>: unreadable attribute", position(text, at)));
+                return Err(format!(
+                    "{}: <{name}>: unreadable attribute",
+                    position(text, at)
+                ));
             };
             attributes.push(Attribute {
                 name: &text[k..k + key.len()],
@@ -293,7 +296,9 @@ impl<'a> Document<'a> {
             return Err(self.error_at(
                 e,
                 at,
-                format_args!("{name}=\"{value}\": wrong vector element count, expected 3 found {count}"),
+                format_args!(
+                    "{name}=\"{value}\": wrong vector element count, expected 3 found {count}"
+                ),
             ));
         }
         Ok(Some(v))
