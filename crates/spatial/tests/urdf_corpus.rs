@@ -59,7 +59,7 @@ fn onshape_to_robot_output_loads() {
     let m = imported.model;
     assert_eq!(m.dof(), 1);
     assert!(close(m.total_mass(), 1.5 + 1e-9));
-    assert_eq!(m.bodies()[0].limits.position, Some([-3.14159, 3.14159]));
+    assert_eq!(m.bodies()[0].limits.position, Some([-2.5, 3.0]));
     // The fixed "tip" frame (with its zero axis, which a fixed joint does not read) is a frame.
     assert!(matches!(m.locate("tip"), Some(Location::Frame(_))));
     let products = m.root_inertia().inertia_about_com();
@@ -224,4 +224,23 @@ fn the_refusals_that_remain_name_the_line_and_the_element() {
         refusal("<sdf version=\"1.6\"><model name=\"m\"/></sdf>"),
         "malformed URDF: line 1, column 1: <sdf>: the root element is not <robot>"
     );
+}
+
+#[test]
+fn what_urdfdom_tolerates_in_the_xml_loads_too() {
+    // A blank line before the XML declaration, an undeclared namespace prefix in a <gazebo>
+    // block, a comment containing "--", a processing instruction: TinyXML (urdfdom, hence
+    // Pinocchio) loads all four, and so must this reader.
+    let text = "\n<?xml version=\"1.0\"?>\n<?rigidtree-test ignore me?>\n<robot name=\"r\">\n\
+        <!-- -------- arm -------- -->\n\
+        <link name=\"a\"/>\n\
+        <link name=\"b\"><inertial><mass value=\"2\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"/></inertial></link>\n\
+        <joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint>\n\
+        <gazebo reference=\"b\"><sensor:camera name=\"c\"><controller:plugin/></sensor:camera></gazebo>\n\
+        </robot>\n";
+    let m = urdf::from_str(text).unwrap();
+    assert_eq!(m.dof(), 1);
+    assert!(close(m.total_mass(), 2.0));
+    // No <axis>: urdfdom's default, x.
+    assert_eq!(m.bodies()[0].joint.axis(), nalgebra::Vector3::x());
 }

@@ -47,7 +47,7 @@
 <parent link="base" />
 <child link="arm" />
 <axis xyz="0 0 1"/>
-<limit effort="10" velocity="8" lower="-3.14159" upper="3.14159"/>
+<limit effort="10" velocity="8" lower="-2.5" upper="3"/>
 <joint_properties friction="0.0"/>
 </joint>
 
