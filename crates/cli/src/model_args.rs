@@ -28,7 +28,8 @@ pub struct ModelArgs {
     /// Gravity in root coordinates (m/s²), e.g. 0,0,-9.81 (default: the model's).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, help_heading = MODEL)]
     pub gravity: Option<String>,
-    /// Refuse URDF inertias that break the triangle inequality (otherwise a warning).
+    /// Refuse URDF inertias that are not positive semi-definite or break the triangle inequality
+    /// (otherwise a warning).
     #[arg(long, help_heading = MODEL)]
     pub strict_urdf: bool,
 }
