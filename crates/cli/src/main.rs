@@ -57,6 +57,8 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Micro-benchmark of the algorithms on random valid states.
     Bench(bench::BenchArgs),
+    /// Write an HTML page that plays a trajectory in 3D (no network needed to open it).
+    Animate(animate::AnimateArgs),
 }
 
 /// A usage error as one line: clap's message up to its first blank line (the usage and the tip
@@ -106,6 +108,7 @@ fn main() {
         Command::Plot(a) => plot::run(a, &global),
         Command::Reproduce(a) => reproduce::run(a, &global),
         Command::Bench(a) => bench::run(a, &global),
+        Command::Animate(a) => animate::run(a, &global),
     };
     match result {
         Ok(code) => std::process::exit(code),

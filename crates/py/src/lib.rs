@@ -6,6 +6,7 @@
 //! no Rust panic reaches Python; batches go through `spatial::batch` with the GIL released.
 use pyo3::prelude::*;
 
+mod animate;
 mod convert;
 mod errors;
 mod generators;
@@ -31,6 +32,7 @@ fn rigidtree_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(generators::dance_py, m)?)?;
     m.add_function(wrap_pyfunction!(generators::dance_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(batch_backend, m)?)?;
+    m.add_function(wrap_pyfunction!(animate::animate_html, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -391,7 +391,7 @@
   // ---------------------------------------------------------------------------------------
   const params = new URLSearchParams(location.hash.replace(/^#/, ""));
   const home = comAt(0, 0);
-  const camera = { yaw: -0.9, pitch: 0.28, dist: 2.4 * D.size, pan: [0, 0, 0] };
+  const camera = { yaw: -0.9, pitch: 0.28, dist: 2.8 * D.size, pan: [0, 0, 0] };
   const VIEWS = {
     reset: { yaw: -0.9, pitch: 0.28 },
     front: { yaw: 0, pitch: 0.04 },
@@ -402,7 +402,7 @@
   function setView(name) {
     const v = VIEWS[name] || VIEWS.reset;
     camera.yaw = v.yaw; camera.pitch = v.pitch;
-    if (name === "reset") { camera.dist = 2.4 * D.size; camera.pan = [0, 0, 0]; }
+    if (name === "reset") { camera.dist = 2.8 * D.size; camera.pan = [0, 0, 0]; }
     requestDraw();
   }
 
@@ -427,9 +427,11 @@
   if (params.get("axes") === "1") ui.axes.checked = true;
   if (params.get("torques") === "0") ui.tau.checked = false;
   // For pixel tests: `robot=0` draws only the ground and the axes, `hud=0` hides the text.
-  const showRobot = params.get("robot") !== "0";
-  if (params.get("hud") === "0")
-    for (const id of ["rt-hud", "rt-legend", "rt-controls"]) document.getElementById(id).hidden = true;
+  let showRobot = params.get("robot") !== "0";
+  function showHud(on) {
+    for (const id of ["rt-hud", "rt-legend", "rt-controls"]) document.getElementById(id).hidden = !on;
+  }
+  if (params.get("hud") === "0") showHud(false);
 
   const BODY = [0.62, 0.67, 0.76, 1];
   const ROD = [0.32, 0.36, 0.46, 1];
@@ -628,6 +630,13 @@
     setTime, getTime: () => current, play, pause, isPlaying: () => playing,
     duration: t1 - t0, start: t0, frames: F, links: L, errors,
     draws: () => draws, setView,
+    /** Test options: {robot, hud, follow} (booleans), then one picture is drawn. */
+    configure(options) {
+      if ("robot" in options) showRobot = !!options.robot;
+      if ("hud" in options) showHud(!!options.hud);
+      if ("follow" in options) follow = D.walk && !!options.follow;
+      draw();
+    },
   };
   if (params.get("play") === "1") play();
 })();

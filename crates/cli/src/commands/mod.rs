@@ -1,4 +1,5 @@
 //! One module per subcommand, each with its clap arguments and `run`.
+pub mod animate;
 pub mod bench;
 pub mod export_urdf;
 pub mod forward;

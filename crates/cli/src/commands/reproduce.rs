@@ -517,6 +517,8 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
     say("figures");
     let step = step_window(&walk_result);
     figures(&dance, &walk, &zmp, step, dir, !args.svg_only, &mut files)?;
+    // The 3D pages of the walk and the dance (`rigidtree animate`).
+    super::animate::reproduce_pages(dir, &mut files, global.quiet)?;
 
     say("timing");
     let times = timings(args.quick)?;

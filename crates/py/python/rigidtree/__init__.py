@@ -63,6 +63,8 @@ __all__ = [
     "read_trajectory",
     "write_trajectory",
     "hoap3",
+    "animate",
+    "Animation",
     "__version__",
 ]
 
@@ -252,3 +254,4 @@ def write_trajectory(
 
 
 from . import hoap3  # noqa: E402  (the submodule needs Model defined above)
+from ._animate import Animation, animate  # noqa: E402

@@ -7,6 +7,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import hoap3 as hoap3
+from ._animate import Animation as Animation, animate as animate
 
 __all__ = [
     "Model",
@@ -17,6 +18,8 @@ __all__ = [
     "read_trajectory",
     "write_trajectory",
     "hoap3",
+    "animate",
+    "Animation",
     "__version__",
 ]
 
