@@ -111,8 +111,9 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
     assert!(roots.contains(&"R_FOOT") && roots.contains(&"L_FOOT"), "{roots:?}");
 
     // The centre of mass moves forward by the walk's length, without a jump at any of the
-    // root switches (a switch that did not carry the world placement would move the robot
-    // back to the origin).
+    // root switches: a switch that did not carry the world placement would move the robot by
+    // a step (about 6 cm); the CoM's fastest is about 0.33 m/s (1.1 cm per frame) in the
+    // double supports, where the root switches.
     let scale = d["posScale"].as_f64().unwrap();
     let com: Vec<f64> = i16s(&d, "com").iter().map(|&v| f64::from(v) * scale).collect();
     assert_eq!(com.len(), 3 * frames);
@@ -120,7 +121,7 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
     assert!(forward > 0.3, "the CoM went {forward} m forward");
     for f in 1..frames {
         let step = ((com[3 * f] - com[3 * f - 3]).powi(2) + (com[3 * f + 1] - com[3 * f - 2]).powi(2)).sqrt();
-        assert!(step < 0.01, "the CoM jumps {step} m at frame {f}");
+        assert!(step < 0.02, "the CoM jumps {step} m at frame {f}");
     }
     // A sole is on the ground in every frame (the support polygon has a foot's 4 corners at
     // least), and the ZMP is defined in every frame.

@@ -362,18 +362,24 @@
     return out;
   }
 
-  // The ground: z = 0 for a walk (the soles' plane), else just below the lowest link origin.
+  // The ground: z = 0 for a walk (the soles' plane), else just below the lowest point drawn
+  // (link origins, and the boxes by their bounding spheres).
   let ground = 0, lo = [Infinity, Infinity], hi = [-Infinity, -Infinity];
   {
     let minZ = Infinity;
     for (let f = 0; f < F; f++)
       for (let k = 0; k < L; k++) {
         const p = vec16(position, (f * L + k) * 3);
-        minZ = Math.min(minZ, p[2]);
+        minZ = Math.min(minZ, p[2] - R);
+        const box = D.links[k].box;
+        if (box && !D.walk) {
+          const c = add(p, mulMatVec(linkPose(f, 0, k).rot, box.center));
+          minZ = Math.min(minZ, c[2] - norm(box.half));
+        }
         lo = [Math.min(lo[0], p[0]), Math.min(lo[1], p[1])];
         hi = [Math.max(hi[0], p[0]), Math.max(hi[1], p[1])];
       }
-    if (!D.walk) ground = minZ - 0.05 * D.size;
+    if (!D.walk) ground = minZ - 0.02 * D.size;
   }
   const GRID_STEP = D.size > 3 ? 0.5 : 0.1;
   const gridLines = (() => {
