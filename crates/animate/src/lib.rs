@@ -109,7 +109,11 @@ impl Table<'_> {
 
     fn missing(&self, missing: &[String]) -> Error {
         let list: Vec<String> = missing.iter().map(|m| format!("\"{m}\"")).collect();
-        Error(format!("{}: missing columns {}", self.header(), list.join(", ")))
+        Error(format!(
+            "{}: missing columns {}",
+            self.header(),
+            list.join(", ")
+        ))
     }
 
     /// Row `r` of the columns `index`, checked finite.
@@ -360,9 +364,10 @@ pub fn build(
             frames.push(time[r], &row, tau, walk, support);
         }
     }
-    let title = options.title.clone().unwrap_or_else(|| {
-        format!("{} — {} (rigidtree)", trajectory.name, options.model_name)
-    });
+    let title = options
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("{} — {} (rigidtree)", trajectory.name, options.model_name));
     let json = frames.to_json(model, &scene, &title, torques, walk, rows);
     Ok(Page {
         html: assemble(&title, &json),
@@ -385,19 +390,23 @@ impl SolePoses {
         spatial::forward_kinematics(model, &mut data, &vec![0.0; model.dof()]);
         let mut soles = Vec::new();
         for name in names {
-            let Some(at) = model.locate(name) else { continue };
+            let Some(at) = model.locate(name) else {
+                continue;
+            };
             let (link, world) = match at {
                 spatial::model::Location::Root => (0, spatial::Pose::IDENTITY),
-                spatial::model::Location::Body(i) => {
-                    (i + 1, spatial::pose_of(model, &data, at))
-                }
+                spatial::model::Location::Body(i) => (i + 1, spatial::pose_of(model, &data, at)),
                 spatial::model::Location::Frame(f) => (
                     model.frames()[f].body.map_or(0, |b| b + 1),
                     data.frame_pose[f],
                 ),
             };
             let link_world = spatial::pose_of(model, &data, scene::location(link));
-            soles.push((link, link_world.inverse().compose(&world), sole_rectangle(name)));
+            soles.push((
+                link,
+                link_world.inverse().compose(&world),
+                sole_rectangle(name),
+            ));
         }
         SolePoses { soles }
     }
@@ -674,8 +683,7 @@ fn html_escape(s: &str) -> String {
 
 /// Standard base64 with padding (RFC 4648 §4).
 pub fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] =
-        b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
         let b = [
@@ -736,6 +744,9 @@ mod tests {
 
     #[test]
     fn strings_cannot_close_the_script() {
-        assert_eq!(string("a</script>\"\n"), "\"a\\u003c/script\\u003e\\\"\\u000a\"");
+        assert_eq!(
+            string("a</script>\"\n"),
+            "\"a\\u003c/script\\u003e\\\"\\u000a\""
+        );
     }
 }

@@ -39,7 +39,9 @@ impl Variant {
             })?);
         }
         if to_base.len() != base.dof() {
-            return Err(format!("re-rooting at \"{root}\" changed the number of joints"));
+            return Err(format!(
+                "re-rooting at \"{root}\" changed the number of joints"
+            ));
         }
         let mut links = Vec::with_capacity(base.dof() + 1);
         for k in 0..=base.dof() {
@@ -233,7 +235,8 @@ pub fn convex_hull(mut points: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
             Box::new(points.iter().rev())
         };
         for p in iter {
-            while hull.len() >= start + 2 && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], p) <= 0.0
+            while hull.len() >= start + 2
+                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], p) <= 0.0
             {
                 hull.pop();
             }
@@ -250,7 +253,13 @@ mod tests {
 
     #[test]
     fn hull_of_a_square_and_its_centre() {
-        let hull = convex_hull(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5]]);
+        let hull = convex_hull(vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.5, 0.5],
+        ]);
         assert_eq!(hull, vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
     }
 

@@ -86,7 +86,9 @@ impl Scene {
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &vec![0.0; n]);
         // World poses at q = 0 of each drawn link's frame and of its joint (body) frame.
-        let link_pose: Vec<Pose> = (0..=n).map(|k| pose_of(model, &data, location(k))).collect();
+        let link_pose: Vec<Pose> = (0..=n)
+            .map(|k| pose_of(model, &data, location(k)))
+            .collect();
         let joint_pose: Vec<Pose> = (0..=n)
             .map(|k| {
                 if k == 0 {
@@ -104,7 +106,11 @@ impl Scene {
                     (model.root_name().to_string(), None, None)
                 } else {
                     let b = &model.bodies()[k - 1];
-                    (b.name.clone(), Some(b.parent.map_or(0, |p| p + 1)), Some(k - 1))
+                    (
+                        b.name.clone(),
+                        Some(b.parent.map_or(0, |p| p + 1)),
+                        Some(k - 1),
+                    )
                 };
                 Link {
                     name,
@@ -155,10 +161,7 @@ impl Scene {
             if ends[k].is_empty() {
                 if let Some(b) = &inertia_box {
                     if (b.center - from).norm() >= MIN_SEGMENT {
-                        link.capsules.push(Capsule {
-                            from,
-                            to: b.center,
-                        });
+                        link.capsules.push(Capsule { from, to: b.center });
                     }
                 }
             }
@@ -172,9 +175,11 @@ impl Scene {
 
         let mut lo = Vector3::repeat(f64::INFINITY);
         let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-        for p in joint_pose.iter().map(|p| p.translation).chain(
-            (0..model.frames().len()).map(|f| data.frame_pose[f].translation),
-        ) {
+        for p in joint_pose
+            .iter()
+            .map(|p| p.translation)
+            .chain((0..model.frames().len()).map(|f| data.frame_pose[f].translation))
+        {
             lo = lo.inf(&p);
             hi = hi.sup(&p);
         }
@@ -195,7 +200,8 @@ pub fn equivalent_box(inertia: &Inertia) -> Option<InertiaBox> {
     }
     let c = inertia.first_moment / m;
     // I_c = Ī − m [c]×[c]×ᵀ = Ī − m (|c|² 1 − c cᵀ).
-    let about_com = inertia.rotational - (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+    let about_com =
+        inertia.rotational - (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
     let eigen = SymmetricEigen::new(about_com);
     let moments = eigen.eigenvalues;
     let mut axes = eigen.eigenvectors;
@@ -228,7 +234,8 @@ mod tests {
             m / 12.0 * (a * a + b * b),
         ));
         let com = Vector3::new(0.1, 0.0, 0.0);
-        let rotational = ic + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
+        let rotational =
+            ic + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
         let got = equivalent_box(&Inertia::new(m, com * m, rotational)).unwrap();
         assert!((got.center - com).norm() < 1e-12);
         let mut sides: Vec<f64> = (got.half_extents * 2.0).iter().copied().collect();
@@ -255,7 +262,11 @@ mod tests {
         for link in &scene.links[1..] {
             let (_, axis) = link.joint_axis.unwrap();
             assert!((axis.norm() - 1.0).abs() < 1e-12);
-            assert!(!link.capsules.is_empty() || link.inertia_box.is_some(), "{}", link.name);
+            assert!(
+                !link.capsules.is_empty() || link.inertia_box.is_some(),
+                "{}",
+                link.name
+            );
         }
         assert!(scene.size > 0.1 && scene.size < 2.0, "{}", scene.size);
     }

@@ -87,7 +87,15 @@ fn animate(model: &str, input: &Path, dir: &Path, extra: &[&str]) -> (String, Va
 
 /// Nothing is loaded from elsewhere: no external script, style, image or font.
 fn assert_self_contained(html: &str) {
-    for needle in ["<script src", "<link", "<img", "@import", "url(", "http://", "https://"] {
+    for needle in [
+        "<script src",
+        "<link",
+        "<img",
+        "@import",
+        "url(",
+        "http://",
+        "https://",
+    ] {
         assert!(!html.contains(needle), "the page contains {needle:?}");
     }
 }
@@ -102,25 +110,49 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
     let frames = d["frames"].as_u64().unwrap() as usize;
     // 30 frames/s over the walk's duration (a row every 0.01 s), plus the last row.
     let end = fs::read_to_string(repo().join("data/walk.csv")).unwrap();
-    let last_time: f64 = end.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    let last_time: f64 = end
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     let at_30 = (last_time * 30.0).floor() as usize + 1;
-    assert!(frames == at_30 || frames == at_30 + 1, "{frames} frames for {last_time} s");
+    assert!(
+        frames == at_30 || frames == at_30 + 1,
+        "{frames} frames for {last_time} s"
+    );
     assert_eq!(d["walk"], true);
     assert_eq!(d["torques"], "rnea");
-    let roots: Vec<&str> = d["roots"].as_array().unwrap().iter().map(|r| r.as_str().unwrap()).collect();
-    assert!(roots.contains(&"R_FOOT") && roots.contains(&"L_FOOT"), "{roots:?}");
+    let roots: Vec<&str> = d["roots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_str().unwrap())
+        .collect();
+    assert!(
+        roots.contains(&"R_FOOT") && roots.contains(&"L_FOOT"),
+        "{roots:?}"
+    );
 
     // The centre of mass moves forward by the walk's length, without a jump at any of the
     // root switches: a switch that did not carry the world placement would move the robot by
     // a step (about 6 cm); the CoM's fastest is about 0.33 m/s (1.1 cm per frame) in the
     // double supports, where the root switches.
     let scale = d["posScale"].as_f64().unwrap();
-    let com: Vec<f64> = i16s(&d, "com").iter().map(|&v| f64::from(v) * scale).collect();
+    let com: Vec<f64> = i16s(&d, "com")
+        .iter()
+        .map(|&v| f64::from(v) * scale)
+        .collect();
     assert_eq!(com.len(), 3 * frames);
     let forward = com[3 * (frames - 1)] - com[0];
     assert!(forward > 0.3, "the CoM went {forward} m forward");
     for f in 1..frames {
-        let step = ((com[3 * f] - com[3 * f - 3]).powi(2) + (com[3 * f + 1] - com[3 * f - 2]).powi(2)).sqrt();
+        let step = ((com[3 * f] - com[3 * f - 3]).powi(2)
+            + (com[3 * f + 1] - com[3 * f - 2]).powi(2))
+        .sqrt();
         assert!(step < 0.02, "the CoM jumps {step} m at frame {f}");
     }
     // A sole is on the ground in every frame (the support polygon has a foot's 4 corners at
@@ -128,10 +160,17 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
     let stride = 1 + 2 * d["maxSupport"].as_u64().unwrap() as usize;
     let support = i16s(&d, "support");
     for f in 0..frames {
-        assert!(support[f * stride] >= 4, "frame {f}: {} support points", support[f * stride]);
+        assert!(
+            support[f * stride] >= 4,
+            "frame {f}: {} support points",
+            support[f * stride]
+        );
     }
     let zmp = i16s(&d, "zmp");
-    assert!(zmp.chunks(3).all(|p| p[0] != i16::MIN), "a frame without ZMP");
+    assert!(
+        zmp.chunks(3).all(|p| p[0] != i16::MIN),
+        "a frame without ZMP"
+    );
     // The ZMP is inside the support polygon (the generator keeps it there) in most frames.
     let mut inside = 0;
     for f in 0..frames {
@@ -143,14 +182,20 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
                 (x, y)
             })
             .collect();
-        let (zx, zy) = (f64::from(zmp[3 * f]) * scale, f64::from(zmp[3 * f + 1]) * scale);
+        let (zx, zy) = (
+            f64::from(zmp[3 * f]) * scale,
+            f64::from(zmp[3 * f + 1]) * scale,
+        );
         let ccw = (0..n).all(|k| {
             let (a, b) = (pts[k], pts[(k + 1) % n]);
             (b.0 - a.0) * (zy - a.1) - (b.1 - a.1) * (zx - a.0) >= -1e-3 * 0.1
         });
         inside += usize::from(ccw);
     }
-    assert!(inside * 10 >= frames * 9, "the ZMP is in the support polygon in {inside} of {frames} frames");
+    assert!(
+        inside * 10 >= frames * 9,
+        "the ZMP is in the support polygon in {inside} of {frames} frames"
+    );
     // One link per body and the root, each with something to draw.
     assert_eq!(d["links"].as_array().unwrap().len(), 24);
     let _ = fs::remove_dir_all(&dir);
@@ -159,7 +204,12 @@ fn the_walk_page_is_small_self_contained_and_walks_in_one_world_frame() {
 #[test]
 fn the_dance_page_has_rnea_torques_and_no_zmp() {
     let dir = scratch("dance");
-    let (html, d) = animate("hoap3-upper", &repo().join("data/dance.csv"), &dir, &["--fps", "10", "--title", "a <dance> & more"]);
+    let (html, d) = animate(
+        "hoap3-upper",
+        &repo().join("data/dance.csv"),
+        &dir,
+        &["--fps", "10", "--title", "a <dance> & more"],
+    );
     assert_self_contained(&html);
     assert!(html.contains("<title>a &lt;dance&gt; &amp; more</title>"));
     assert_eq!(d["walk"], false);
@@ -177,7 +227,15 @@ fn given_torques_are_used() {
     let dance = repo().join("data/dance.csv");
     let tau = dir.join("tau.csv");
     let done = run(
-        &["inverse", "-m", "hoap3-upper", "-i", dance.to_str().unwrap(), "-o", tau.to_str().unwrap()],
+        &[
+            "inverse",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            dance.to_str().unwrap(),
+            "-o",
+            tau.to_str().unwrap(),
+        ],
         &dir,
     );
     assert!(done.status.success());
@@ -188,12 +246,18 @@ fn given_torques_are_used() {
 
 /// One `error:` line, exit code 2, and the directory as it was.
 fn assert_error(args: &[&str], dir: &Path, message: &str) {
-    let before: Vec<_> = fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let before: Vec<_> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     let done = run(args, dir);
     let stderr = String::from_utf8_lossy(&done.stderr);
     assert_eq!(done.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr, format!("error: {message}\n"));
-    let mut after: Vec<_> = fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let mut after: Vec<_> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     let mut before = before;
     before.sort();
     after.sort();
@@ -206,20 +270,50 @@ fn bad_input_is_one_line_and_no_file() {
     // The dance's first rows, with one q: column renamed.
     let text = fs::read_to_string(repo().join("data/dance.csv")).unwrap();
     let short: Vec<&str> = text.lines().take(4).collect();
-    fs::write(dir.join("in.csv"), short.join("\n").replace("q:CHEST_R_SFE_joint,", "q:X,") + "\n").unwrap();
+    fs::write(
+        dir.join("in.csv"),
+        short.join("\n").replace("q:CHEST_R_SFE_joint,", "q:X,") + "\n",
+    )
+    .unwrap();
     assert_error(
-        &["animate", "-m", "hoap3-upper", "-i", "in.csv", "-o", "out.html"],
+        &[
+            "animate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            "in.csv",
+            "-o",
+            "out.html",
+        ],
         &dir,
         "in.csv:1: missing columns \"q:CHEST_R_SFE_joint\"",
     );
     fs::write(dir.join("ok.csv"), short.join("\n") + "\n").unwrap();
     assert_error(
-        &["animate", "-m", "hoap3-upper", "-i", "ok.csv", "-o", "nodir/out.html"],
+        &[
+            "animate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            "ok.csv",
+            "-o",
+            "nodir/out.html",
+        ],
         &dir,
         "nodir/out.html: cannot create temporary file: No such file or directory (os error 2)",
     );
     assert_error(
-        &["animate", "-m", "hoap3-upper", "-i", "ok.csv", "-o", "out.html", "--fps", "0"],
+        &[
+            "animate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            "ok.csv",
+            "-o",
+            "out.html",
+            "--fps",
+            "0",
+        ],
         &dir,
         "--fps: 0 is not a number of frames per second in (0, 1000]",
     );
@@ -235,16 +329,36 @@ fn bad_input_is_one_line_and_no_file() {
         .enumerate()
         .map(|(k, r)| format!("{r},{}", if k == 1 { "NOPE" } else { "" }))
         .collect();
-    fs::write(dir.join("root.csv"), format!("{header}\n{}\n", rows.join("\n"))).unwrap();
+    fs::write(
+        dir.join("root.csv"),
+        format!("{header}\n{}\n", rows.join("\n")),
+    )
+    .unwrap();
     assert_error(
-        &["animate", "-m", "hoap3-upper", "-i", "root.csv", "-o", "out.html"],
+        &[
+            "animate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            "root.csv",
+            "-o",
+            "out.html",
+        ],
         &dir,
         "root.csv:3: column \"root\": model has no link or frame \"NOPE\"",
     );
     // An existing page is left as it was.
     fs::write(dir.join("out.html"), "old").unwrap();
     assert_error(
-        &["animate", "-m", "hoap3-upper", "-i", "in.csv", "-o", "out.html"],
+        &[
+            "animate",
+            "-m",
+            "hoap3-upper",
+            "-i",
+            "in.csv",
+            "-o",
+            "out.html",
+        ],
         &dir,
         "in.csv:1: missing columns \"q:CHEST_R_SFE_joint\"",
     );

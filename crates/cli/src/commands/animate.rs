@@ -145,7 +145,11 @@ pub fn summary(output: &Path, w: &Written) -> String {
         w.bytes as f64 / 1000.0,
         w.frames,
         w.rows,
-        if w.zmp { ", ZMP and support polygon" } else { "" },
+        if w.zmp {
+            ", ZMP and support polygon"
+        } else {
+            ""
+        },
         w.seconds
     )
 }
@@ -157,7 +161,8 @@ pub fn reproduce_pages(dir: &Path, files: &mut Vec<String>, quiet: bool) -> CliR
         ("walk", "hoap3-right", "HOAP-3 walk (rigidtree reproduce)"),
         ("dance", "hoap3-upper", "HOAP-3 dance (rigidtree reproduce)"),
     ] {
-        let model_value = hoap3::models::builtin(model).map_err(|e| CliError::new(e.to_string()))?;
+        let model_value =
+            hoap3::models::builtin(model).map_err(|e| CliError::new(e.to_string()))?;
         let page = dir.join(format!("{name}.html"));
         let written = write_page(
             &model_value,
