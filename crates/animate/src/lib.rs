@@ -16,7 +16,7 @@
 //! centre of mass and the ZMP are three `i16` each in the same units as positions (the ZMP's x
 //! is −32768 where it is undefined), the support polygon up to [`MAX_SUPPORT`] points of two
 //! `i16`, the torques `f32`. Each array is little-endian bytes in base64 in a JSON object.
-//! For the 3,161-row walk (23 DoF, 24 links) at 30 frames/s this is about 0.6 MB.
+//! The 3,161-row walk (23 DoF, 24 links, 15.8 s) at 30 frames/s is 475 frames, a 0.37 MB page.
 pub mod motion;
 pub mod scene;
 

@@ -195,7 +195,7 @@ impl Scene {
 /// The box of equivalent inertia of `inertia` in its own frame (`None` without mass).
 pub fn equivalent_box(inertia: &Inertia) -> Option<InertiaBox> {
     let m = inertia.mass;
-    if !(m > 0.0) || !m.is_finite() {
+    if !(m.is_finite() && m > 0.0) {
         return None;
     }
     let c = inertia.first_moment / m;

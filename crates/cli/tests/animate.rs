@@ -365,3 +365,33 @@ fn bad_input_is_one_line_and_no_file() {
     assert_eq!(fs::read_to_string(dir.join("out.html")).unwrap(), "old");
     let _ = fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn reproduce_writes_the_walk_and_dance_pages() {
+    let dir = scratch("reproduce");
+    let done = run(
+        &[
+            "reproduce",
+            "--out",
+            "out",
+            "--quick",
+            "--svg-only",
+            "--quiet",
+        ],
+        &dir,
+    );
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    for (page, rows, walk) in [("walk.html", 3161, true), ("dance.html", 4326, false)] {
+        let html = fs::read_to_string(dir.join("out").join(page)).unwrap();
+        assert_self_contained(&html);
+        let d = data(&html);
+        assert_eq!(d["rows"], rows, "{page}");
+        assert_eq!(d["walk"], walk, "{page}");
+        assert_eq!(d["torques"], "rnea", "{page}");
+    }
+    let _ = fs::remove_dir_all(&dir);
+}
