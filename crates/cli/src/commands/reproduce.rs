@@ -835,6 +835,8 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         !args.svg_only,
         &mut files,
     )?;
+    // The 3D pages of the walk and the dance (`rigidtree animate`).
+    super::animate::reproduce_pages(dir, &mut files, global.quiet)?;
     say(global, "timing");
     let times = timings(args.quick)?;
     crate::signal::check()?;

@@ -74,6 +74,8 @@ __all__ = [
     "read_trajectory",
     "write_trajectory",
     "hoap3",
+    "animate",
+    "Animation",
     "__version__",
 ]
 
@@ -264,6 +266,7 @@ def write_trajectory(
 
 
 from . import hoap3  # noqa: E402  (the submodule needs Model defined above)
+from ._animate import Animation, animate  # noqa: E402
 
 
 def __dir__() -> list[str]:

@@ -26,6 +26,7 @@ __all__ = [
     "_dance",
     "_dance_defaults",
     "_batch_backend",
+    "_animate_html",
     "__version__",
 ]
 
@@ -179,3 +180,16 @@ def _walk_defaults() -> dict[str, Any]: ...
 def _dance(params: dict[str, Any]) -> dict[str, Any]: ...
 def _dance_defaults() -> dict[str, Any]: ...
 def _batch_backend(name: Optional[_Backend] = None) -> _Backend: ...
+def _animate_html(
+    model: Model,
+    name: str,
+    time: Optional[npt.ArrayLike],
+    root: Optional[list[str]],
+    columns: list[str],
+    data: npt.ArrayLike,
+    tau_columns: Optional[list[str]],
+    tau_data: Optional[npt.ArrayLike],
+    fps: float,
+    title: Optional[str],
+    model_name: str,
+) -> tuple[str, int, int, str, bool]: ...
