@@ -1,4 +1,4 @@
-//! Arbitrary bytes through the trajectory CSV reader (`rigidtree_cli::trajectory_csv`).
+//! Arbitrary bytes through the trajectory CSV reader (`rigidtree_trajectory`).
 //!
 //! The first byte chooses the request (quantities, strict mode) and the chunk size; the rest is
 //! the file. Checks: nothing panics; every value read is finite; the chunked reader, the split
@@ -7,7 +7,7 @@
 //! trajectory written back (`write_trajectory_to`) reads again to the same bits.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use rigidtree_cli::trajectory_csv::*;
+use rigidtree_trajectory::*;
 use std::io::Cursor;
 
 const JOINTS: [&str; 3] = ["j1", "j2", "R_KN_joint"];

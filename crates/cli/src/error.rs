@@ -1,5 +1,5 @@
 //! The command line's error: one line for the user and an exit code.
-use rigidtree_cli::trajectory_csv;
+use rigidtree_trajectory as trajectory_csv;
 use std::fmt;
 
 /// Exit code of a usage or input error (bad file, bad model, bad number, ...).

@@ -1,7 +1,7 @@
 //! Outputs that appear only when complete: [`AtomicOutput`] plus the signal clean-up.
 use crate::error::CliError;
 use crate::signal;
-use rigidtree_cli::trajectory_csv::AtomicOutput;
+use rigidtree_trajectory::AtomicOutput;
 use std::io::{self, Write};
 use std::path::Path;
 

@@ -1,10 +1,10 @@
 //! The streaming driver of `inverse`, `forward` and `validate`.
 //!
 //! A reader thread splits the input into raw chunks of rows (the CSV tokenizer of
-//! [`trajectory_csv`](rigidtree_cli::trajectory_csv), sequential and cheap). Worker threads
-//! (one per rayon thread, so `--threads` applies) each take a chunk, convert its numbers, run
-//! the dynamics row by row with their own [`Data`] per model, and format the output rows of the
-//! chunk into bytes. This thread writes the chunks in input order and returns them to a fixed
+//! [`rigidtree_trajectory`], sequential and cheap). Worker threads (one per rayon thread, so
+//! `--threads` applies) each take a chunk, convert its numbers, run the dynamics row by row with
+//! their own [`Data`] per model, and format the output rows of the chunk into bytes (the
+//! contract's [`RowFormatter`]). This thread writes the chunks in input order and returns them to a fixed
 //! pool of packets that the reader fills again: memory is bounded by the pool and does not grow
 //! with the length of the file, and reading, computing and writing overlap.
 //!
@@ -14,8 +14,8 @@
 use crate::error::{CliError, CliResult};
 use crate::output::Output;
 use crate::signal;
-use rigidtree_cli::trajectory_csv::{
-    self as tc, input_display_name, Chunk, Layout, OutputLayout, RawChunk, Request,
+use rigidtree_trajectory::{
+    self as tc, input_display_name, Chunk, Layout, OutputLayout, RawChunk, Request, RowFormatter,
     TrajectoryReader, TrajectoryWriter, Q, QD, QDD, TAU,
 };
 use spatial::batch::{self, ForwardMethod};
@@ -304,7 +304,8 @@ struct Worker {
     /// The models of a chunk: variant id, model, its rows.
     groups: Vec<(usize, Arc<Variant>, Vec<usize>)>,
     tau: Vec<f64>,
-    number: ryu::Buffer,
+    /// Formats the output rows (`None` when nothing is written).
+    format: Option<RowFormatter>,
 }
 
 /// Everything a worker needs, shared read-only.
@@ -315,13 +316,15 @@ struct Shared {
     layout: Layout,
     /// Output columns after the results: the input state (and the root column).
     with_state: bool,
-    writing: bool,
+    /// The result column names (`tau:<joint>` or `qdd:<joint>`, base model order).
     columns: Vec<String>,
+    /// The output's columns (`None` for validation, which writes nothing).
+    output: Option<OutputLayout>,
     base: Arc<Variant>,
 }
 
 impl Worker {
-    fn new(layout: &Layout, n: usize) -> Worker {
+    fn new(layout: &Layout, n: usize, output: Option<&OutputLayout>) -> Worker {
         Worker {
             chunk: Chunk::new(layout, 0),
             variant_of: Vec::new(),
@@ -332,7 +335,7 @@ impl Worker {
             result_rows: Vec::new(),
             groups: Vec::new(),
             tau: vec![0.0; n],
-            number: ryu::Buffer::new(),
+            format: output.cloned().map(RowFormatter::new),
         }
     }
 
@@ -350,9 +353,7 @@ impl Worker {
         };
         self.resolve(p, sh, roots);
         self.compute(p, sh);
-        if sh.writing {
-            self.format(p, sh);
-        }
+        self.format(p, sh);
     }
 
     /// Maps the chunk's roots to models (building new ones); an unknown root cuts `rows`.
@@ -608,79 +609,44 @@ impl Worker {
 
     /// Formats rows `0..rows` into the packet's text; a non-finite result cuts `rows`.
     fn format(&mut self, p: &mut Packet, sh: &Shared) {
+        let Some(format) = &mut self.format else {
+            return;
+        };
         let n = sh.n;
-        let time = self.chunk.time();
-        let text = &mut p.text;
+        let chunk = &self.chunk;
+        let time = chunk.time();
+        // The result columns come after `time` and `root`.
+        let first_result = usize::from(time.is_some()) + usize::from(format.layout().has_root());
         for r in 0..p.rows {
-            let start = text.len();
-            let mut first = true;
-            if let Some(t) = time {
-                push_number(text, &mut self.number, t[r], &mut first);
-            }
-            if sh.with_state {
-                if let Some(root) = self.chunk.root(r) {
-                    if !first {
-                        text.push(b',');
-                    }
-                    first = false;
-                    push_text(text, root);
-                }
-            }
-            let result = &self.out[r * n..(r + 1) * n];
-            if let Some(j) = result.iter().position(|v| !v.is_finite()) {
-                text.truncate(start);
+            let rows = r * n..(r + 1) * n;
+            let result = &self.out[rows.clone()];
+            let state;
+            let values: &[&[f64]] = if sh.with_state {
+                state = [
+                    result,
+                    &chunk.values(0)[rows.clone()],
+                    &chunk.values(1)[rows.clone()],
+                    &chunk.values(2)[rows],
+                ];
+                &state
+            } else {
+                std::slice::from_ref(&result)
+            };
+            let written = format.format_row(&mut p.text, time.map(|t| t[r]), chunk.root(r), values);
+            if let Err(bad) = written {
+                // Only results can be non-finite: the reader refuses non-finite inputs.
+                let j = bad.column.saturating_sub(first_result) % n.max(1);
                 p.rows = r;
                 p.error = Some(CliError::new(format!(
                     "{}:{}: the result {:?} is not finite ({})",
                     sh.file,
-                    self.chunk.line(r),
+                    chunk.line(r),
                     sh.columns[j],
-                    result[j]
+                    bad.value
                 )));
                 return;
             }
-            for &v in result {
-                push_number(text, &mut self.number, v, &mut first);
-            }
-            if sh.with_state {
-                for k in 0..3 {
-                    for &v in &self.chunk.values(k)[r * n..(r + 1) * n] {
-                        push_number(text, &mut self.number, v, &mut first);
-                    }
-                }
-            }
-            text.push(b'\n');
         }
-    }
-}
-
-#[inline]
-fn push_number(buf: &mut Vec<u8>, number: &mut ryu::Buffer, v: f64, first: &mut bool) {
-    if !*first {
-        buf.push(b',');
-    }
-    *first = false;
-    buf.extend_from_slice(number.format_finite(v).as_bytes());
-}
-
-/// A text field, quoted when needed (as the trajectory writer does).
-fn push_text(buf: &mut Vec<u8>, text: &str) {
-    let quote = text.is_empty()
-        || text
-            .bytes()
-            .any(|b| matches!(b, b',' | b'"' | b'\n' | b'\r'))
-        || text.trim() != text;
-    if quote {
-        buf.push(b'"');
-        for b in text.bytes() {
-            if b == b'"' {
-                buf.push(b'"');
-            }
-            buf.push(b);
-        }
-        buf.push(b'"');
-    } else {
-        buf.extend_from_slice(text.as_bytes());
     }
 }
 
@@ -769,6 +735,9 @@ enum Msg {
     Failed { seq: u64, error: CliError },
 }
 
+/// The input, counting the bytes read for the progress bar.
+type Input = Counting<Box<dyn Read + Send>>;
+
 /// Runs a job: a reader thread, worker threads, and this thread writing in order.
 pub fn run(job: &Job) -> CliResult<Report> {
     let started = Instant::now();
@@ -776,51 +745,10 @@ pub fn run(job: &Job) -> CliResult<Report> {
     let n = model.dof();
     let joints: Vec<String> = model.joint_names().map(String::from).collect();
     let request = Request::new(&joints, &job.op.inputs()).strict(job.strict);
-
     let count = Arc::new(AtomicU64::new(0));
-    let (input, total): (Box<dyn Read + Send>, Option<u64>) = if job.input == Path::new("-") {
-        (Box::new(std::io::stdin()), None)
-    } else {
-        let name = input_display_name(job.input);
-        let file = std::fs::File::open(job.input).map_err(|e| {
-            CliError::from(tc::Error::Io {
-                file: name.clone(),
-                action: "cannot open",
-                source: e,
-            })
-        })?;
-        let total = file.metadata().ok().map(|m| m.len());
-        (Box::new(file), total)
-    };
-    let input = Counting {
-        inner: input,
-        count: Arc::clone(&count),
-    };
-    let name = input_display_name(job.input);
-    let mut reader = TrajectoryReader::from_reader(input, &name, &request)?;
+    let (reader, total) = open_input(job, &request, &count)?;
     let layout = reader.layout().clone();
-
-    // The output: the header now, the rows packet by packet.
-    let result_columns: Vec<String> = joints
-        .iter()
-        .map(|j| tc::column_name(job.op.output(), j))
-        .collect();
-    let mut output = match job.output {
-        Some(path) => {
-            let mut quantities = vec![job.op.output()];
-            if job.with_state {
-                quantities.extend(job.op.inputs());
-            }
-            let out_layout = OutputLayout::new(&joints, &quantities)
-                .with_time(layout.has_time())
-                .with_root(job.with_state && layout.has_root());
-            let out = Output::create(path)?;
-            let out_name = out.name();
-            let writer = TrajectoryWriter::new(out, &out_name, out_layout)?;
-            Some((writer.finish()?, out_name))
-        }
-        None => None,
-    };
+    let (out_layout, mut output) = create_output(job, &joints, &layout)?;
 
     let fields = layout.field_count().max(1);
     let rows_per_chunk = if job.chunk_rows > 0 {
@@ -842,94 +770,211 @@ pub fn run(job: &Job) -> CliResult<Report> {
         op: job.op,
         n,
         file: layout.file().to_string(),
-        layout: layout.clone(),
+        layout,
         with_state: job.with_state,
-        writing: output.is_some(),
-        columns: result_columns,
+        columns: joints
+            .iter()
+            .map(|j| tc::column_name(job.op.output(), j))
+            .collect(),
+        output: out_layout,
         base,
     });
 
+    // The packets: pool → reader → workers → this thread → pool.
     let (pool_tx, pool_rx) = mpsc::channel::<Box<Packet>>();
     for _ in 0..in_flight {
         let _ = pool_tx.send(Box::new(Packet::new(n)));
     }
     let (work_tx, work_rx) = mpsc::channel::<Box<Packet>>();
-    let work_rx = Arc::new(Mutex::new(work_rx));
     let (done_tx, done_rx) = mpsc::channel::<Msg>();
-
-    let spawn_error = |e: std::io::Error| CliError::new(format!("cannot start a thread: {e}"));
-    let mut threads = Vec::new();
-    {
-        let done_tx = done_tx.clone();
-        threads.push(
-            std::thread::Builder::new()
-                .name("csv-reader".into())
-                .spawn(move || {
-                    let mut seq = 0u64;
-                    loop {
-                        let Ok(mut packet) = pool_rx.recv() else {
-                            return;
-                        };
-                        match reader.read_raw_chunk(rows_per_chunk, &mut packet.raw) {
-                            Ok(0) => {
-                                let _ = done_tx.send(Msg::End { seq });
-                                return;
-                            }
-                            Ok(_) => {
-                                packet.seq = seq;
-                                seq += 1;
-                                if work_tx.send(packet).is_err() {
-                                    return;
-                                }
-                            }
-                            Err(e) => {
-                                let _ = done_tx.send(Msg::Failed {
-                                    seq,
-                                    error: e.into(),
-                                });
-                                return;
-                            }
-                        }
-                    }
-                })
-                .map_err(spawn_error)?,
-        );
-    }
+    let mut threads = vec![spawn_reader(
+        reader,
+        rows_per_chunk,
+        pool_rx,
+        work_tx,
+        done_tx.clone(),
+    )?];
+    let work_rx = Arc::new(Mutex::new(work_rx));
     for k in 0..workers {
-        let (work_rx, done_tx) = (Arc::clone(&work_rx), done_tx.clone());
-        let (shared, roots) = (Arc::clone(&shared), Arc::clone(&roots));
-        threads.push(
-            std::thread::Builder::new()
-                .name(format!("worker-{k}"))
-                .spawn(move || {
-                    let mut worker = Worker::new(&shared.layout, shared.n);
-                    loop {
-                        let next = match work_rx.lock() {
-                            Ok(rx) => rx.recv(),
-                            Err(_) => return,
-                        };
-                        let Ok(mut packet) = next else {
-                            return;
-                        };
-                        worker.process(&mut packet, &shared, &roots);
-                        if done_tx.send(Msg::Done(packet)).is_err() {
-                            return;
-                        }
-                    }
-                })
-                .map_err(spawn_error)?,
-        );
+        threads.push(spawn_worker(
+            k,
+            Arc::clone(&work_rx),
+            done_tx.clone(),
+            Arc::clone(&shared),
+            Arc::clone(&roots),
+        )?);
     }
     drop(done_tx);
 
     let mut report = Report {
-        joints: joints.clone(),
+        joints,
         crba: DiffStats::new(n),
         aba: DiffStats::new(n),
         ..Report::default()
     };
-    let mut variant_rows: Vec<u64> = Vec::new();
     let mut progress = Progress::new(job.quiet, total);
+    let variant_rows = write_in_order(
+        job.op,
+        &done_rx,
+        &pool_tx,
+        output.as_mut(),
+        &mut report,
+        &mut progress,
+        &count,
+    )?;
+    progress.finish();
+    drop(pool_tx);
+    for t in threads {
+        let _ = t.join();
+    }
+    if let Some((out, _)) = output {
+        out.commit()?;
+    }
+    let set = roots.lock().map_err(|_| CliError::new("internal: lock"))?;
+    report.roots = set.names(&variant_rows);
+    report.seconds = started.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// Opens the input (`-` is standard input) and reads its header against `request`; returns
+/// the reader and the input's size in bytes when known.
+fn open_input(
+    job: &Job,
+    request: &Request,
+    count: &Arc<AtomicU64>,
+) -> CliResult<(TrajectoryReader<Input>, Option<u64>)> {
+    let name = input_display_name(job.input);
+    let (input, total): (Box<dyn Read + Send>, Option<u64>) = if job.input == Path::new("-") {
+        (Box::new(std::io::stdin()), None)
+    } else {
+        let file = std::fs::File::open(job.input).map_err(|e| {
+            CliError::from(tc::Error::Io {
+                file: name.clone(),
+                action: "cannot open",
+                source: e,
+            })
+        })?;
+        let total = file.metadata().ok().map(|m| m.len());
+        (Box::new(file), total)
+    };
+    let input = Counting {
+        inner: input,
+        count: Arc::clone(count),
+    };
+    Ok((TrajectoryReader::from_reader(input, &name, request)?, total))
+}
+
+/// Creates the output (if the job writes one) and writes its header: the results, then with
+/// `--with-state` the input state (and the `root` column).
+#[allow(clippy::type_complexity)]
+fn create_output(
+    job: &Job,
+    joints: &[String],
+    layout: &Layout,
+) -> CliResult<(Option<OutputLayout>, Option<(Output, String)>)> {
+    let Some(path) = job.output else {
+        return Ok((None, None));
+    };
+    let mut quantities = vec![job.op.output()];
+    if job.with_state {
+        quantities.extend(job.op.inputs());
+    }
+    let out_layout = OutputLayout::new(joints, &quantities)
+        .with_time(layout.has_time())
+        .with_root(job.with_state && layout.has_root());
+    let out = Output::create(path)?;
+    let out_name = out.name();
+    let writer = TrajectoryWriter::new(out, &out_name, out_layout.clone())?;
+    Ok((Some(out_layout), Some((writer.finish()?, out_name))))
+}
+
+fn spawn_error(e: std::io::Error) -> CliError {
+    CliError::new(format!("cannot start a thread: {e}"))
+}
+
+/// The reader thread: fills packets from the pool with raw rows and hands them to the workers.
+fn spawn_reader(
+    mut reader: TrajectoryReader<Input>,
+    rows_per_chunk: usize,
+    pool_rx: mpsc::Receiver<Box<Packet>>,
+    work_tx: mpsc::Sender<Box<Packet>>,
+    done_tx: mpsc::Sender<Msg>,
+) -> CliResult<std::thread::JoinHandle<()>> {
+    std::thread::Builder::new()
+        .name("csv-reader".into())
+        .spawn(move || {
+            let mut seq = 0u64;
+            loop {
+                let Ok(mut packet) = pool_rx.recv() else {
+                    return;
+                };
+                match reader.read_raw_chunk(rows_per_chunk, &mut packet.raw) {
+                    Ok(0) => {
+                        let _ = done_tx.send(Msg::End { seq });
+                        return;
+                    }
+                    Ok(_) => {
+                        packet.seq = seq;
+                        seq += 1;
+                        if work_tx.send(packet).is_err() {
+                            return;
+                        }
+                    }
+                    Err(e) => {
+                        let _ = done_tx.send(Msg::Failed {
+                            seq,
+                            error: e.into(),
+                        });
+                        return;
+                    }
+                }
+            }
+        })
+        .map_err(spawn_error)
+}
+
+/// Worker thread `k`: parses, computes and formats packets until the work channel closes.
+fn spawn_worker(
+    k: usize,
+    work_rx: Arc<Mutex<mpsc::Receiver<Box<Packet>>>>,
+    done_tx: mpsc::Sender<Msg>,
+    shared: Arc<Shared>,
+    roots: Arc<Mutex<RootSet>>,
+) -> CliResult<std::thread::JoinHandle<()>> {
+    std::thread::Builder::new()
+        .name(format!("worker-{k}"))
+        .spawn(move || {
+            let mut worker = Worker::new(&shared.layout, shared.n, shared.output.as_ref());
+            loop {
+                let next = match work_rx.lock() {
+                    Ok(rx) => rx.recv(),
+                    Err(_) => return,
+                };
+                let Ok(mut packet) = next else {
+                    return;
+                };
+                worker.process(&mut packet, &shared, &roots);
+                if done_tx.send(Msg::Done(packet)).is_err() {
+                    return;
+                }
+            }
+        })
+        .map_err(spawn_error)
+}
+
+/// This thread's part: writes the processed packets in input order, merges their statistics
+/// into `report` and returns them to the pool, until the input ends or a packet carries an
+/// error; returns the rows per model variant.
+fn write_in_order(
+    op: Op,
+    done_rx: &mpsc::Receiver<Msg>,
+    pool_tx: &mpsc::Sender<Box<Packet>>,
+    mut output: Option<&mut (Output, String)>,
+    report: &mut Report,
+    progress: &mut Progress,
+    count: &AtomicU64,
+) -> CliResult<Vec<u64>> {
+    let mut variant_rows: Vec<u64> = Vec::new();
     let mut pending: BTreeMap<u64, Box<Packet>> = BTreeMap::new();
     let mut next = 0u64;
     let mut end: Option<(u64, Option<CliError>)> = None;
@@ -943,11 +988,11 @@ pub fn run(job: &Job) -> CliResult<Report> {
                 }
                 variant_rows[v] += c;
             }
-            if job.op == Op::Validate {
+            if op == Op::Validate {
                 report.crba.merge(&p.crba);
                 report.aba.merge(&p.aba);
             }
-            if let Some((out, out_name)) = &mut output {
+            if let Some((out, out_name)) = output.as_deref_mut() {
                 out.write_all(&p.text)
                     .map_err(|e| crate::error::io_error(out_name, "write error", e))?;
             }
@@ -964,7 +1009,7 @@ pub fn run(job: &Job) -> CliResult<Report> {
                 if let Some(e) = error.take() {
                     return Err(e);
                 }
-                break;
+                return Ok(variant_rows);
             }
         }
         signal::check()?;
@@ -980,16 +1025,4 @@ pub fn run(job: &Job) -> CliResult<Report> {
             }
         }
     }
-    progress.finish();
-    drop(pool_tx);
-    for t in threads {
-        let _ = t.join();
-    }
-    if let Some((out, _)) = output {
-        out.commit()?;
-    }
-    let set = roots.lock().map_err(|_| CliError::new("internal: lock"))?;
-    report.roots = set.names(&variant_rows);
-    report.seconds = started.elapsed().as_secs_f64();
-    Ok(report)
 }

@@ -1,7 +1,7 @@
 //! SIGINT / SIGTERM (and SIGHUP): a flag that long-running work checks between chunks.
 //!
 //! The first signal only sets the flag: the running command stops at its next check, drops its
-//! [`AtomicOutput`](rigidtree_cli::trajectory_csv::AtomicOutput)s (which deletes their temporary
+//! [`AtomicOutput`](rigidtree_trajectory::AtomicOutput)s (which deletes their temporary
 //! files) and exits with code 130. A second signal, for work that does not get to a check
 //! soon enough, deletes the registered temporary files itself and exits with 130 at once.
 use crate::error::CliError;

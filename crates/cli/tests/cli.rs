@@ -2,7 +2,7 @@
 //! URDF written here and on `models/hoap3.urdf`; round trips; the per-row `root` column; URDF
 //! export; the bad-input matrix (exit code 2, one-line messages, no panic, nothing left
 //! behind); interruption by a signal.
-use rigidtree_cli::trajectory_csv::{read_trajectory, write_trajectory, Trajectory};
+use rigidtree_trajectory::{read_trajectory, write_trajectory, Trajectory};
 use spatial::model::urdf;
 use spatial::random::Rng;
 use spatial::{aba, crba, rnea, Data, Model};
@@ -461,8 +461,7 @@ fn inverse_then_forward_gives_back_the_accelerations() {
         &tau.stdout,
     );
     assert_ok(&back);
-    let t =
-        rigidtree_cli::trajectory_csv::read_trajectory_from(&back.stdout[..], "stdout").unwrap();
+    let t = rigidtree_trajectory::read_trajectory_from(&back.stdout[..], "stdout").unwrap();
     let got = values(&t, &model, "qdd");
     assert!(got.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-10));
     let _ = fs::remove_dir_all(&dir);
@@ -1094,7 +1093,7 @@ fn upper_csv(rows: usize) -> String {
     let (q, qd, qdd) = states(&model, rows, 2);
     let t = trajectory(&model, &[("q", &q), ("qd", &qd), ("qdd", &qdd)], rows);
     let mut buf = Vec::new();
-    rigidtree_cli::trajectory_csv::write_trajectory_to(&mut buf, "x", &t).unwrap();
+    rigidtree_trajectory::write_trajectory_to(&mut buf, "x", &t).unwrap();
     String::from_utf8(buf).unwrap()
 }
 

@@ -237,6 +237,10 @@ fn cases() -> Vec<(&'static str, Setup)> {
             l[2].pop();
             write_csv(d, &l);
         }),
+        ("cli-header-semicolon", |d| {
+            let text = fs::read_to_string(d.join("in.csv")).unwrap();
+            fs::write(d.join("in.csv"), text.replace(',', ";")).unwrap();
+        }),
         ("cli-empty-field", |d| set_field(d, 3, 3, b"")),
         ("cli-non-numeric", |d| set_field(d, 3, 3, b"abc")),
         ("cli-non-numeric-time", |d| set_field(d, 3, 1, b"x")),
@@ -353,6 +357,11 @@ fn cases() -> Vec<(&'static str, Setup)> {
         // Outputs.
         ("cli-output-directory", nothing),
         ("cli-output-missing-directory", nothing),
+        ("cli-output-read-only", |d| {
+            use std::os::unix::fs::PermissionsExt;
+            fs::write(d.join("ro.csv"), "old\n").unwrap();
+            fs::set_permissions(d.join("ro.csv"), fs::Permissions::from_mode(0o444)).unwrap();
+        }),
         ("cli-export-output-directory", nothing),
         ("cli-figure-format", nothing),
         ("cli-plot-no-column", nothing),

@@ -294,21 +294,49 @@ fn read_text(path: &Path) -> Result<String, SeedError> {
     })
 }
 
-/// Non-empty lines with their 1-based line numbers, `\r` stripped.
-fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| !l.trim().is_empty())
+/// The records of a headerless CSV text (the `csv` crate: RFC 4180 quoting, LF or CRLF
+/// endings, rows of any length), skipping blank lines, with their 1-based line numbers. The
+/// authors' files have no header row, so the trajectory contract (which requires one) does not
+/// read them.
+fn records<'t>(
+    text: &'t str,
+    path: &'t Path,
+) -> impl Iterator<Item = Result<(usize, csv::StringRecord), SeedError>> + 't {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let mut record = csv::StringRecord::new();
+    std::iter::from_fn(move || loop {
+        match reader.read_record(&mut record) {
+            Ok(false) => return None,
+            Ok(true) => {
+                let line = record.position().map_or(0, |p| p.line() as usize);
+                if record.iter().all(|f| f.trim().is_empty()) && record.len() <= 1 {
+                    continue;
+                }
+                return Some(Ok((line, record.clone())));
+            }
+            Err(e) => {
+                let line = e.position().map(|p| p.line() as usize);
+                return Some(Err(SeedError::Shape {
+                    path: path.to_path_buf(),
+                    line,
+                    message: e.to_string(),
+                }));
+            }
+        }
+    })
 }
 
 /// Parses a headerless CSV matrix of real numbers (one row per line, all rows the same length). `path` is used
 /// in error messages only.
 pub fn parse_matrix_csv(text: &str, path: &Path) -> Result<Vec<Vec<f64>>, SeedError> {
     let mut rows: Vec<Vec<f64>> = Vec::new();
-    for (line_no, line) in data_lines(text) {
-        let mut row = Vec::new();
-        for (k, field) in line.split(',').enumerate() {
+    for record in records(text, path) {
+        let (line_no, record) = record?;
+        let mut row = Vec::with_capacity(record.len());
+        for (k, field) in record.iter().enumerate() {
             let t = field.trim();
             let v: f64 = t
                 .parse()
@@ -358,8 +386,8 @@ pub fn parse_walk_m03(text: &str, path: &Path) -> Result<Vec<[i64; 23]>, SeedErr
 /// [`parse_walk_m03`] with the 1-based file line of each sample.
 fn parse_walk_lines(text: &str, path: &Path) -> Result<Vec<(usize, [i64; 23])>, SeedError> {
     let mut out = Vec::new();
-    for (line_no, line) in data_lines(text) {
-        let fields: Vec<&str> = line.split(',').collect();
+    for record in records(text, path) {
+        let (line_no, fields) = record?;
         if fields.len() != WALK_FIELDS {
             return Err(SeedError::Shape {
                 path: path.to_path_buf(),

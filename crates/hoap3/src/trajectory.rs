@@ -1,4 +1,5 @@
 //! Joint trajectories in the project's CSV format (`time`, `q:`/`qd:`/`qdd:` per joint, optional `root`).
+use rigidtree_trajectory as tc;
 use std::io::{self, Write};
 
 /// A joint trajectory sampled at uniform times, in URDF joint coordinates (rad, rad/s, rad/s²).
@@ -51,54 +52,60 @@ impl JointTrajectory {
         }
     }
 
-    /// Writes the project trajectory CSV: header `time,q:<joint>...,qd:<joint>...,qdd:<joint>...` (then `root`
-    /// when present), then one row
-    /// per sample, numbers in Rust's `{}` f64 format (shortest round-trip; `-0` is written as `0`), `\n` endings.
-    pub fn to_csv<W: Write>(&self, mut writer: W) -> io::Result<()> {
-        let mut line = String::from("time");
-        for prefix in ["q", "qd", "qdd"] {
-            for name in &self.joint_names {
-                line.push(',');
-                line.push_str(prefix);
-                line.push(':');
-                line.push_str(name);
-            }
-        }
-        if self.root.is_some() {
-            line.push_str(",root");
-        }
-        line.push('\n');
-        writer.write_all(line.as_bytes())?;
+    /// Writes the trajectory in the project's CSV format through the trajectory contract
+    /// ([`rigidtree_trajectory`]): header `time`, then `root` when present, then
+    /// `q:<joint>...`, `qd:<joint>...`, `qdd:<joint>...`; one row per sample, every number in the
+    /// shortest form that reads back to the same bits (`0.0`, `-0.0`, `1e-7`), text quoted where
+    /// needed, `\n` endings. A NaN or infinite value, or a row whose length is not the number
+    /// of joints, is an [`io::ErrorKind::InvalidData`] error (nothing after that row is written).
+    pub fn to_csv<W: Write>(&self, writer: W) -> io::Result<()> {
+        self.write_csv(writer).map_err(|e| match e {
+            tc::Error::Io { source, .. } => source,
+            other => io::Error::new(io::ErrorKind::InvalidData, other.to_string()),
+        })
+    }
+
+    fn write_csv<W: Write>(&self, writer: W) -> tc::Result<()> {
+        let layout = tc::OutputLayout::new(&self.joint_names, &[tc::Q, tc::QD, tc::QDD])
+            .with_time(true)
+            .with_root(self.root.is_some());
+        let mut out = tc::TrajectoryWriter::new(writer, "trajectory", layout)?;
+        let n = self.joint_names.len();
+        let mut row = vec![0.0; 3 * n];
         for k in 0..self.time.len() {
-            line.clear();
-            push_number(&mut line, self.time[k]);
-            for block in [&self.q, &self.qd, &self.qdd] {
-                for &v in &block[k] {
-                    line.push(',');
-                    push_number(&mut line, v);
+            let blocks = [&self.q[k], &self.qd[k], &self.qdd[k]];
+            for (b, block) in blocks.iter().enumerate() {
+                if block.len() != n {
+                    return Err(tc::Error::Invalid {
+                        file: "trajectory".into(),
+                        message: format!(
+                            "sample {k} has {} values per quantity for {n} joints",
+                            block.len()
+                        ),
+                    });
                 }
+                row[b * n..(b + 1) * n].copy_from_slice(block);
             }
-            if let Some(root) = &self.root {
-                line.push(',');
-                line.push_str(&root[k]);
-            }
-            line.push('\n');
-            writer.write_all(line.as_bytes())?;
+            let root = self.root.as_ref().map(|r| r[k].as_str());
+            out.write_row(
+                Some(self.time[k]),
+                root,
+                &[&row[..n], &row[n..2 * n], &row[2 * n..]],
+            )?;
         }
+        out.finish()?;
         Ok(())
     }
 
     /// [`to_csv`](Self::to_csv) into a byte vector.
+    ///
+    /// # Panics
+    /// If a value is NaN or infinite, or a row has the wrong length (see [`to_csv`](Self::to_csv)).
     pub fn to_csv_bytes(&self) -> Vec<u8> {
         let mut out = Vec::new();
-        // Writing into a Vec cannot fail.
-        let _ = self.to_csv(&mut out);
+        if let Err(e) = self.to_csv(&mut out) {
+            panic!("JointTrajectory::to_csv_bytes: {e}");
+        }
         out
     }
-}
-
-fn push_number(s: &mut String, v: f64) {
-    use std::fmt::Write as _;
-    // `-0.0 + 0.0 == +0.0`: avoid printing "-0".
-    let _ = write!(s, "{}", v + 0.0);
 }

@@ -1,23 +1,21 @@
-//! The trajectory CSV format, through `rigidtree_cli::trajectory_csv` (the CLI's own reader and
-//! writer). The Python `Trajectory` class wraps these two functions.
+//! The trajectory CSV format, through `rigidtree_trajectory` (the one reader and writer of
+//! the format, shared with the command line). The Python `Trajectory` class wraps these two functions.
 use crate::convert::{self, shape_str};
 use crate::errors::TrajectoryError;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
 use pyo3::prelude::*;
-use rigidtree_cli::trajectory_csv::{self as csv, Error, Trajectory};
+use rigidtree_trajectory::{self as csv, Error, Trajectory};
 use std::path::PathBuf;
 
 fn to_py_err(e: Error) -> PyErr {
     let message = e.to_string();
-    match &e {
-        Error::Io { source, .. } => match source.kind() {
-            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
-            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
-            _ => PyOSError::new_err(message),
-        },
-        _ => TrajectoryError::new_err(message),
+    match e.io_kind() {
+        Some(std::io::ErrorKind::NotFound) => PyFileNotFoundError::new_err(message),
+        Some(std::io::ErrorKind::PermissionDenied) => PyPermissionError::new_err(message),
+        Some(_) => PyOSError::new_err(message),
+        None => TrajectoryError::new_err(message),
     }
 }
 

@@ -294,6 +294,7 @@ CASES: Dict[str, Setup] = {
     "py-write-shape": None,
     "py-write-time-shape": None,
     "py-write-missing-directory": None,
+    "py-write-read-only": lambda: (Path("ro.csv").write_bytes(b"old\n"), Path("ro.csv").chmod(0o444)),
     "py-write-directory": None,
     "py-write-not-a-trajectory": None,
     # Generators.

@@ -6,7 +6,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use hoap3::dance::{DanceParams, DanceResult};
 use hoap3::trajectory::JointTrajectory;
 use hoap3::walk::{GaitParams, Side, WalkResult};
-use rigidtree_cli::trajectory_csv::{write_trajectory_to, Trajectory};
+use rigidtree_trajectory::{write_trajectory_to, Trajectory};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@ use super::Global;
 use crate::error::{CliError, CliResult};
 use crate::figure::{self, Figure, Panel, Series};
 use clap::Args;
-use rigidtree_cli::trajectory_csv::{input_display_name, read_trajectory, Trajectory};
+use rigidtree_trajectory::{input_display_name, read_trajectory, Trajectory};
 use std::path::{Path, PathBuf};
 
 /// Plots columns of one or more trajectory CSV files against time (or the row number), like

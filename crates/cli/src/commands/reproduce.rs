@@ -14,7 +14,7 @@ use clap::Args;
 use hoap3::dance::DanceParams;
 use hoap3::models::{LEFT_LEG, RIGHT_ARM, RIGHT_LEG};
 use hoap3::walk::{GaitParams, Phase, Side};
-use rigidtree_cli::trajectory_csv::{read_trajectory, Trajectory};
+use rigidtree_trajectory::{read_trajectory, Trajectory};
 use serde_json::json;
 use spatial::batch::ForwardMethod;
 use spatial::Model;

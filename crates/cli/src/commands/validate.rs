@@ -53,7 +53,7 @@ pub fn run(args: &ValidateArgs, global: &Global) -> CliResult {
         quiet: global.quiet,
         chunk_rows: args.stream.chunk_rows,
     })?;
-    let input = rigidtree_cli::trajectory_csv::input_display_name(&args.stream.input);
+    let input = rigidtree_trajectory::input_display_name(&args.stream.input);
     let pass = passes(&report, args.tolerance);
     match args.format {
         Format::Text => {

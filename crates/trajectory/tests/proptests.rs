@@ -1,5 +1,5 @@
 //! Property tests (proptest) of the trajectory CSV contract: a trajectory written by
-//! `rigidtree_cli::trajectory_csv` and read back gives the same f64 bits, for any finite f64
+//! `rigidtree_trajectory` and read back gives the same f64 bits, for any finite f64
 //! (subnormals, −0.0, ±f64::MAX, every exponent), any column order, any chunk size, with or
 //! without `time` and `root` columns, through every reader (chunked, split raw + parse, and the
 //! whole-file `read_trajectory_from`).
@@ -8,7 +8,7 @@
 //! are set; failures are not persisted to files.
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
-use rigidtree_cli::trajectory_csv::*;
+use rigidtree_trajectory::*;
 use std::io::Cursor;
 
 const CASES: u32 = 512;
