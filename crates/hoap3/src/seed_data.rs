@@ -307,11 +307,19 @@ fn records<'t>(
         .flexible(true)
         .from_reader(text.as_bytes());
     let mut record = csv::StringRecord::new();
+    // Lines are counted here from the record's byte offset: the `csv` crate counts a CRLF's
+    // `\n` on the next record (its offset is that `\n`, so it is counted in).
+    let (mut counted_to, mut newlines) = (0usize, 0usize);
+    let bytes = text.as_bytes();
     std::iter::from_fn(move || loop {
         match reader.read_record(&mut record) {
             Ok(false) => return None,
             Ok(true) => {
-                let line = record.position().map_or(0, |p| p.line() as usize);
+                let start = record.position().map_or(0, |p| p.byte() as usize);
+                let end = (start + 1).min(bytes.len()).max(counted_to);
+                newlines += bytes[counted_to..end].iter().filter(|&&b| b == b'\n').count();
+                counted_to = end;
+                let line = newlines + 1;
                 if record.iter().all(|f| f.trim().is_empty()) && record.len() <= 1 {
                     continue;
                 }

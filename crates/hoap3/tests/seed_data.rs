@@ -447,7 +447,7 @@ fn csv_header_and_number_format() {
     let s = String::from_utf8(t.to_csv_bytes()).unwrap();
     assert_eq!(
         s,
-        "time,q:a,q:b,qd:a,qd:b,qdd:a,qdd:b\n0,0,0.1,0,0.0000001,5,6\n0.005,0.3333333333333333,-2.5,3,4,7,8\n"
+        "time,q:a,q:b,qd:a,qd:b,qdd:a,qdd:b\n0.0,-0.0,0.1,0.0,1e-7,5.0,6.0\n0.005,0.3333333333333333,-2.5,3.0,4.0,7.0,8.0\n"
     );
     let d = t.decimate(2);
     assert_eq!(d.time, vec![0.0]);

@@ -665,8 +665,7 @@ fn committed_walk_csv_matches_generator() {
     assert!(bytes.len() < 5_000_000);
     let text = std::str::from_utf8(&bytes).unwrap();
     let header = text.lines().next().unwrap();
-    assert!(header.starts_with("time,q:WAIST_R_LR_joint,") || header.starts_with("time,q:"));
-    assert!(header.ends_with(",root"));
+    assert!(header.starts_with("time,root,q:"));
     assert_eq!(header.split(',').count(), 1 + 3 * 23 + 1);
     if std::env::var("RIGIDTREE_REGENERATE").as_deref() == Ok("1") {
         std::fs::write(&path, &bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

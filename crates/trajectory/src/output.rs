@@ -89,7 +89,8 @@ fn resolve(path: &Path, name: &str) -> Result<Target> {
         }
         let meta = match fs::symlink_metadata(&current) {
             Ok(meta) => meta,
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            // Not found, or a parent that is not a directory (`ENOTDIR`).
+            Err(e) if e.kind() == io::ErrorKind::NotFound || e.raw_os_error() == Some(20) => {
                 let dir = parent_dir(&current);
                 return match fs::metadata(&dir) {
                     Ok(m) if m.is_dir() => Ok(Target::Regular(current, None)),

@@ -1,6 +1,7 @@
 //! The trajectory CSV contract: round trips, layout, errors, streaming and atomic output.
 
 use std::fs;
+use std::os::unix::fs::FileTypeExt;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
@@ -1114,11 +1115,11 @@ fn atomic_output_keeps_an_existing_file_untouched_unless_committed() {
 #[test]
 fn atomic_output_errors_name_the_file() {
     let err = AtomicOutput::create("/nonexistent/rigidtree/out.csv").unwrap_err();
-    assert!(
-        err.to_string()
-            .starts_with("/nonexistent/rigidtree/out.csv: cannot create temporary file: "),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        "/nonexistent/rigidtree/out.csv: directory /nonexistent/rigidtree does not exist"
     );
+    assert_eq!(err.io_kind(), Some(std::io::ErrorKind::NotFound));
     let dir = temp_dir("atomic-dir");
     let err = AtomicOutput::create(&dir).unwrap_err();
     assert_eq!(
@@ -1129,4 +1130,125 @@ fn atomic_output_errors_name_the_file() {
     let out = AtomicOutput::create("-").unwrap();
     assert_eq!(out.name(), "<stdout>");
     assert_eq!(out.temp_path(), None);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output targets that are not regular files
+// ---------------------------------------------------------------------------------------------
+
+fn write_and_commit(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut out = AtomicOutput::create(path)?;
+    std::io::Write::write_all(&mut out, bytes).unwrap();
+    out.commit()
+}
+
+#[test]
+fn atomic_output_follows_a_symlink_and_keeps_it() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("atomic-symlink");
+    let target = dir.join("target.csv");
+    fs::write(&target, "old\n").unwrap();
+    fs::set_permissions(&target, fs::Permissions::from_mode(0o600)).unwrap();
+    // A chain of two links, one relative and one absolute.
+    std::os::unix::fs::symlink(&target, dir.join("abs.csv")).unwrap();
+    std::os::unix::fs::symlink("abs.csv", dir.join("link.csv")).unwrap();
+    let out = AtomicOutput::create(dir.join("link.csv")).unwrap();
+    assert!(out.is_atomic());
+    assert_eq!(
+        out.temp_path().unwrap().parent().unwrap(),
+        target.parent().unwrap()
+    );
+    drop(out);
+    write_and_commit(&dir.join("link.csv"), b"new\n").unwrap();
+    assert!(fs::symlink_metadata(dir.join("link.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(fs::read_link(dir.join("link.csv")).unwrap(), Path::new("abs.csv"));
+    assert_eq!(fs::read_to_string(&target).unwrap(), "new\n");
+    let mode = fs::metadata(&target).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    assert_eq!(dir_entries(&dir), vec!["abs.csv", "link.csv", "target.csv"]);
+    // A dangling link makes its target.
+    std::os::unix::fs::symlink("new.csv", dir.join("dangling.csv")).unwrap();
+    write_and_commit(&dir.join("dangling.csv"), b"made\n").unwrap();
+    assert_eq!(fs::read_to_string(dir.join("new.csv")).unwrap(), "made\n");
+    assert!(fs::symlink_metadata(dir.join("dangling.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn atomic_output_writes_devices_and_descriptors_in_place() {
+    let out = AtomicOutput::create("/dev/null").unwrap();
+    assert!(!out.is_atomic());
+    assert_eq!(out.temp_path(), None);
+    write_and_commit(Path::new("/dev/null"), b"nothing\n").unwrap();
+    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    // A descriptor path is never replaced, whatever it points to.
+    let dir = temp_dir("atomic-fd");
+    let file = fs::File::create(dir.join("fd-target.csv")).unwrap();
+    use std::os::fd::AsRawFd;
+    let fd_path = PathBuf::from(format!("/dev/fd/{}", file.as_raw_fd()));
+    let out = AtomicOutput::create(&fd_path).unwrap();
+    assert!(!out.is_atomic());
+    drop(out);
+    write_and_commit(&fd_path, b"through the descriptor\n").unwrap();
+    drop(file);
+    assert_eq!(
+        fs::read_to_string(dir.join("fd-target.csv")).unwrap(),
+        "through the descriptor\n"
+    );
+    assert_eq!(dir_entries(&dir), vec!["fd-target.csv"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn atomic_output_refuses_read_only_files_and_changes_nothing() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("atomic-read-only");
+    let path = dir.join("ro.csv");
+    fs::write(&path, "old\n").unwrap();
+    fs::set_permissions(&path, fs::Permissions::from_mode(0o444)).unwrap();
+    let err = AtomicOutput::create(&path).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("{}: is read-only: not replaced", path.display())
+    );
+    assert_eq!(err.io_kind(), Some(std::io::ErrorKind::PermissionDenied));
+    assert_eq!(fs::read_to_string(&path).unwrap(), "old\n");
+    assert_eq!(dir_entries(&dir), vec!["ro.csv"]);
+    let err = AtomicOutput::create(dir.join("ro.csv/x.csv")).unwrap_err();
+    assert!(err.to_string().ends_with("ro.csv is not a directory"), "{err}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_header_that_matches_nothing_says_why() {
+    let req = Request::new(&["panda_joint1", "panda_joint2"], &[Q]);
+    // Another separator: one field holding every name.
+    let err = err_message("time;q:panda_joint1;q:panda_joint2\n0;1;2\n", &req);
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\"; header has 1 field: \
+         is the file `;`-separated?"
+    );
+    let err = err_message("time\tq:panda_joint1\tq:panda_joint2\n", &req);
+    assert!(err.ends_with("header has 1 field: is the file tab-separated?"), "{err}");
+    // Names spelled nearly right, each matched with its closest missing column.
+    let err = err_message("time,q_panda_joint1,Q:PANDA_JOINT2,comment\n0,1,2,x\n", &req);
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\"; `q_panda_joint1` \
+         ignored: did you mean `q:panda_joint1`?; `Q:PANDA_JOINT2` ignored: did you mean \
+         `q:panda_joint2`?"
+    );
+    // Nothing close: only the list.
+    let err = err_message("time,q:elbow,q:wrist\n0,1,2\n", &req);
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\""
+    );
 }
