@@ -56,9 +56,11 @@
 //! [`TrajectoryReader`] reads a file chunk by chunk into a reusable [`Chunk`] of flat row-major
 //! buffers (one `[rows × dof]` buffer per requested quantity, in model joint order), so memory
 //! does not grow with the length of the file. [`TrajectoryWriter`] writes rows from the same
-//! kind of flat buffers. [`AtomicOutput`] writes to a temporary file beside the target and
-//! renames it into place only on [`AtomicOutput::commit`], so a failed run leaves no output and
-//! never clobbers an existing file.
+//! kind of flat buffers; [`RowFormatter`] formats rows into a byte buffer without I/O, for
+//! callers that format blocks on several threads and write them in order. [`AtomicOutput`]
+//! writes a regular file through a temporary file beside it, renamed into place only on
+//! [`AtomicOutput::commit`], so a failed run leaves no output and never clobbers an existing
+//! file; a device, FIFO, socket or open descriptor is written in place (see [`AtomicOutput`]).
 //!
 //! Converting numbers is most of the cost of reading. To spread it over threads, split reading
 //! in two: [`TrajectoryReader::read_raw_chunk`] (sequential, cheap) splits rows into fields in
