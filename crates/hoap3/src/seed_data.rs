@@ -317,7 +317,10 @@ fn records<'t>(
             Ok(true) => {
                 let start = record.position().map_or(0, |p| p.byte() as usize);
                 let end = (start + 1).min(bytes.len()).max(counted_to);
-                newlines += bytes[counted_to..end].iter().filter(|&&b| b == b'\n').count();
+                newlines += bytes[counted_to..end]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count();
                 counted_to = end;
                 let line = newlines + 1;
                 if record.iter().all(|f| f.trim().is_empty()) && record.len() <= 1 {

@@ -124,11 +124,9 @@ fn bench(c: &mut Criterion) {
         let mut text = Vec::with_capacity(4 << 20);
         b.iter(|| {
             text.clear();
-            for r in 0..chunk.rows() {
+            for (r, &t) in time.iter().enumerate() {
                 let tau = chunk.row(2, r);
-                format
-                    .format_row(&mut text, Some(time[r]), None, &[tau])
-                    .unwrap();
+                format.format_row(&mut text, Some(t), None, &[tau]).unwrap();
             }
         })
     });

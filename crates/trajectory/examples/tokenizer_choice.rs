@@ -17,7 +17,13 @@ fn request(path: &str) -> Request {
     let mut f = File::open(path).unwrap();
     let mut buf = vec![0; 1 << 20];
     let n = f.read(&mut buf).unwrap();
-    header.push_str(std::str::from_utf8(&buf[..n]).unwrap().lines().next().unwrap());
+    header.push_str(
+        std::str::from_utf8(&buf[..n])
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    );
     let joints: Vec<&str> = header
         .split(',')
         .filter_map(|c| c.strip_prefix("q:"))

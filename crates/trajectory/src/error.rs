@@ -3,7 +3,6 @@ use std::io;
 
 /// Longest excerpt of an offending field quoted in an error message, in characters.
 const EXCERPT_CHARS: usize = 64;
-/// Size of the write buffer, in bytes.
 
 /// Result type of this module.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

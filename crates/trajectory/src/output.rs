@@ -25,13 +25,16 @@ use std::path::{Component, Path, PathBuf};
 /// Most symbolic links followed before giving up (as the kernel's `ELOOP` limit).
 const MAX_LINKS: usize = 40;
 
-/// An output that appears under its name only when complete (for regular files; see the
-/// [module documentation](self) for devices, pipes and descriptors).
+/// An output that appears under its name only when complete, when it is a regular file.
 ///
-/// For a regular file, writes go to `.<name>.tmp-<pid>` in the target's directory;
-/// [`commit`] syncs and renames it over the target; dropping without commit deletes it. For
-/// `-` (standard output) and for targets that are not regular files, writes go straight to the
-/// target and `commit` only flushes.
+/// For a regular file (or a new name), writes go to `.<name>.tmp-<pid>` in the target's
+/// directory; [`commit`] syncs and renames it over the target; dropping without commit deletes
+/// it. A symbolic link is followed first (the link is kept, the file it points to replaced,
+/// with its permissions). For `-` (standard output) and for targets that are not regular files
+/// (character devices, FIFOs, sockets, `/dev/fd/N`, `/dev/stdout`), writes go straight to the
+/// target and `commit` only flushes: nothing is atomic there, and after an error the reader
+/// has what was written so far. A directory, a read-only file or a missing directory is an
+/// error from [`AtomicOutput::create`], which then changes nothing.
 ///
 /// [`commit`]: AtomicOutput::commit
 #[derive(Debug)]

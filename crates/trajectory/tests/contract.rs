@@ -1,8 +1,8 @@
 //! The trajectory CSV contract: round trips, layout, errors, streaming and atomic output.
 
 use std::fs;
-use std::os::unix::fs::FileTypeExt;
 use std::io::Cursor;
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 
 use rigidtree_trajectory::*;
@@ -1164,7 +1164,10 @@ fn atomic_output_follows_a_symlink_and_keeps_it() {
         .unwrap()
         .file_type()
         .is_symlink());
-    assert_eq!(fs::read_link(dir.join("link.csv")).unwrap(), Path::new("abs.csv"));
+    assert_eq!(
+        fs::read_link(dir.join("link.csv")).unwrap(),
+        Path::new("abs.csv")
+    );
     assert_eq!(fs::read_to_string(&target).unwrap(), "new\n");
     let mode = fs::metadata(&target).unwrap().permissions().mode();
     assert_eq!(mode & 0o777, 0o600);
@@ -1186,7 +1189,10 @@ fn atomic_output_writes_devices_and_descriptors_in_place() {
     assert!(!out.is_atomic());
     assert_eq!(out.temp_path(), None);
     write_and_commit(Path::new("/dev/null"), b"nothing\n").unwrap();
-    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    assert!(fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
     // A descriptor path is never replaced, whatever it points to.
     let dir = temp_dir("atomic-fd");
     let file = fs::File::create(dir.join("fd-target.csv")).unwrap();
@@ -1221,7 +1227,10 @@ fn atomic_output_refuses_read_only_files_and_changes_nothing() {
     assert_eq!(fs::read_to_string(&path).unwrap(), "old\n");
     assert_eq!(dir_entries(&dir), vec!["ro.csv"]);
     let err = AtomicOutput::create(dir.join("ro.csv/x.csv")).unwrap_err();
-    assert!(err.to_string().ends_with("ro.csv is not a directory"), "{err}");
+    assert!(
+        err.to_string().ends_with("ro.csv is not a directory"),
+        "{err}"
+    );
     fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -1236,9 +1245,15 @@ fn a_header_that_matches_nothing_says_why() {
          is the file `;`-separated?"
     );
     let err = err_message("time\tq:panda_joint1\tq:panda_joint2\n", &req);
-    assert!(err.ends_with("header has 1 field: is the file tab-separated?"), "{err}");
+    assert!(
+        err.ends_with("header has 1 field: is the file tab-separated?"),
+        "{err}"
+    );
     // Names spelled nearly right, each matched with its closest missing column.
-    let err = err_message("time,q_panda_joint1,Q:PANDA_JOINT2,comment\n0,1,2,x\n", &req);
+    let err = err_message(
+        "time,q_panda_joint1,Q:PANDA_JOINT2,comment\n0,1,2,x\n",
+        &req,
+    );
     assert_eq!(
         err,
         "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\"; `q_panda_joint1` \
