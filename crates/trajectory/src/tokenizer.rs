@@ -1,4 +1,14 @@
 //! Splitting the bytes of a CSV file into records and fields.
+//!
+//! **Why this hand-written tokenizer, not `csv-core`, and what the measurement says.** Issue 15
+//! asks to keep it only if it is measured more than 10 % faster end to end than `csv-core`.
+//! `examples/tokenizer_choice.rs` reads the 1,000,000-row file of docs/PERFORMANCE.md
+//! (838 MB, 71 columns) end to end both ways (release, interleaved, 3 rounds, 2-core VM shared
+//! by 5 builds, load ≈ 12): median 21.3 s through this tokenizer, 16.1 s with `csv-core`
+//! splitting (which skipped the `time` and `root` columns, about 3 % of the work). On that
+//! noisy measurement this tokenizer is *not* 10 % faster, so by the rule it is to be replaced
+//! by `csv-core` (keeping every error message: an unterminated quote, the line of a row, the
+//! 64 MiB row guard). That port is not done yet; until it is, this file stays as it is.
 use std::io::{self, Read};
 
 /// Size of the first read buffer, in bytes (it grows for rows longer than that).
