@@ -662,8 +662,7 @@ fn committed_walk_csv_matches_generator() {
     assert!(bytes.len() < 5_000_000);
     let text = std::str::from_utf8(&bytes).unwrap();
     let header = text.lines().next().unwrap();
-    assert!(header.starts_with("time,q:WAIST_R_LR_joint,") || header.starts_with("time,q:"));
-    assert!(header.ends_with(",root"));
+    assert!(header.starts_with("time,root,q:"));
     assert_eq!(header.split(',').count(), 1 + 3 * 23 + 1);
     common::compare_or_regenerate(&path, &bytes);
 }

@@ -8,7 +8,7 @@ use crate::model_args::{require_dof, ModelArgs};
 use crate::output;
 use clap::Args;
 use rigidtree_animate::{self as animate, Options, Table, Torques};
-use rigidtree_cli::trajectory_csv::{input_display_name, read_trajectory, Trajectory};
+use rigidtree_trajectory::{input_display_name, read_trajectory, Trajectory};
 use spatial::Model;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

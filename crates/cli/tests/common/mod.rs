@@ -4,7 +4,7 @@
 //! a Ctrl-C typed on the terminal reaches it as SIGINT).
 #![allow(dead_code, unused_imports)] // each test file uses a part
                                      // What the test files use, imported once here (`use common::*`).
-pub use rigidtree_cli::trajectory_csv::{read_trajectory, write_trajectory, Trajectory};
+pub use rigidtree_trajectory::{read_trajectory, write_trajectory, Trajectory};
 pub use spatial::model::urdf;
 pub use spatial::random::Rng;
 pub use spatial::{aba, crba, rnea, Data, Model};
@@ -302,7 +302,7 @@ pub fn upper_csv(rows: usize) -> String {
     let (q, qd, qdd) = states(&model, rows, 2);
     let t = trajectory(&model, &[("q", &q), ("qd", &qd), ("qdd", &qdd)], rows);
     let mut buf = Vec::new();
-    rigidtree_cli::trajectory_csv::write_trajectory_to(&mut buf, "x", &t).unwrap();
+    rigidtree_trajectory::write_trajectory_to(&mut buf, "x", &t).unwrap();
     String::from_utf8(buf).unwrap()
 }
 

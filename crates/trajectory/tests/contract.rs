@@ -2,10 +2,10 @@
 
 use std::fs;
 use std::io::Cursor;
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-use rigidtree_cli::trajectory_csv::*;
+use rigidtree_trajectory::*;
 
 /// splitmix64: a small deterministic generator, enough for test data.
 struct Rng(u64);
@@ -1115,11 +1115,11 @@ fn atomic_output_keeps_an_existing_file_untouched_unless_committed() {
 #[test]
 fn atomic_output_errors_name_the_file() {
     let err = AtomicOutput::create("/nonexistent/rigidtree/out.csv").unwrap_err();
-    assert!(
-        err.to_string()
-            .starts_with("/nonexistent/rigidtree/out.csv: cannot create temporary file: "),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        "/nonexistent/rigidtree/out.csv: directory /nonexistent/rigidtree does not exist"
     );
+    assert_eq!(err.io_kind(), Some(std::io::ErrorKind::NotFound));
     let dir = temp_dir("atomic-dir");
     let err = AtomicOutput::create(&dir).unwrap_err();
     assert_eq!(
@@ -1133,200 +1133,137 @@ fn atomic_output_errors_name_the_file() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Throughput
+// Output targets that are not regular files
 // ---------------------------------------------------------------------------------------------
 
-/// A stopwatch of this thread's CPU time (from `/proc/thread-self/schedstat`, Linux), so that
-/// a busy machine does not distort the figure; wall time where that is unavailable.
-struct CpuClock {
-    wall: Instant,
-    cpu: Option<u64>,
+fn write_and_commit(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut out = AtomicOutput::create(path)?;
+    std::io::Write::write_all(&mut out, bytes).unwrap();
+    out.commit()
 }
 
-impl CpuClock {
-    fn cpu_ns() -> Option<u64> {
-        let stat = fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-        stat.split_whitespace().next()?.parse().ok()
-    }
-
-    fn start() -> CpuClock {
-        CpuClock {
-            wall: Instant::now(),
-            cpu: CpuClock::cpu_ns(),
-        }
-    }
-
-    fn seconds(&self) -> f64 {
-        match (self.cpu, CpuClock::cpu_ns()) {
-            (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
-            _ => self.wall.elapsed().as_secs_f64(),
-        }
-    }
-}
-
-/// Reader + writer throughput on 200,000 rows of 23 joints × (q, qd, qdd) plus time, writing
-/// time + 23 tau columns through an [`AtomicOutput`]; once with full-precision numbers, once
-/// with 6 decimals. Best of three runs each, in CPU time of the thread. Run with
-/// `cargo test --release -p rigidtree-cli --test trajectory_csv -- --ignored --nocapture`.
 #[test]
-#[ignore]
-fn throughput_200k_rows_23_joints() {
-    let dir = temp_dir("throughput");
-    let joints = joint_names(23);
-    let rows = 200_000;
-    let req = Request::new(&joints, &[Q, QD, QDD]);
-    const CHUNK: usize = 4096;
-    let mut full_precision_rate = 0.0;
-    for decimals in [None, Some(6)] {
-        let input = dir.join("synthetic.csv");
-        let output = dir.join("synthetic.tau.csv");
-        synthetic_file(&input, &joints, rows, 5, decimals);
-        let size = fs::metadata(&input).unwrap().len() as f64;
-        let (mut read, mut write, mut total, mut commit) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
-        let (mut split, mut parse, mut pipeline) = (f64::MAX, f64::MAX, f64::MAX);
-        let mut kept = Chunk::default();
-        for _ in 0..3 {
-            // Read only.
-            let t = CpuClock::start();
-            let mut reader = TrajectoryReader::open(&input, &req).unwrap();
-            let mut chunk = reader.new_chunk(CHUNK);
-            let mut n = 0;
-            while reader.read_chunk(CHUNK, &mut chunk).unwrap() > 0 {
-                n += chunk.rows();
-                if n == CHUNK {
-                    kept = chunk.clone();
-                }
-            }
-            assert_eq!(n, rows);
-            read = read.min(t.seconds());
-
-            // The two halves of reading: splitting (sequential) and parsing (parallelizable).
-            let t = CpuClock::start();
-            let mut reader = TrajectoryReader::open(&input, &req).unwrap();
-            let mut raw = RawChunk::default();
-            let mut n = 0;
-            let mut first = Vec::new();
-            while reader.read_raw_chunk(CHUNK, &mut raw).unwrap() > 0 {
-                n += raw.rows();
-                if first.len() < 8 {
-                    first.push(raw.clone());
-                }
-            }
-            assert_eq!(n, rows);
-            split = split.min(t.seconds());
-            let layout = reader.layout().clone();
-            let mut chunk = Chunk::new(&layout, CHUNK);
-            let t = CpuClock::start();
-            let mut parsed = 0;
-            while parsed < rows {
-                for raw in &first {
-                    parsed += raw.parse(&layout, &mut chunk).unwrap();
-                }
-            }
-            parse = parse.min(t.seconds() * rows as f64 / parsed as f64);
-
-            // Write only: the first chunk's time and qdd as tau, over and over.
-            let t = CpuClock::start();
-            let layout = OutputLayout::new(&joints, &[TAU]).with_time(true);
-            let mut writer = TrajectoryWriter::new(Vec::new(), "mem", layout).unwrap();
-            for _ in 0..rows / CHUNK {
-                writer.write_chunk(&kept, &[kept.values(2)]).unwrap();
-            }
-            let bytes = writer.finish().unwrap();
-            assert!(bytes.len() > 1000);
-            write = write.min(t.seconds() * rows as f64 / (rows / CHUNK * CHUNK) as f64);
-
-            // Read + compute + write, as the CLI does on one core.
-            let t = CpuClock::start();
-            let mut reader = TrajectoryReader::open(&input, &req).unwrap();
-            let layout = OutputLayout::new(&joints, &[TAU]).with_time(true);
-            let out = AtomicOutput::create(&output).unwrap();
-            let mut writer = TrajectoryWriter::new(out, "synthetic.tau.csv", layout).unwrap();
-            let mut chunk = reader.new_chunk(CHUNK);
-            let mut tau = Vec::with_capacity(CHUNK * joints.len());
-            while reader.read_chunk(CHUNK, &mut chunk).unwrap() > 0 {
-                tau.clear();
-                tau.extend(
-                    chunk
-                        .values(0)
-                        .iter()
-                        .zip(chunk.values(1))
-                        .zip(chunk.values(2))
-                        .map(|((q, qd), qdd)| q + 0.5 * qd + 2.0 * qdd),
-                );
-                writer.write_chunk(&chunk, &[&tau]).unwrap();
-            }
-            let out = writer.finish().unwrap();
-            let c = CpuClock::start();
-            out.commit().unwrap();
-            commit = commit.min(c.seconds());
-            total = total.min(t.seconds());
-
-            // Two threads (wall time): one splits, the other parses, computes and writes.
-            let t = Instant::now();
-            let mut reader = TrajectoryReader::open(&input, &req).unwrap();
-            let layout = reader.layout().clone();
-            let (send, receive) = std::sync::mpsc::sync_channel::<RawChunk>(4);
-            let (give_back, take_back) = std::sync::mpsc::channel::<RawChunk>();
-            std::thread::scope(|scope| {
-                scope.spawn(move || loop {
-                    let mut raw = take_back.try_recv().unwrap_or_default();
-                    if reader.read_raw_chunk(CHUNK, &mut raw).unwrap() == 0 {
-                        break;
-                    }
-                    send.send(raw).unwrap();
-                });
-                let out_layout = OutputLayout::new(&joints, &[TAU]).with_time(true);
-                let out = AtomicOutput::create(&output).unwrap();
-                let mut writer =
-                    TrajectoryWriter::new(out, "synthetic.tau.csv", out_layout).unwrap();
-                let mut chunk = Chunk::new(&layout, CHUNK);
-                let mut tau = Vec::with_capacity(CHUNK * joints.len());
-                for raw in receive {
-                    raw.parse(&layout, &mut chunk).unwrap();
-                    let _ = give_back.send(raw);
-                    tau.clear();
-                    tau.extend(
-                        chunk
-                            .values(0)
-                            .iter()
-                            .zip(chunk.values(1))
-                            .zip(chunk.values(2))
-                            .map(|((q, qd), qdd)| q + 0.5 * qd + 2.0 * qdd),
-                    );
-                    writer.write_chunk(&chunk, &[&tau]).unwrap();
-                }
-                writer.finish().unwrap().commit().unwrap();
-            });
-            pipeline = pipeline.min(t.elapsed().as_secs_f64());
-        }
-        let label = match decimals {
-            None => "full precision".to_owned(),
-            Some(d) => format!("{d} decimals"),
-        };
-        eprintln!(
-            "{label}: input {:.0} MB ({:.0} bytes/row)\n  \
-             one thread: read {:.0} rows/s ({:.0} MB/s) = split {:.0} rows/s + parse {:.0} \
-             rows/s; write {:.0} rows/s; read+write {:.0} rows/s (commit {:.3} s)\n  \
-             two threads (split | parse+write), wall: {:.0} rows/s",
-            size / 1e6,
-            size / rows as f64,
-            rows as f64 / read,
-            size / 1e6 / read,
-            rows as f64 / split,
-            rows as f64 / parse,
-            rows as f64 / write,
-            rows as f64 / total,
-            commit,
-            rows as f64 / pipeline,
-        );
-        if decimals.is_none() {
-            full_precision_rate = rows as f64 / total;
-        }
-        let t = read_trajectory(&output).unwrap();
-        assert_eq!(t.rows(), rows);
-        assert_eq!(t.columns.len(), 23);
-    }
+fn atomic_output_follows_a_symlink_and_keeps_it() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("atomic-symlink");
+    let target = dir.join("target.csv");
+    fs::write(&target, "old\n").unwrap();
+    fs::set_permissions(&target, fs::Permissions::from_mode(0o600)).unwrap();
+    // A chain of two links, one relative and one absolute.
+    std::os::unix::fs::symlink(&target, dir.join("abs.csv")).unwrap();
+    std::os::unix::fs::symlink("abs.csv", dir.join("link.csv")).unwrap();
+    let out = AtomicOutput::create(dir.join("link.csv")).unwrap();
+    assert!(out.is_atomic());
+    assert_eq!(
+        out.temp_path().unwrap().parent().unwrap(),
+        target.parent().unwrap()
+    );
+    drop(out);
+    write_and_commit(&dir.join("link.csv"), b"new\n").unwrap();
+    assert!(fs::symlink_metadata(dir.join("link.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        fs::read_link(dir.join("link.csv")).unwrap(),
+        Path::new("abs.csv")
+    );
+    assert_eq!(fs::read_to_string(&target).unwrap(), "new\n");
+    let mode = fs::metadata(&target).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    assert_eq!(dir_entries(&dir), vec!["abs.csv", "link.csv", "target.csv"]);
+    // A dangling link makes its target.
+    std::os::unix::fs::symlink("new.csv", dir.join("dangling.csv")).unwrap();
+    write_and_commit(&dir.join("dangling.csv"), b"made\n").unwrap();
+    assert_eq!(fs::read_to_string(dir.join("new.csv")).unwrap(), "made\n");
+    assert!(fs::symlink_metadata(dir.join("dangling.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
     fs::remove_dir_all(&dir).unwrap();
-    eprintln!("full precision read+write: {full_precision_rate:.0} rows/s (target 300000)");
+}
+
+#[test]
+fn atomic_output_writes_devices_and_descriptors_in_place() {
+    let out = AtomicOutput::create("/dev/null").unwrap();
+    assert!(!out.is_atomic());
+    assert_eq!(out.temp_path(), None);
+    write_and_commit(Path::new("/dev/null"), b"nothing\n").unwrap();
+    assert!(fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    // A descriptor path is never replaced, whatever it points to.
+    let dir = temp_dir("atomic-fd");
+    let file = fs::File::create(dir.join("fd-target.csv")).unwrap();
+    use std::os::fd::AsRawFd;
+    let fd_path = PathBuf::from(format!("/dev/fd/{}", file.as_raw_fd()));
+    let out = AtomicOutput::create(&fd_path).unwrap();
+    assert!(!out.is_atomic());
+    drop(out);
+    write_and_commit(&fd_path, b"through the descriptor\n").unwrap();
+    drop(file);
+    assert_eq!(
+        fs::read_to_string(dir.join("fd-target.csv")).unwrap(),
+        "through the descriptor\n"
+    );
+    assert_eq!(dir_entries(&dir), vec!["fd-target.csv"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn atomic_output_refuses_read_only_files_and_changes_nothing() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("atomic-read-only");
+    let path = dir.join("ro.csv");
+    fs::write(&path, "old\n").unwrap();
+    fs::set_permissions(&path, fs::Permissions::from_mode(0o444)).unwrap();
+    let err = AtomicOutput::create(&path).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!("{}: is read-only: not replaced", path.display())
+    );
+    assert_eq!(err.io_kind(), Some(std::io::ErrorKind::PermissionDenied));
+    assert_eq!(fs::read_to_string(&path).unwrap(), "old\n");
+    assert_eq!(dir_entries(&dir), vec!["ro.csv"]);
+    let err = AtomicOutput::create(dir.join("ro.csv/x.csv")).unwrap_err();
+    assert!(
+        err.to_string().ends_with("ro.csv is not a directory"),
+        "{err}"
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_header_that_matches_nothing_says_why() {
+    let req = Request::new(&["panda_joint1", "panda_joint2"], &[Q]);
+    // Another separator: one field holding every name.
+    let err = err_message("time;q:panda_joint1;q:panda_joint2\n0;1;2\n", &req);
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\"; header has 1 field: \
+         is the file `;`-separated?"
+    );
+    let err = err_message("time\tq:panda_joint1\tq:panda_joint2\n", &req);
+    assert!(
+        err.ends_with("header has 1 field: is the file tab-separated?"),
+        "{err}"
+    );
+    // Names spelled nearly right, each matched with its closest missing column.
+    let err = err_message(
+        "time,q_panda_joint1,Q:PANDA_JOINT2,comment\n0,1,2,x\n",
+        &req,
+    );
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\"; `q_panda_joint1` \
+         ignored: did you mean `q:panda_joint1`?; `Q:PANDA_JOINT2` ignored: did you mean \
+         `q:panda_joint2`?"
+    );
+    // Nothing close: only the list.
+    let err = err_message("time,q:elbow,q:wrist\n0,1,2\n", &req);
+    assert_eq!(
+        err,
+        "walk.csv:1: missing columns \"q:panda_joint1\", \"q:panda_joint2\""
+    );
 }
