@@ -18,7 +18,7 @@ use rigidtree_cli::trajectory_csv::{
     self as tc, input_display_name, Chunk, Layout, OutputLayout, RawChunk, Request,
     TrajectoryReader, TrajectoryWriter, Q, QD, QDD, TAU,
 };
-use spatial::batch::{self, ForwardMethod};
+use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::model::reroot::reroot;
 use spatial::{aba, forward_dynamics_crba, rnea, Data, DynamicsError, Model};
 use std::collections::{BTreeMap, HashMap};
@@ -560,12 +560,25 @@ impl Worker {
             let m = &var.model;
             let outcome = match sh.op {
                 Op::Inverse => {
-                    batch::inverse_dynamics(m, inputs[0], inputs[1], inputs[2], result);
+                    batch::inverse_dynamics_batch(
+                        m,
+                        Backend::Auto,
+                        inputs[0],
+                        inputs[1],
+                        inputs[2],
+                        result,
+                    );
                     Ok(())
                 }
-                Op::Forward(method) => {
-                    batch::forward_dynamics(m, method, inputs[0], inputs[1], inputs[2], result)
-                }
+                Op::Forward(method) => batch::forward_dynamics_batch(
+                    m,
+                    Backend::Auto,
+                    method,
+                    inputs[0],
+                    inputs[1],
+                    inputs[2],
+                    result,
+                ),
                 Op::Validate => Ok(()),
             };
             let good = match &outcome {

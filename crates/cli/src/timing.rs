@@ -1,6 +1,6 @@
 //! Timing of the algorithms on seeded random valid states (`bench` and `reproduce`).
 use crate::error::CliError;
-use spatial::batch::{self, ForwardMethod};
+use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::random::Rng;
 use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, JointKind, Model};
 use std::hint::black_box;
@@ -84,7 +84,7 @@ impl States {
             }
         }
         let mut tau = vec![0.0; samples * n];
-        batch::inverse_dynamics(model, &q, &qd, &qdd, &mut tau);
+        batch::inverse_dynamics_batch(model, Backend::Auto, &q, &qd, &qdd, &mut tau);
         States {
             samples,
             n,
@@ -172,16 +172,30 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
     let mut out = vec![0.0; s.samples * if algo == Algo::Crba { n * n } else { n }];
     let run = |out: &mut [f64]| -> Result<(), CliError> {
         match algo {
-            Algo::Rnea => batch::inverse_dynamics(model, &s.q, &s.qd, &s.qdd, out),
-            Algo::Crba => batch::mass_matrix(model, &s.q, out),
-            Algo::FdCrba => {
-                batch::forward_dynamics(model, ForwardMethod::Crba, &s.q, &s.qd, &s.tau, out)
-                    .map_err(|e| CliError::new(e.to_string()))?
+            Algo::Rnea => {
+                batch::inverse_dynamics_batch(model, Backend::Auto, &s.q, &s.qd, &s.qdd, out)
             }
-            Algo::Aba => {
-                batch::forward_dynamics(model, ForwardMethod::Aba, &s.q, &s.qd, &s.tau, out)
-                    .map_err(|e| CliError::new(e.to_string()))?
-            }
+            Algo::Crba => batch::mass_matrix_batch(model, Backend::Auto, &s.q, out),
+            Algo::FdCrba => batch::forward_dynamics_batch(
+                model,
+                Backend::Auto,
+                ForwardMethod::Crba,
+                &s.q,
+                &s.qd,
+                &s.tau,
+                out,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?,
+            Algo::Aba => batch::forward_dynamics_batch(
+                model,
+                Backend::Auto,
+                ForwardMethod::Aba,
+                &s.q,
+                &s.qd,
+                &s.tau,
+                out,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?,
         }
         Ok(())
     };

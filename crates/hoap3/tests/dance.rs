@@ -506,13 +506,13 @@ fn workspace_constants_match_the_model() {
         let sfe = m.joint_index(arm[0]).unwrap();
         let shr = m.joint_index(arm[2]).unwrap();
         let eb = m.joint_index(arm[3]).unwrap();
-        let o = data.body_pose[sfe].translation;
+        let o = data.body_poses()[sfe].translation;
         assert!(dist([o[0], o[1], o[2]], shoulder(side)) < 1e-12);
-        let e = data.body_pose[eb].translation;
+        let e = data.body_poses()[eb].translation;
         assert!((dist([e[0], e[1], e[2]], shoulder(side)) - UPPER_ARM).abs() < 1e-12);
         // The SHR axis passes through the shoulder centre (spherical shoulder).
-        let axis = data.body_pose[shr].rotation * m.bodies()[shr].joint.axis();
-        let r = data.body_pose[shr].translation - o;
+        let axis = data.body_poses()[shr].rotation * m.bodies()[shr].joint.axis();
+        let r = data.body_poses()[shr].translation - o;
         assert!(axis.cross(&r).norm() < 1e-12);
         // Reach shell: elbow straight and at its flexion limit.
         for (elbow, radius) in [(0.0, reach_max()), (ELBOW_FLEXION_LIMIT, reach_min())] {

@@ -114,8 +114,8 @@ fn mirror_signs(whole: &Model) -> Vec<(String, String, f64)> {
             let j = whole
                 .joint_index(&other)
                 .unwrap_or_else(|| panic!("{other}"));
-            let a = data.body_pose[i].rotation * b.joint.axis();
-            let a2 = data.body_pose[j].rotation * whole.bodies()[j].joint.axis();
+            let a = data.body_poses()[i].rotation * b.joint.axis();
+            let a2 = data.body_poses()[j].rotation * whole.bodies()[j].joint.axis();
             let s = a2.dot(&(-(MIRROR * a)));
             assert!(
                 (s.abs() - 1.0).abs() < 1e-12,
@@ -132,7 +132,7 @@ fn mirror_signs(whole: &Model) -> Vec<(String, String, f64)> {
 fn symmetrised(whole: &Model) -> Model {
     let mut data = Data::new(whole);
     forward_kinematics(whole, &mut data, &zero(whole));
-    let world = |i: Option<usize>| i.map_or(spatial::Pose::IDENTITY, |i| data.body_pose[i]);
+    let world = |i: Option<usize>| i.map_or(spatial::Pose::IDENTITY, |i| data.body_poses()[i]);
     let mirrored = |from: Option<usize>, into: Option<usize>, inertia: &Inertia| {
         let (pa, pb) = (world(from), world(into));
         let c = pb.rotation.transpose()
@@ -256,19 +256,19 @@ fn left_and_right_limbs_have_mirrored_mass_properties() {
         if bi.mass < 1e-3 {
             continue; // wrist placeholders
         }
-        let ci = data.body_pose[i].transform_point(&bi.com());
-        let cj = data.body_pose[j].transform_point(&bj.com());
+        let ci = data.body_poses()[i].transform_point(&bi.com());
+        let cj = data.body_poses()[j].transform_point(&bj.com());
         assert!(
             (MIRROR * ci - cj).norm() < 1.5e-3,
             "{}: CoM {ci:?} vs mirrored {cj:?}",
             b.name
         );
-        let ii = data.body_pose[i].rotation
+        let ii = data.body_poses()[i].rotation
             * bi.inertia_about_com()
-            * data.body_pose[i].rotation.transpose();
-        let ij = data.body_pose[j].rotation
+            * data.body_poses()[i].rotation.transpose();
+        let ij = data.body_poses()[j].rotation
             * bj.inertia_about_com()
-            * data.body_pose[j].rotation.transpose();
+            * data.body_poses()[j].rotation.transpose();
         let rel = (MIRROR * ii * MIRROR - ij).abs().max() / ii.abs().max();
         assert!(rel < 0.1, "{}: inertia mirrors within {rel}", b.name);
     }

@@ -35,32 +35,37 @@ fn rigidtree_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
+/// The backend of every batch call of the module (`_batch_backend`), as `Backend` codes:
+/// 0 auto, 1 scalar, 2 lanes4, 3 lanes8.
+static BACKEND: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+const BACKENDS: [spatial::batch::Backend; 4] = [
+    spatial::batch::Backend::Auto,
+    spatial::batch::Backend::Scalar,
+    spatial::batch::Backend::Lanes4,
+    spatial::batch::Backend::Lanes8,
+];
+
+/// The backend the module's batch calls pass to `spatial::batch`.
+pub(crate) fn backend() -> spatial::batch::Backend {
+    BACKENDS[usize::from(BACKEND.load(std::sync::atomic::Ordering::Relaxed)) % 4]
+}
+
 /// Test and benchmark hook: with `name` (`"auto"`, `"scalar"`, `"lanes4"`, `"lanes8"`), makes
-/// every later batch call of the process use that evaluation backend of `spatial::batch`;
-/// returns the backend in use. `"scalar"` makes a batch bit-identical to a loop of single calls;
-/// the lane backends (x86-64 with AVX2 and FMA) agree with it to rounding.
+/// every later batch call of the module use that evaluation backend of `spatial::batch`;
+/// returns the backend in use (resolved for this CPU). `"scalar"` makes a batch bit-identical to
+/// a loop of single calls; the lane backends (x86-64 with AVX2 and FMA) agree with it to
+/// rounding.
 #[pyfunction]
 #[pyo3(name = "_batch_backend", signature = (name=None))]
 fn batch_backend(name: Option<&str>) -> PyResult<&'static str> {
-    use spatial::simd::{active_backend, force_backend, Backend};
     if let Some(name) = name {
-        let b = match name {
-            "auto" => Backend::Auto,
-            "scalar" => Backend::Scalar,
-            "lanes4" => Backend::Lanes4,
-            "lanes8" => Backend::Lanes8,
-            other => {
-                return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "backend: expected \"auto\", \"scalar\", \"lanes4\" or \"lanes8\", got {other:?}"
-            )))
-            }
+        let Some(code) = BACKENDS.iter().position(|b| b.name() == name) else {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "backend: expected \"auto\", \"scalar\", \"lanes4\" or \"lanes8\", got {name:?}"
+            )));
         };
-        force_backend(b);
+        BACKEND.store(code as u8, std::sync::atomic::Ordering::Relaxed);
     }
-    Ok(match active_backend() {
-        Backend::Auto => "auto",
-        Backend::Scalar => "scalar",
-        Backend::Lanes4 => "lanes4",
-        Backend::Lanes8 => "lanes8",
-    })
+    Ok(backend().resolve().name())
 }

@@ -146,7 +146,7 @@ impl PyModel {
             }
             (Some(samples), None) => {
                 let (tau, bad) = fill_out(py, out, &[samples, n], |tau| {
-                    batch::inverse_dynamics(model, q, qd, qdd, tau);
+                    batch::inverse_dynamics_batch(model, crate::backend(), q, qd, qdd, tau);
                     first_non_finite(tau).map(|k| (k, tau[k]))
                 })?;
                 match bad {
@@ -199,7 +199,7 @@ impl PyModel {
             Some(samples) => {
                 let model: &SpModel = &self.model;
                 let (h, ()) = fill_out(py, out, &[samples, n, n], |h| {
-                    batch::mass_matrix(model, q, h)
+                    batch::mass_matrix_batch(model, crate::backend(), q, h)
                 })?;
                 Ok(h)
             }
@@ -265,7 +265,15 @@ impl PyModel {
             (Some(samples), None) => {
                 let model: &SpModel = &self.model;
                 let (qdd, (r, bad)) = fill_out(py, out, &[samples, n], |qdd| {
-                    let r = batch::forward_dynamics(model, method, q, qd, tau, qdd);
+                    let r = batch::forward_dynamics_batch(
+                        model,
+                        crate::backend(),
+                        method,
+                        q,
+                        qd,
+                        tau,
+                        qdd,
+                    );
                     // Rows after a failing sample are not computed: look before it only.
                     let done = r.as_ref().map_or_else(|e| e.sample * n, |()| qdd.len());
                     (r, first_non_finite(&qdd[..done]).map(|k| (k, qdd[k])))
@@ -783,7 +791,7 @@ impl PyModel {
             }),
             Some(samples) => {
                 let (c, bad) = fill_out(py, out, &[samples, n], |c| {
-                    batch::nonlinear_effects_batch(model, q, qd, c);
+                    batch::nonlinear_effects_batch(model, crate::backend(), q, qd, c);
                     first_non_finite(c).map(|k| (k, c[k]))
                 })?;
                 match bad {
@@ -819,7 +827,7 @@ impl PyModel {
             Some(samples) => {
                 let model: &SpModel = &self.model;
                 let (g, ()) = fill_out(py, out, &[samples, n], |g| {
-                    batch::gravity_torques_batch(model, q, g)
+                    batch::gravity_torques_batch(model, crate::backend(), q, g)
                 })?;
                 Ok(g)
             }

@@ -9,8 +9,16 @@ fn bench(c: &mut Criterion) {
         "aba",
         |m, d, q, qd, tau| spatial::aba(m, d, q, qd, tau, None).expect("regular")[0],
         |m, s, out| {
-            spatial::batch::forward_dynamics(m, ForwardMethod::Aba, &s.q, &s.qd, &s.x, out)
-                .expect("regular")
+            spatial::batch::forward_dynamics_batch(
+                m,
+                spatial::batch::Backend::Auto,
+                ForwardMethod::Aba,
+                &s.q,
+                &s.qd,
+                &s.x,
+                out,
+            )
+            .expect("regular")
         },
         |n| n,
     );

@@ -7,7 +7,7 @@ fn bench(c: &mut Criterion) {
         c,
         "crba",
         |m, d, q, _, _| spatial::crba(m, d, q)[(0, 0)],
-        |m, s, out| spatial::batch::mass_matrix(m, &s.q, out),
+        |m, s, out| spatial::batch::mass_matrix_batch(m, spatial::batch::Backend::Auto, &s.q, out),
         |n| n * n,
     );
 }

@@ -12,8 +12,16 @@ fn bench(c: &mut Criterion) {
             spatial::forward_dynamics_crba(m, d, q, qd, tau, None).expect("regular")[0]
         },
         |m, s, out| {
-            spatial::batch::forward_dynamics(m, ForwardMethod::Crba, &s.q, &s.qd, &s.x, out)
-                .expect("regular")
+            spatial::batch::forward_dynamics_batch(
+                m,
+                spatial::batch::Backend::Auto,
+                ForwardMethod::Crba,
+                &s.q,
+                &s.qd,
+                &s.x,
+                out,
+            )
+            .expect("regular")
         },
         |n| n,
     );

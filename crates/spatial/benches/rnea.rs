@@ -7,7 +7,16 @@ fn bench(c: &mut Criterion) {
         c,
         "rnea",
         |m, d, q, qd, qdd| spatial::rnea(m, d, q, qd, qdd, None)[0],
-        |m, s, out| spatial::batch::inverse_dynamics(m, &s.q, &s.qd, &s.x, out),
+        |m, s, out| {
+            spatial::batch::inverse_dynamics_batch(
+                m,
+                spatial::batch::Backend::Auto,
+                &s.q,
+                &s.qd,
+                &s.x,
+                out,
+            )
+        },
         |n| n,
     );
 }

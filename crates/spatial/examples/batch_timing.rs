@@ -14,9 +14,9 @@
 //! as for a caller that allocates a new array per call).
 //!
 //! `cargo run --release -p spatial --example batch_timing [-- rounds [algo,algo,…]]`
+use spatial::batch::Backend;
 use spatial::batch::{self, ForwardMethod};
 use spatial::random::{humanoid_tree, Rng};
-use spatial::simd::{active_backend, force_backend, lanes_supported, Backend};
 use spatial::{rnea, Data};
 use std::hint::black_box;
 use std::time::Instant;
@@ -67,14 +67,13 @@ fn main() {
     let mut out_h = vec![0.0; N * n * n];
 
     let mut backends = vec![Backend::Scalar];
-    if lanes_supported() {
+    if Backend::Lanes8.resolve() == Backend::Lanes8 {
         backends.extend([Backend::Lanes4, Backend::Lanes8]);
     }
-    force_backend(Backend::Auto);
     println!(
         "23-DoF humanoid, N = {N}, {rounds} rounds; lanes supported: {}, default backend: {:?}",
-        lanes_supported(),
-        active_backend()
+        Backend::Lanes8.resolve() == Backend::Lanes8,
+        Backend::Auto.resolve()
     );
     if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
         println!("load average before: {}", load.trim());
@@ -108,19 +107,21 @@ fn main() {
         for round in 0..=rounds {
             for (ti, pool) in pools.iter().enumerate() {
                 for (bi, &b) in backends.iter().enumerate() {
-                    force_backend(b);
                     let c0 = cpu_ns();
                     let t = Instant::now();
                     pool.install(|| match *algo {
-                        "rnea" => batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut out_v),
-                        "crba" => batch::mass_matrix(&model, &q, &mut out_h),
+                        "rnea" => {
+                            batch::inverse_dynamics_batch(&model, b, &q, &qd, &qdd, &mut out_v)
+                        }
+                        "crba" => batch::mass_matrix_batch(&model, b, &q, &mut out_h),
                         "crba-fresh" => {
                             let mut fresh = vec![0.0; N * n * n];
-                            batch::mass_matrix(&model, &q, &mut fresh);
+                            batch::mass_matrix_batch(&model, b, &q, &mut fresh);
                             black_box(&fresh);
                         }
-                        "fd-crba" => batch::forward_dynamics(
+                        "fd-crba" => batch::forward_dynamics_batch(
                             &model,
+                            b,
                             ForwardMethod::Crba,
                             &q,
                             &qd,
@@ -128,8 +129,9 @@ fn main() {
                             &mut out_v,
                         )
                         .unwrap(),
-                        _ => batch::forward_dynamics(
+                        _ => batch::forward_dynamics_batch(
                             &model,
+                            b,
                             ForwardMethod::Aba,
                             &q,
                             &qd,
@@ -151,7 +153,6 @@ fn main() {
             }
         }
     }
-    force_backend(Backend::Auto);
     for (ti, threads) in thread_counts.iter().enumerate() {
         for (what, t) in [("wall-clock", &times[ti]), ("CPU", &cpu[ti])] {
             if t[0][0].is_empty() {

@@ -2,8 +2,8 @@
 //! per call, `COUNT_N` for another number) with the 8-lane backend, for instruction counting
 //! under `valgrind --tool=callgrind` (machine-load independent):
 //! `RAYON_NUM_THREADS=1 count_batch <algo> <R>` with `algo` one of `crba`
-//! (`batch::mass_matrix`), `fd-crba` (`batch::forward_dynamics` by CRBA + LᵀDL), `fd-aba`,
-//! `rnea` (`batch::inverse_dynamics`) or `none` (the set-up alone). `COUNT_BACKEND=4` for 4
+//! (`batch::mass_matrix_batch`), `fd-crba` (`batch::forward_dynamics_batch` by CRBA + LᵀDL), `fd-aba`,
+//! `rnea` (`batch::inverse_dynamics_batch`) or `none` (the set-up alone). `COUNT_BACKEND=4` for 4
 //! lanes, `scalar` for the scalar loop.
 //!
 //! Per sample: the counts of R = 2 and R = 1 (or of R and `none`) subtracted, divided by the
@@ -11,20 +11,20 @@
 //! `valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/count_batch
 //! crba 2` (callgrind counts every byte of glibc's `rep stosb` memset as an instruction, which
 //! inflates the per-call workspace set-up at small N).
+use spatial::batch::Backend;
 use spatial::batch::{self, ForwardMethod};
 use spatial::random::{humanoid_tree, Rng};
-use spatial::simd::{force_backend, Backend};
 use std::hint::black_box;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let algo = args.get(1).map(String::as_str).unwrap_or("crba");
     let calls: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
-    force_backend(match std::env::var("COUNT_BACKEND").as_deref() {
+    let backend = match std::env::var("COUNT_BACKEND").as_deref() {
         Ok("4") => Backend::Lanes4,
         Ok("scalar") => Backend::Scalar,
         _ => Backend::Lanes8,
-    });
+    };
     let samples: usize = std::env::var("COUNT_N")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -39,9 +39,10 @@ fn main() {
     let mut out_h = vec![0.0; samples * n * n];
     for _ in 0..calls {
         match algo {
-            "crba" => batch::mass_matrix(&model, black_box(&q), &mut out_h),
-            "fd-crba" => batch::forward_dynamics(
+            "crba" => batch::mass_matrix_batch(&model, backend, black_box(&q), &mut out_h),
+            "fd-crba" => batch::forward_dynamics_batch(
                 &model,
+                backend,
                 ForwardMethod::Crba,
                 black_box(&q),
                 &qd,
@@ -49,8 +50,9 @@ fn main() {
                 &mut out_v,
             )
             .unwrap(),
-            "fd-aba" => batch::forward_dynamics(
+            "fd-aba" => batch::forward_dynamics_batch(
                 &model,
+                backend,
                 ForwardMethod::Aba,
                 black_box(&q),
                 &qd,
@@ -58,7 +60,9 @@ fn main() {
                 &mut out_v,
             )
             .unwrap(),
-            "rnea" => batch::inverse_dynamics(&model, black_box(&q), &qd, &tau, &mut out_v),
+            "rnea" => {
+                batch::inverse_dynamics_batch(&model, backend, black_box(&q), &qd, &tau, &mut out_v)
+            }
             "none" => {}
             _ => panic!("unknown algorithm {algo}"),
         }

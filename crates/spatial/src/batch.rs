@@ -8,17 +8,23 @@
 //! keeps its workspaces (a [`Data`] and the lane buffers) of its last four models between
 //! calls, so a repeated small batch allocates nothing.
 //!
-//! On x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes
-//! ([`crate::simd`]): inverse dynamics, C, G and ABA forward dynamics are then bit for bit those
-//! of a loop of single calls; the mass matrix agrees within `1e−13 ‖H‖max` and the CRBA forward
-//! dynamics within 1e−13 as a normwise backward error (per sample). Elsewhere, or with the
-//! scalar backend forced, a block is a loop of single calls and every result is identical to it.
-use crate::algorithms::DynamicsError;
+//! Every function takes the [`Backend`] that evaluates the samples; with [`Backend::Auto`], on
+//! x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes (the
+//! crate's `simd` module): inverse dynamics, C, G and ABA forward dynamics are then bit for bit
+//! those of a loop of single calls; the mass matrix agrees within `1e−13 ‖H‖max` and the CRBA
+//! forward dynamics within 1e−13 as a normwise backward error (per sample). Elsewhere, or with
+//! [`Backend::Scalar`], a block is a loop of single calls and every result is identical to it.
+//!
+//! The functions are named after what they compute, with `_batch`: [`inverse_dynamics_batch`]
+//! (the RNEA of every sample), [`nonlinear_effects_batch`], [`gravity_torques_batch`],
+//! [`mass_matrix_batch`] (the CRBA) and [`forward_dynamics_batch`] (ABA or CRBA + LᵀDL).
 use crate::data::Data;
+pub use crate::error::BatchError;
+use crate::error::DynamicsError;
 use crate::model::Model;
-use crate::simd::{self, Kernel, Workspace};
+pub use crate::simd::Backend;
+use crate::simd::{Kernel, Workspace};
 use crate::{aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea};
-use std::fmt;
 
 /// Samples per parallel task: large enough to amortise a `Data`, small enough to balance; a
 /// multiple of both lane widths (4 and 8).
@@ -37,7 +43,7 @@ type Work = (Data, Workspace);
 /// was built for.
 struct Kept {
     model: usize,
-    backend: simd::Backend,
+    backend: Backend,
     work: Work,
 }
 
@@ -59,12 +65,12 @@ std::thread_local! {
 /// that one builds its own).
 struct Lease {
     model: usize,
-    backend: simd::Backend,
+    backend: Backend,
     work: Option<Work>,
 }
 
 impl Lease {
-    fn new(model: &Model, backend: simd::Backend) -> Lease {
+    fn new(model: &Model, backend: Backend) -> Lease {
         let id = model.identity.0;
         let kept = KEPT
             .try_with(|k| {
@@ -112,29 +118,13 @@ impl Drop for Lease {
     }
 }
 
-/// A failure of one sample in a batch.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BatchError {
-    /// Index of the first failing sample.
-    pub sample: usize,
-    /// The algorithm's error.
-    pub error: DynamicsError,
-}
-
-impl fmt::Display for BatchError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "sample {}: {}", self.sample, self.error)
-    }
-}
-
-impl std::error::Error for BatchError {}
-
 /// Runs `f(data, inputs_k, out_k)` for every sample k; inputs are `n`-wide rows, outputs
-/// `n_out`-wide rows. With a lane backend ([`simd::active_backend`]) the whole groups of every
-/// block go through `kernel` in SIMD lanes and only the rest through `f`. Returns the first error
-/// by sample index.
+/// `n_out`-wide rows. With a lane backend (`backend` resolved) the whole groups of every block go
+/// through `kernel` in SIMD lanes and only the rest through `f`. Returns the first error by
+/// sample index.
 fn run<F>(
     model: &Model,
+    backend: Backend,
     kernel: Kernel,
     inputs: &[&[f64]],
     out: &mut [f64],
@@ -159,7 +149,7 @@ where
             x.len()
         );
     }
-    let backend = simd::active_backend();
+    let backend = backend.resolve();
     let one = |data: &mut Data, s: usize, out_row: &mut [f64]| -> Result<(), BatchError> {
         let mut rows: [&[f64]; 4] = [&[]; 4];
         for (i, x) in inputs.iter().enumerate() {
@@ -203,10 +193,19 @@ where
     Ok(())
 }
 
-/// Batched [`rnea`]: `tau[k] = ID(q[k], qd[k], qdd[k])`.
-pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+/// Batched [`rnea`]: `tau[k] = ID(q[k], qd[k], qdd[k])` for every sample k (rows of
+/// `model.dof()` values). Panics if a length is not `samples × dof`.
+pub fn inverse_dynamics_batch(
+    model: &Model,
+    backend: Backend,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) {
     run(
         model,
+        backend,
         Kernel::Rnea,
         &[q, qd, qdd],
         tau,
@@ -220,9 +219,16 @@ pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: 
 }
 
 /// Batched [`nonlinear_effects`]: `c[k] = C(q[k], qd[k])`.
-pub fn nonlinear_effects_batch(model: &Model, q: &[f64], qd: &[f64], c: &mut [f64]) {
+pub fn nonlinear_effects_batch(
+    model: &Model,
+    backend: Backend,
+    q: &[f64],
+    qd: &[f64],
+    c: &mut [f64],
+) {
     run(
         model,
+        backend,
         Kernel::NonlinearEffects,
         &[q, qd],
         c,
@@ -232,13 +238,14 @@ pub fn nonlinear_effects_batch(model: &Model, q: &[f64], qd: &[f64], c: &mut [f6
             Ok(())
         },
     )
-    .expect("cannot fail");
+    .expect("C cannot fail");
 }
 
 /// Batched [`gravity_torques`]: `g[k] = G(q[k])`.
-pub fn gravity_torques_batch(model: &Model, q: &[f64], g: &mut [f64]) {
+pub fn gravity_torques_batch(model: &Model, backend: Backend, q: &[f64], g: &mut [f64]) {
     run(
         model,
+        backend,
         Kernel::Gravity,
         &[q],
         g,
@@ -248,17 +255,25 @@ pub fn gravity_torques_batch(model: &Model, q: &[f64], g: &mut [f64]) {
             Ok(())
         },
     )
-    .expect("cannot fail");
+    .expect("G cannot fail");
 }
 
-/// Batched [`crba`]: `h[k] = H(q[k])` as an n × n row-major block (H is symmetric).
-pub fn mass_matrix(model: &Model, q: &[f64], h: &mut [f64]) {
+/// Batched [`crba`]: `h[k] = H(q[k])` as an n × n row-major block of `h` (H is symmetric).
+pub fn mass_matrix_batch(model: &Model, backend: Backend, q: &[f64], h: &mut [f64]) {
     let n = model.dof();
-    run(model, Kernel::MassMatrix, &[q], h, n * n, |data, x, out| {
-        out.copy_from_slice(crba(model, data, x[0]).as_slice());
-        Ok(())
-    })
-    .expect("cannot fail");
+    run(
+        model,
+        backend,
+        Kernel::MassMatrix,
+        &[q],
+        h,
+        n * n,
+        |data, x, out| {
+            out.copy_from_slice(crba(model, data, x[0]).as_slice());
+            Ok(())
+        },
+    )
+    .expect("the CRBA cannot fail");
 }
 
 /// Forward-dynamics method.
@@ -270,9 +285,12 @@ pub enum ForwardMethod {
     Crba,
 }
 
-/// Batched forward dynamics: `qdd[k] = FD(q[k], qd[k], tau[k])`.
-pub fn forward_dynamics(
+/// Batched forward dynamics: `qdd[k] = FD(q[k], qd[k], tau[k])` by [`aba`] or
+/// [`forward_dynamics_crba`]. Fails at the first sample (by index) whose joint-space inertia is
+/// singular.
+pub fn forward_dynamics_batch(
     model: &Model,
+    backend: Backend,
     method: ForwardMethod,
     q: &[f64],
     qd: &[f64],
@@ -285,6 +303,7 @@ pub fn forward_dynamics(
     };
     run(
         model,
+        backend,
         kernel,
         &[q, qd, tau],
         qdd,

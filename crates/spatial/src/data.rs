@@ -6,59 +6,63 @@ use alloc::vec::Vec;
 use nalgebra::DMatrix;
 
 /// The reusable workspace of the algorithms (Pinocchio's `Data`): create it once with
-/// [`Data::new`] and pass it to every call; no algorithm allocates.
+/// [`Data::new`] for a model and pass it, with that model, to every call; no algorithm
+/// allocates.
 ///
-/// Results are left in public fields, named after what they hold. All per-body quantities are in
-/// body coordinates unless said otherwise.
+/// A `Data` knows the model it was made for (that model or a clone of it): every algorithm
+/// checks it on entry and panics, naming the algorithm, when given the `Data` of another model
+/// (a model transformed by `with_gravity`, `with_inertia`, `reroot` or `lock` is another model).
+/// Its buffers are private and keep the sizes of that model, which is what lets the algorithms
+/// index them without bounds checks. Results are read through the accessors below, named after
+/// what they hold; per-body quantities are in body coordinates unless said otherwise.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// `X_up[i] = ⁱX_λ(i)`: parent body frame → body frame, at the configuration of the last
-    /// call that computes it (RNEA and its variants, ABA, forward kinematics; the CRBA works on
-    /// its own canonical frames and leaves it alone).
-    pub x_up: Vec<Transform>,
-    /// Body spatial velocities `v_i` (body coordinates).
-    pub v: Vec<Motion>,
-    /// Body spatial accelerations `a_i` (body coordinates; in RNEA they include −a_g).
-    pub a: Vec<Motion>,
-    /// Joint transmitted forces `f_i` (RNEA), body coordinates.
-    pub f: Vec<Force>,
+    /// The identity of the model this workspace was made for (`Model::identity`).
+    pub(crate) model: usize,
+    /// `X_up[i] = ⁱX_λ(i)`: parent body frame → body frame.
+    pub(crate) x_up: Vec<Transform>,
+    /// Body spatial velocities `v_i`.
+    pub(crate) v: Vec<Motion>,
+    /// Body spatial accelerations `a_i` (in the RNEA they include −a_g).
+    pub(crate) a: Vec<Motion>,
+    /// Joint transmitted forces `f_i` (RNEA).
+    pub(crate) f: Vec<Force>,
     /// Joint torques/forces τ (RNEA output), model order.
-    pub tau: Vec<f64>,
+    pub(crate) tau: Vec<f64>,
     /// Joint accelerations q̈ (forward dynamics output), model order.
-    pub qdd: Vec<f64>,
+    pub(crate) qdd: Vec<f64>,
     /// Joint-space inertia matrix H (n × n, full symmetric; CRBA output).
-    pub mass_matrix: DMatrix<f64>,
+    pub(crate) mass_matrix: DMatrix<f64>,
     /// The LᵀDL factor L of H (`H = Lᵀ D L`, L unit lower triangular), row i packed over the
     /// ancestors of body i, nearest first (`Model::ancestors` order); read it with
     /// [`ltdl_factors`](crate::ltdl_factors).
     pub(crate) ltdl_l: Vec<f64>,
     /// The LᵀDL pivots D (n).
     pub(crate) ltdl_d: Vec<f64>,
-    /// Composite rigid-body inertias `I^c_i` (CRBA), in the canonical body frames (the body
-    /// frames up to a signed axis permutation, see the CRBA).
-    pub composite: Vec<Inertia>,
+    /// Composite rigid-body inertias `I^c_i` (CRBA), in the canonical body frames.
+    pub(crate) composite: Vec<Inertia>,
     /// World poses of the canonical body frames (CRBA, see `CanonicalBody`).
     pub(crate) crba_pose: Vec<Pose>,
     /// Joint motion subspaces `S_i` in world coordinates (CRBA).
     pub(crate) world_subspace: Vec<Motion>,
     /// Articulated-body inertias `I^A_i` (ABA).
-    pub articulated: Vec<ArticulatedInertia>,
+    pub(crate) articulated: Vec<ArticulatedInertia>,
     /// Articulated bias forces `p^A_i` (ABA).
-    pub bias_force: Vec<Force>,
+    pub(crate) bias_force: Vec<Force>,
     /// Velocity-product accelerations `c_i = v_i × S_i q̇_i` (ABA).
-    pub bias_acceleration: Vec<Motion>,
+    pub(crate) bias_acceleration: Vec<Motion>,
     /// `U_i = I^A_i S_i` (ABA).
-    pub u_force: Vec<Force>,
+    pub(crate) u_force: Vec<Force>,
     /// `D_i = S_iᵀ U_i` (ABA).
-    pub d: Vec<f64>,
+    pub(crate) d: Vec<f64>,
     /// `u_i = τ_i − S_iᵀ p^A_i` (ABA).
-    pub u: Vec<f64>,
+    pub(crate) u: Vec<f64>,
     /// `(sin qᵢ, cos qᵢ)` of the last configuration (revolute joints).
     pub(crate) sin_cos: Vec<(f64, f64)>,
     /// World (root-frame) pose of every body (forward kinematics).
-    pub body_pose: Vec<Pose>,
+    pub(crate) body_pose: Vec<Pose>,
     /// World (root-frame) pose of every named frame (forward kinematics).
-    pub frame_pose: Vec<Pose>,
+    pub(crate) frame_pose: Vec<Pose>,
 }
 
 impl Data {
@@ -66,6 +70,7 @@ impl Data {
     pub fn new(model: &Model) -> Data {
         let n = model.dof();
         Data {
+            model: model.identity.0,
             x_up: vec![Transform::IDENTITY; n],
             v: vec![Motion::ZERO; n],
             a: vec![Motion::ZERO; n],
@@ -90,8 +95,88 @@ impl Data {
         }
     }
 
+    /// True when this workspace was made for `model` (or a clone of it).
+    #[inline(always)]
+    pub fn is_for(&self, model: &Model) -> bool {
+        self.model == model.identity.0
+            && self.tau.len() == model.dof()
+            && self.ltdl_l.len() == model.ancestors.len()
+            && self.frame_pose.len() == model.frames().len()
+    }
+
+    /// Panics unless this workspace was made for `model`; `algorithm` names the caller.
+    #[inline(always)]
+    #[track_caller]
+    pub(crate) fn check(&self, model: &Model, algorithm: &str) {
+        if !self.is_for(model) {
+            wrong_model(algorithm);
+        }
+    }
+
     /// Number of degrees of freedom this workspace was made for.
     pub fn dof(&self) -> usize {
         self.tau.len()
     }
+
+    /// Joint torques/forces τ of the last [`rnea`](crate::rnea) (or C, G), model order.
+    pub fn tau(&self) -> &[f64] {
+        &self.tau
+    }
+
+    /// Joint accelerations q̈ of the last forward dynamics, model order.
+    pub fn qdd(&self) -> &[f64] {
+        &self.qdd
+    }
+
+    /// The joint-space inertia matrix H of the last [`crba`](crate::crba) (n × n, symmetric).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.mass_matrix
+    }
+
+    /// `X_up[i] = ⁱX_λ(i)` (parent body frame → body frame) at the configuration of the last call
+    /// that computes them: the RNEA and its variants, the ABA, forward kinematics and the kinetic
+    /// energy (the CRBA works on its own canonical frames and leaves them alone).
+    pub fn transforms(&self) -> &[Transform] {
+        &self.x_up
+    }
+
+    /// Body spatial velocities `v_i` (body coordinates) of the last RNEA, ABA or kinetic energy.
+    pub fn velocities(&self) -> &[Motion] {
+        &self.v
+    }
+
+    /// Body spatial accelerations `a_i` (body coordinates) of the last RNEA (including −a_g) or
+    /// ABA.
+    pub fn accelerations(&self) -> &[Motion] {
+        &self.a
+    }
+
+    /// Joint transmitted forces `f_i` (body coordinates) of the last RNEA: the force body i's
+    /// joint exerts on it, its subtree's included.
+    pub fn joint_forces(&self) -> &[Force] {
+        &self.f
+    }
+
+    /// World (root-frame) pose of every body's joint frame after
+    /// [`forward_kinematics`](crate::forward_kinematics) (see [`pose_of`](crate::pose_of) for
+    /// link frames).
+    pub fn body_poses(&self) -> &[Pose] {
+        &self.body_pose
+    }
+
+    /// World (root-frame) pose of every named frame after
+    /// [`forward_kinematics`](crate::forward_kinematics).
+    pub fn frame_poses(&self) -> &[Pose] {
+        &self.frame_pose
+    }
+}
+
+#[cold]
+#[inline(never)]
+#[track_caller]
+fn wrong_model(algorithm: &str) -> ! {
+    panic!(
+        "{algorithm}: this Data was made for another model (make one with Data::new(&model) for \
+         each model; with_gravity, with_inertia, reroot and lock make new models)"
+    )
 }

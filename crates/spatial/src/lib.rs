@@ -11,21 +11,30 @@
 //! | [`ltdl`], [`ltdl_solve`], [`forward_dynamics_crba`] | H = LᵀDL, q̈ = H⁻¹(τ − C) | §6.5 |
 //! | [`aba`] | q̈ = FD(q, q̇, τ) | Table 7.1 |
 //!
+//! Many states at once go through [`batch`] (rayon blocks, SIMD lanes where the CPU has AVX2 and
+//! FMA). The module map and how to add an algorithm: docs/ARCHITECTURE.md.
+//!
 //! Conventions: spatial vectors `[angular; linear]`, SI units, joint order = model order,
 //! right-handed frames, gravity −9.81 m/s² along the root's z unless set. No algorithm allocates.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 extern crate alloc;
 
+// The modules form layers, each using only those of the layers before it (checked by
+// tests/module_graph.rs): algebra, real (the number types and sin/cos), error; model; data;
+// algorithms; simd (the lane kernels); batch; random (uses model only).
 pub mod algebra;
 pub mod algorithms;
 #[cfg(feature = "std")]
 pub mod batch;
 mod data;
+mod error;
 pub mod model;
 pub mod random;
 #[cfg(feature = "std")]
-pub mod simd;
+mod real;
+#[cfg(feature = "std")]
+mod simd;
 
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
 pub use algorithms::aba::{aba, forward_dynamics_aba};
@@ -38,8 +47,8 @@ pub use algorithms::ltdl::{
     forward_dynamics, forward_dynamics_crba, ltdl, ltdl_factors, ltdl_solve,
 };
 pub use algorithms::rnea::{gravity_torques, inverse_dynamics, nonlinear_effects, rnea};
-pub use algorithms::DynamicsError;
 pub use data::Data;
+pub use error::DynamicsError;
 pub use model::{
     Body, Frame, Joint, JointKind, JointLimits, Location, Model, ModelBuilder, ModelError,
 };

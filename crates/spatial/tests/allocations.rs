@@ -57,10 +57,10 @@ fn algorithms_do_not_allocate() {
         vec![0.0; batch_samples * n],
         vec![0.0; batch_samples * n * n],
     );
-    batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout);
+    batch::inverse_dynamics_batch(&model, batch::Backend::Auto, &bq, &bqd, &bqdd, &mut bout);
     // A second model (as the CLI's walk alternates the two support feet): both are kept.
     let other = model.with_gravity(nalgebra::Vector3::new(0.0, 0.0, 9.81));
-    batch::inverse_dynamics(&other, &bq, &bqd, &bqdd, &mut bout);
+    batch::inverse_dynamics_batch(&other, batch::Backend::Auto, &bq, &bqd, &bqdd, &mut bout);
     // Sanity: the counter counts.
     assert!(count(|| drop(std::hint::black_box(vec![1.0; 3]))) >= 1000);
     let checks: Vec<(&str, usize)> = vec![
@@ -149,24 +149,48 @@ fn algorithms_do_not_allocate() {
         ),
         (
             "batch::inverse_dynamics, 40 samples",
-            count(|| batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout)),
+            count(|| {
+                batch::inverse_dynamics_batch(
+                    &model,
+                    batch::Backend::Auto,
+                    &bq,
+                    &bqd,
+                    &bqdd,
+                    &mut bout,
+                )
+            }),
         ),
         (
             "batch::inverse_dynamics, 40 samples, two models in turn",
             count(|| {
-                batch::inverse_dynamics(&model, &bq, &bqd, &bqdd, &mut bout);
-                batch::inverse_dynamics(&other, &bq, &bqd, &bqdd, &mut bout);
+                batch::inverse_dynamics_batch(
+                    &model,
+                    batch::Backend::Auto,
+                    &bq,
+                    &bqd,
+                    &bqdd,
+                    &mut bout,
+                );
+                batch::inverse_dynamics_batch(
+                    &other,
+                    batch::Backend::Auto,
+                    &bq,
+                    &bqd,
+                    &bqdd,
+                    &mut bout,
+                );
             }),
         ),
         (
             "batch::mass_matrix, 40 samples",
-            count(|| batch::mass_matrix(&model, &bq, &mut bh)),
+            count(|| batch::mass_matrix_batch(&model, batch::Backend::Auto, &bq, &mut bh)),
         ),
         (
             "batch::forward_dynamics (ABA), 40 samples",
             count(|| {
-                batch::forward_dynamics(
+                batch::forward_dynamics_batch(
                     &model,
+                    batch::Backend::Auto,
                     batch::ForwardMethod::Aba,
                     &bq,
                     &bqd,

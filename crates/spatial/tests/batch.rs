@@ -3,10 +3,10 @@
 mod common;
 
 use common::rel_err;
+use spatial::batch::Backend;
 use spatial::batch::{self, ForwardMethod};
 use spatial::model::urdf;
 use spatial::random::{humanoid_tree, Rng};
-use spatial::simd::{active_backend, force_backend, Backend};
 use spatial::{
     aba, crba, forward_dynamics_crba, nonlinear_effects, rnea, Data, DynamicsError, Model,
 };
@@ -14,6 +14,7 @@ use spatial::{
 /// The batch outputs `(τ, H, q̈ by ABA, q̈ by CRBA)` for the inputs, with τ as the input of FD.
 fn batch_outputs(
     model: &Model,
+    backend: Backend,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
@@ -21,13 +22,23 @@ fn batch_outputs(
     let n = model.dof();
     let samples = q.len() / n;
     let mut tau = vec![0.0; samples * n];
-    batch::inverse_dynamics(model, q, qd, qdd, &mut tau);
+    batch::inverse_dynamics_batch(model, backend, q, qd, qdd, &mut tau);
     let mut h = vec![0.0; samples * n * n];
-    batch::mass_matrix(model, q, &mut h);
+    batch::mass_matrix_batch(model, backend, q, &mut h);
     let mut fd_aba = vec![0.0; samples * n];
-    batch::forward_dynamics(model, ForwardMethod::Aba, q, qd, &tau, &mut fd_aba).unwrap();
+    batch::forward_dynamics_batch(model, backend, ForwardMethod::Aba, q, qd, &tau, &mut fd_aba)
+        .unwrap();
     let mut fd_crba = vec![0.0; samples * n];
-    batch::forward_dynamics(model, ForwardMethod::Crba, q, qd, &tau, &mut fd_crba).unwrap();
+    batch::forward_dynamics_batch(
+        model,
+        backend,
+        ForwardMethod::Crba,
+        q,
+        qd,
+        &tau,
+        &mut fd_crba,
+    )
+    .unwrap();
     (tau, h, fd_aba, fd_crba)
 }
 
@@ -41,14 +52,12 @@ fn batch_equals_loop_of_single_calls() {
     let qd = rng.vec(samples * n, 1.0);
     let qdd = rng.vec(samples * n, 1.0);
 
-    // The scalar backend: bit for bit. (The other test of this file does not depend on the
-    // backend, so switching it process-wide here is harmless.)
-    force_backend(Backend::Scalar);
-    let (tau, h, fd_aba, fd_crba) = batch_outputs(&model, &q, &qd, &qdd);
+    // The scalar backend: bit for bit.
+    let (tau, h, fd_aba, fd_crba) = batch_outputs(&model, Backend::Scalar, &q, &qd, &qdd);
     // The default backend: SIMD lanes on CPUs with AVX2 + FMA, else the scalar loop again.
-    force_backend(Backend::Auto);
-    let lanes = active_backend() != Backend::Scalar;
-    let (l_tau, l_h, l_aba, l_crba) = batch_outputs(&model, &q, &qd, &qdd);
+    let lanes = Backend::Auto.resolve() != Backend::Scalar;
+    eprintln!("Backend::Auto runs as {}", Backend::Auto.resolve().name());
+    let (l_tau, l_h, l_aba, l_crba) = batch_outputs(&model, Backend::Auto, &q, &qd, &qdd);
 
     let mut data = Data::new(&model);
     for k in 0..samples {
@@ -120,8 +129,16 @@ fn a_massless_chain_is_reported_by_name() {
     );
     let mut out = vec![0.0; 200];
     let q = vec![0.0; 200];
-    let err =
-        batch::forward_dynamics(&model, ForwardMethod::Aba, &q, &q, &q, &mut out).unwrap_err();
+    let err = batch::forward_dynamics_batch(
+        &model,
+        Backend::Auto,
+        ForwardMethod::Aba,
+        &q,
+        &q,
+        &q,
+        &mut out,
+    )
+    .unwrap_err();
     assert_eq!(err.sample, 0);
     assert!(err.to_string().contains("\"empty_wrist\""), "{err}");
 }
@@ -155,7 +172,7 @@ fn kept_workspaces_follow_the_model() {
                 rng.vec(samples * n, 1.0),
                 rng.vec(samples * n, 1.0),
             );
-            let (tau, h, fd_aba, _) = batch_outputs(model, &q, &qd, &qdd);
+            let (tau, h, fd_aba, _) = batch_outputs(model, Backend::Auto, &q, &qd, &qdd);
             let mut data = Data::new(model);
             for k in 0..samples {
                 let r = k * n..(k + 1) * n;

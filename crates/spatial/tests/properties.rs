@@ -225,7 +225,7 @@ fn external_forces_agree_between_rnea_aba_and_jacobians() {
         let mut jac = DMatrix::zeros(6, n);
         for (i, f) in f_ext.iter().enumerate() {
             frame_jacobian(&model, &data, Location::Body(i), &mut jac);
-            let r = data.body_pose[i].rotation;
+            let r = data.body_poses()[i].rotation;
             let (nw, fw) = (r * f.angular, r * f.linear);
             for j in 0..n {
                 expected[j] -= (0..3)
@@ -275,7 +275,7 @@ fn jacobian_matches_finite_differences_of_kinematics() {
                     let mut qt = q.clone();
                     qt[j] += t;
                     forward_kinematics(&model, &mut data, &qt);
-                    data.body_pose[n - 1].translation[k]
+                    data.body_poses()[n - 1].translation[k]
                 };
                 let fd = derivative(&mut pos, 1e-3);
                 assert!(

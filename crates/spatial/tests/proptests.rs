@@ -319,17 +319,17 @@ proptest! {
         let qd = rng.vec(samples * n, 3.0);
         let qdd = rng.vec(samples * n, 3.0);
         let mut tau = vec![0.0; samples * n];
-        batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut tau);
+        batch::inverse_dynamics_batch(&model, batch::Backend::Auto, &q, &qd, &qdd, &mut tau);
         let mut c = vec![0.0; samples * n];
-        batch::nonlinear_effects_batch(&model, &q, &qd, &mut c);
+        batch::nonlinear_effects_batch(&model, batch::Backend::Auto, &q, &qd, &mut c);
         let mut g = vec![0.0; samples * n];
-        batch::gravity_torques_batch(&model, &q, &mut g);
+        batch::gravity_torques_batch(&model, batch::Backend::Auto, &q, &mut g);
         let mut h = vec![0.0; samples * n * n];
-        batch::mass_matrix(&model, &q, &mut h);
+        batch::mass_matrix_batch(&model, batch::Backend::Auto, &q, &mut h);
         let mut by_aba = vec![0.0; samples * n];
-        batch::forward_dynamics(&model, ForwardMethod::Aba, &q, &qd, &tau, &mut by_aba).unwrap();
+        batch::forward_dynamics_batch(&model, batch::Backend::Auto, ForwardMethod::Aba, &q, &qd, &tau, &mut by_aba).unwrap();
         let mut by_crba = vec![0.0; samples * n];
-        batch::forward_dynamics(&model, ForwardMethod::Crba, &q, &qd, &tau, &mut by_crba)
+        batch::forward_dynamics_batch(&model, batch::Backend::Auto, ForwardMethod::Crba, &q, &qd, &tau, &mut by_crba)
             .unwrap();
         // With SIMD lanes (x86-64 with AVX2 and FMA): τ, C, G and the ABA's q̈ bit for bit;
         // H normwise to 1e-13; the CRBA's q̈ to 1e-13 as a normwise backward error

@@ -21,36 +21,47 @@
 //! lane CRBA before it: the same within 1 ε). Earlier, over 640,000 random samples, τ, C, G and
 //! the ABA bit for bit throughout.
 //!
-//! The backend is a process-wide switch, so every test here holds `LOCK` while it uses it.
+//! The backend is an argument of every batch call. Where the CPU cannot run the lane backends
+//! (not x86-64, or no AVX2 + FMA) the lane comparisons are skipped loudly (a `SKIPPED` line
+//! naming the reason) and only the scalar backend is compared; with `RIGIDTREE_REQUIRE_LANES=1`
+//! they fail instead. `backends_under_test` prints which backends ran (`--nocapture`).
 mod common;
+use spatial::batch::Backend;
 use spatial::batch::{self, BatchError, ForwardMethod};
 use spatial::model::{BodySpec, Joint, JointLimits, ModelBuilder};
 use spatial::random::{humanoid_tree, random_tree, Rng, TreeOptions};
-use spatial::simd::{force_backend, lanes_supported, Backend};
 use spatial::{
     aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea, Data,
     DynamicsError, Inertia, Model, Transform,
 };
-use std::sync::{Mutex, MutexGuard};
 
-static LOCK: Mutex<()> = Mutex::new(());
-
-/// Holds the backend switch; restores `Auto` when dropped.
-struct Switch(#[allow(dead_code)] MutexGuard<'static, ()>);
-
-impl Switch {
-    fn take() -> Switch {
-        Switch(LOCK.lock().unwrap_or_else(|e| e.into_inner()))
+/// The lane backends this CPU runs, with their widths: both, or none (then a loud `SKIPPED`
+/// line for `test`, or a failure with `RIGIDTREE_REQUIRE_LANES=1`).
+fn lane_backends(test: &str) -> Vec<(Backend, usize)> {
+    if Backend::Lanes8.resolve() == Backend::Lanes8 {
+        return WIDTHS.to_vec();
     }
-    fn set(&self, b: Backend) {
-        force_backend(b);
-    }
+    let reason = "this CPU cannot run the SIMD lane backends (they need x86-64 with AVX2 and FMA)";
+    assert!(
+        std::env::var_os("RIGIDTREE_REQUIRE_LANES").is_none(),
+        "{test}: {reason}, and RIGIDTREE_REQUIRE_LANES is set"
+    );
+    eprintln!("SKIPPED {test} (lane backends): {reason}; only the scalar backend is compared");
+    Vec::new()
 }
 
-impl Drop for Switch {
-    fn drop(&mut self) {
-        force_backend(Backend::Auto);
-    }
+#[test]
+fn backends_under_test() {
+    let lanes = lane_backends("backends_under_test");
+    let names: Vec<&str> = lanes.iter().map(|(b, _)| b.name()).collect();
+    eprintln!(
+        "tests/simd.rs compares these batch backends with the scalar loop: scalar{}{}",
+        if names.is_empty() { "" } else { ", " },
+        names.join(", ")
+    );
+    eprintln!("Backend::Auto runs as: {}", Backend::Auto.resolve().name());
+    assert_ne!(Backend::Auto.resolve(), Backend::Auto);
+    assert_eq!(Backend::Scalar.resolve(), Backend::Scalar);
 }
 
 /// Normwise bound of H and of the CRBA forward dynamics (see the module documentation).
@@ -155,7 +166,14 @@ struct Outputs {
     fd_crba: Vec<f64>,
 }
 
-fn batch_outputs(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau_in: &[f64]) -> Outputs {
+fn batch_outputs(
+    model: &Model,
+    backend: Backend,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau_in: &[f64],
+) -> Outputs {
     let n = model.dof();
     let s = q.len() / n;
     let mut o = Outputs {
@@ -166,12 +184,30 @@ fn batch_outputs(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau_in: &[f6
         fd_aba: vec![0.0; s * n],
         fd_crba: vec![0.0; s * n],
     };
-    batch::inverse_dynamics(model, q, qd, qdd, &mut o.tau);
-    batch::nonlinear_effects_batch(model, q, qd, &mut o.nle);
-    batch::gravity_torques_batch(model, q, &mut o.grav);
-    batch::mass_matrix(model, q, &mut o.h);
-    batch::forward_dynamics(model, ForwardMethod::Aba, q, qd, tau_in, &mut o.fd_aba).unwrap();
-    batch::forward_dynamics(model, ForwardMethod::Crba, q, qd, tau_in, &mut o.fd_crba).unwrap();
+    batch::inverse_dynamics_batch(model, backend, q, qd, qdd, &mut o.tau);
+    batch::nonlinear_effects_batch(model, backend, q, qd, &mut o.nle);
+    batch::gravity_torques_batch(model, backend, q, &mut o.grav);
+    batch::mass_matrix_batch(model, backend, q, &mut o.h);
+    batch::forward_dynamics_batch(
+        model,
+        backend,
+        ForwardMethod::Aba,
+        q,
+        qd,
+        tau_in,
+        &mut o.fd_aba,
+    )
+    .unwrap();
+    batch::forward_dynamics_batch(
+        model,
+        backend,
+        ForwardMethod::Crba,
+        q,
+        qd,
+        tau_in,
+        &mut o.fd_crba,
+    )
+    .unwrap();
     o
 }
 
@@ -259,11 +295,9 @@ fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
     let n = model.dof();
     let [q, qd, qdd, tau] = inputs(model, samples, seed);
     let reference = loop_outputs(model, &q, &qd, &qdd, &tau);
-    let switch = Switch::take();
     let mut worst = 0.0f64;
-    for (backend, _) in WIDTHS {
-        switch.set(backend);
-        let lanes = batch_outputs(model, &q, &qd, &qdd, &tau);
+    for (backend, _) in lane_backends(what) {
+        let lanes = batch_outputs(model, backend, &q, &qd, &qdd, &tau);
         for (name, d) in exact_differences(&lanes, &reference) {
             assert_eq!(d, 0, "{what}, {backend:?}, {name}: {d} values differ");
         }
@@ -276,8 +310,7 @@ fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
         }
     }
     // The scalar backend is the loop, bit for bit.
-    switch.set(Backend::Scalar);
-    let scalar = batch_outputs(model, &q, &qd, &qdd, &tau);
+    let scalar = batch_outputs(model, Backend::Scalar, &q, &qd, &qdd, &tau);
     for (name, d) in exact_differences(&scalar, &reference) {
         assert_eq!(d, 0, "{what}, scalar backend, {name}");
     }
@@ -292,10 +325,6 @@ fn check(model: &Model, samples: usize, seed: u64, what: &str) -> f64 {
 
 #[test]
 fn lanes_match_scalar_on_random_trees() {
-    if !lanes_supported() {
-        eprintln!("no AVX2 + FMA: nothing to compare");
-        return;
-    }
     let kinds = [
         ("general axes", 0.0, 0.0),
         ("aligned axes", 1.0, 0.0),
@@ -325,19 +354,14 @@ fn lanes_match_scalar_on_random_trees() {
 /// gives +0, see `simd/spatial.rs`, which `check` counts as a difference.)
 #[test]
 fn lanes_match_scalar_on_quarter_turn_trees() {
-    if !lanes_supported() {
-        return;
-    }
     let mut worst = 0.0f64;
     for seed in 0..60u64 {
         let model = common::quarter_turn_tree(5000 + seed);
         let n = model.dof();
         let [q, qd, qdd, tau] = inputs(&model, 37, seed);
         let reference = loop_outputs(&model, &q, &qd, &qdd, &tau);
-        let switch = Switch::take();
-        for (backend, _) in WIDTHS {
-            switch.set(backend);
-            let lanes = batch_outputs(&model, &q, &qd, &qdd, &tau);
+        for (backend, _) in lane_backends("lanes_match_scalar_on_quarter_turn_trees") {
+            let lanes = batch_outputs(&model, backend, &q, &qd, &qdd, &tau);
             for (name, d) in differences(&lanes, &reference, &tau, n) {
                 assert!(
                     d <= TOL,
@@ -352,9 +376,6 @@ fn lanes_match_scalar_on_quarter_turn_trees() {
 
 #[test]
 fn lanes_match_scalar_on_the_humanoid() {
-    if !lanes_supported() {
-        return;
-    }
     let model = humanoid_tree(1);
     // Several parallel blocks and a tail of 3 (1003 = 15·64 + 43 = 15·64 + 5·8 + 3).
     let worst = check(&model, 1003, 7, "humanoid");
@@ -363,18 +384,13 @@ fn lanes_match_scalar_on_the_humanoid() {
 
 #[test]
 fn every_batch_size_and_its_tail() {
-    if !lanes_supported() {
-        return;
-    }
     let model = random_tree(77, 9, &TreeOptions::default());
     let n = model.dof();
     for samples in (1..=20).chain([63, 64, 65, 71, 127, 129, 200]) {
         let [q, qd, qdd, tau] = inputs(&model, samples, samples as u64);
         let reference = loop_outputs(&model, &q, &qd, &qdd, &tau);
-        let switch = Switch::take();
-        for (backend, width) in WIDTHS {
-            switch.set(backend);
-            let lanes = batch_outputs(&model, &q, &qd, &qdd, &tau);
+        for (backend, width) in lane_backends("every_batch_size_and_its_tail") {
+            let lanes = batch_outputs(&model, backend, &q, &qd, &qdd, &tau);
             for (name, d) in exact_differences(&lanes, &reference) {
                 assert_eq!(d, 0, "{samples} samples, {backend:?}, {name}");
             }
@@ -445,9 +461,12 @@ fn a_singular_sample_in_a_lane_is_named() {
         (300, &[250, 150], 150),
         (300, &[299], 299),
     ];
-    let switch = Switch::take();
-    for backend in [Backend::Lanes4, Backend::Lanes8, Backend::Scalar] {
-        switch.set(backend);
+    let mut backends: Vec<Backend> = lane_backends("a_singular_sample_in_a_lane_is_named")
+        .into_iter()
+        .map(|(b, _)| b)
+        .collect();
+    backends.push(Backend::Scalar);
+    for backend in backends {
         for &(samples, singular, first) in &cases {
             let mut rng = Rng::new(samples as u64);
             let mut q = rng.vec(samples * 2, 1.0);
@@ -459,7 +478,8 @@ fn a_singular_sample_in_a_lane_is_named() {
             let mut out = vec![0.0; samples * 2];
             for method in [ForwardMethod::Aba, ForwardMethod::Crba] {
                 let err =
-                    batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out).unwrap_err();
+                    batch::forward_dynamics_batch(&model, backend, method, &q, &qd, &tau, &mut out)
+                        .unwrap_err();
                 assert_eq!(
                     err,
                     BatchError {
@@ -476,7 +496,8 @@ fn a_singular_sample_in_a_lane_is_named() {
             }
             let mut d = Data::new(&model);
             for method in [ForwardMethod::Aba, ForwardMethod::Crba] {
-                batch::forward_dynamics(&model, method, &q, &qd, &tau, &mut out).unwrap();
+                batch::forward_dynamics_batch(&model, backend, method, &q, &qd, &tau, &mut out)
+                    .unwrap();
                 for k in 0..samples {
                     let r = 2 * k..2 * k + 2;
                     let (q, qd, t) = (&q[r.clone()], &qd[r.clone()], &tau[r.clone()]);
@@ -505,9 +526,6 @@ fn a_singular_sample_in_a_lane_is_named() {
 
 #[test]
 fn large_angles_and_special_values() {
-    if !lanes_supported() {
-        return;
-    }
     // Joint angles beyond the polynomial sin/cos range (|q| > 1e5) take libm's sin and cos in
     // both paths, lane by lane; NaN propagates like the scalar path's. Everything else is bit
     // for bit.
@@ -540,11 +558,9 @@ fn large_angles_and_special_values() {
             None,
         ));
     }
-    let switch = Switch::take();
-    for (backend, _) in WIDTHS {
-        switch.set(backend);
+    for (backend, _) in lane_backends("large_angles_and_special_values") {
         let mut tau = vec![0.0; samples * n];
-        batch::inverse_dynamics(&model, &q, &qd, &qdd, &mut tau);
+        batch::inverse_dynamics_batch(&model, backend, &q, &qd, &qdd, &mut tau);
         for k in 0..samples {
             let r = k * n..(k + 1) * n;
             if k == 5 {

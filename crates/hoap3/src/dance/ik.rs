@@ -110,7 +110,7 @@ impl Arm {
                 jac[(r, c)] = j6[(r + 3, j)];
                 axis[c][r] = j6[(r, j)];
             }
-            origin[c] = data.body_pose[j].translation;
+            origin[c] = data.body_poses()[j].translation;
         }
         let qa = Vector4::from_fn(|c, _| q[self.joints[c]]);
         let w = Vector4::from(self.inv_range2);

@@ -28,6 +28,7 @@ pub fn aba<'d>(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<&'d [f64], DynamicsError> {
+    data.check(model, "aba");
     check_len(model, "q", q.len());
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
@@ -38,89 +39,81 @@ pub fn aba<'d>(
     Ok(&data.qdd)
 }
 
-multiversion!(fn aba_dispatch => aba_impl(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-    f_ext: Option<&[Force]>,
-) -> Result<(), DynamicsError>);
-
-#[inline(always)]
-fn aba_impl(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-    f_ext: Option<&[Force]>,
-) -> Result<(), DynamicsError> {
-    let n = model.dof();
-    super::update_sin_cos(data, q);
-    for (i, body) in model.bodies.iter().enumerate() {
-        let joint = &body.joint;
-        let (s, c) = data.sin_cos[i];
-        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
-        data.x_up[i] = x;
-        let vj = joint.motion(qd[i]);
-        let (v, c) = match model.parent(i) {
-            Some(p) => {
-                let v = x.apply_motion(&data.v[p]) + vj;
-                (v, joint.cross_motion(&v, qd[i]))
+multiversion! {
+    fn aba_dispatch(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        f_ext: Option<&[Force]>,
+    ) -> Result<(), DynamicsError> {
+        let n = model.dof();
+        super::update_sin_cos(data, q);
+        for (i, body) in model.bodies.iter().enumerate() {
+            let joint = &body.joint;
+            let (s, c) = data.sin_cos[i];
+            let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
+            data.x_up[i] = x;
+            let vj = joint.motion(qd[i]);
+            let (v, c) = match model.parent(i) {
+                Some(p) => {
+                    let v = x.apply_motion(&data.v[p]) + vj;
+                    (v, joint.cross_motion(&v, qd[i]))
+                }
+                None => (vj, Motion::ZERO),
+            };
+            let inertia = &body.inertia;
+            let mut pa = v.cross_force(&inertia.mul_motion(&v));
+            if let Some(fe) = f_ext {
+                pa -= fe[i];
             }
-            None => (vj, Motion::ZERO),
-        };
-        let inertia = &body.inertia;
-        let mut pa = v.cross_force(&inertia.mul_motion(&v));
-        if let Some(fe) = f_ext {
-            pa -= fe[i];
+            data.v[i] = v;
+            data.bias_acceleration[i] = c;
+            data.articulated[i] = ArticulatedInertia::from(inertia);
+            data.bias_force[i] = pa;
         }
-        data.v[i] = v;
-        data.bias_acceleration[i] = c;
-        data.articulated[i] = ArticulatedInertia::from(inertia);
-        data.bias_force[i] = pa;
-    }
-    for i in (0..n).rev() {
-        let joint = &model.bodies[i].joint;
-        let ia = &data.articulated[i];
-        let u_force = ia.mul_motion(&joint.motion(1.0));
-        let d = joint.project(&u_force);
-        // A NaN pivot fails too.
-        if d.is_nan() || d <= model.pivot_tolerance(i) {
-            return Err(singular(model, i));
+        for i in (0..n).rev() {
+            let joint = &model.bodies[i].joint;
+            let ia = &data.articulated[i];
+            let u_force = ia.mul_motion(&joint.motion(1.0));
+            let d = joint.project(&u_force);
+            // A NaN pivot fails too.
+            if d.is_nan() || d <= model.pivot_tolerance(i) {
+                return Err(singular(model, i));
+            }
+            let u = tau[i] - joint.project(&data.bias_force[i]);
+            data.u_force[i] = u_force;
+            data.d[i] = d;
+            data.u[i] = u;
+            if let Some(p) = model.parent(i) {
+                let inv_d = 1.0 / d;
+                let mut ia = *ia;
+                ia.sub_outer(&u_force, inv_d);
+                let pa = data.bias_force[i]
+                    + ia.mul_motion(&data.bias_acceleration[i])
+                    + u_force * (u * inv_d);
+                let x = &data.x_up[i];
+                let ia_parent = ia.transform_to_parent(x);
+                data.articulated[p].add_assign(&ia_parent);
+                let pa_parent = x.transpose_apply_force(&pa);
+                data.bias_force[p] += pa_parent;
+            }
         }
-        let u = tau[i] - joint.project(&data.bias_force[i]);
-        data.u_force[i] = u_force;
-        data.d[i] = d;
-        data.u[i] = u;
-        if let Some(p) = model.parent(i) {
-            let inv_d = 1.0 / d;
-            let mut ia = *ia;
-            ia.sub_outer(&u_force, inv_d);
-            let pa = data.bias_force[i]
-                + ia.mul_motion(&data.bias_acceleration[i])
-                + u_force * (u * inv_d);
-            let x = &data.x_up[i];
-            let ia_parent = ia.transform_to_parent(x);
-            data.articulated[p].add_assign(&ia_parent);
-            let pa_parent = x.transpose_apply_force(&pa);
-            data.bias_force[p] += pa_parent;
+        let a0 = Motion::new(Vector3::zeros(), -model.gravity);
+        for i in 0..n {
+            let joint = &model.bodies[i].joint;
+            let ap = match model.parent(i) {
+                Some(p) => data.a[p],
+                None => a0,
+            };
+            let a = data.x_up[i].apply_motion(&ap) + data.bias_acceleration[i];
+            let qdd = (data.u[i] - data.u_force[i].dot(&a)) / data.d[i];
+            data.qdd[i] = qdd;
+            data.a[i] = a + joint.motion(qdd);
         }
+        Ok(())
     }
-    let a0 = Motion::new(Vector3::zeros(), -model.gravity);
-    for i in 0..n {
-        let joint = &model.bodies[i].joint;
-        let ap = match model.parent(i) {
-            Some(p) => data.a[p],
-            None => a0,
-        };
-        let a = data.x_up[i].apply_motion(&ap) + data.bias_acceleration[i];
-        let qdd = (data.u[i] - data.u_force[i].dot(&a)) / data.d[i];
-        data.qdd[i] = qdd;
-        data.a[i] = a + joint.motion(qdd);
-    }
-    Ok(())
 }
 
 /// Allocating convenience form of [`aba`] without external forces.

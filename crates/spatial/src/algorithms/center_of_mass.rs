@@ -7,12 +7,14 @@ use nalgebra::Vector3;
 /// Runs forward kinematics for `q` and returns the centre of mass `Σ mᵢ cᵢ / Σ mᵢ` (m, world
 /// coordinates; the origin for a massless model).
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Vector3<f64> {
+    data.check(model, "center_of_mass");
     forward_kinematics(model, data, q);
     center_of_mass_from_poses(model, data)
 }
 
 /// The centre of mass from the poses already in `data.body_pose`.
 pub fn center_of_mass_from_poses(model: &Model, data: &Data) -> Vector3<f64> {
+    data.check(model, "center_of_mass_from_poses");
     let mut moment = model.root_inertia.first_moment;
     let mut mass = model.root_inertia.mass;
     for (b, pose) in model.bodies.iter().zip(&data.body_pose) {

@@ -27,6 +27,7 @@ use nalgebra::{DMatrix, Vector3};
 
 /// CRBA: the joint-space inertia matrix `H(q)` into `data.mass_matrix` (full symmetric).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
+    data.check(model, "crba");
     check_len(model, "q", q.len());
     update_sin_cos(data, q);
     crba_with_sin_cos(model, data, q);
@@ -38,11 +39,6 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> DMatrix<f64> {
     let mut data = Data::new(model);
     crba(model, &mut data, q).clone()
 }
-
-multiversion!(
-    /// CRBA at `q` with `data.sin_cos` already computed for it.
-    pub(crate) fn crba_with_sin_cos => crba_with_sin_cos_impl(model: &Model, data: &mut Data, q: &[f64])
-);
 
 /// The turned plane `(a, b)` of a rotation about coordinate axis k, cyclic: `(k, a, b)` =
 /// (0, 1, 2), (1, 2, 0) or (2, 0, 1), with `(E_Jᵀ v)_a = c v_a − s v_b`, `(E_Jᵀ v)_b = s v_a +
@@ -241,69 +237,71 @@ macro_rules! by_case {
     };
 }
 
-#[inline(always)]
-fn crba_with_sin_cos_impl(model: &Model, data: &mut Data, q: &[f64]) {
-    let n = model.dof();
-    assert!(
-        data.composite.len() == n
-            && data.sin_cos.len() == n
-            && data.crba_pose.len() == n
-            && data.world_subspace.len() == n
-            && data.mass_matrix.len() == n * n
-            && model.parents.len() == n
-            && model.ancestor_offset.len() == n + 1
-            && model.canonical.len() == n
-    );
-    const NONE: usize = crate::model::NO_PARENT;
-    assert!(q.len() == n);
-    // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
-    // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
-    unsafe {
-        // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
-        // joint subspaces in world coordinates.
-        for i in 0..n {
-            let b = model.canonical.get_unchecked(i);
-            let (s, c) = *data.sin_cos.get_unchecked(i);
-            let parent = match *model.parents.get_unchecked(i) {
-                NONE => &Pose::IDENTITY,
-                p => data.crba_pose.get_unchecked(p),
-            };
-            let (pose, subspace) = by_case!(
-                b.case,
-                outward(parent, b, s, c),
-                outward_general(parent, b, *q.get_unchecked(i), s, c)
-            );
-            *data.world_subspace.get_unchecked_mut(i) = subspace;
-            *data.crba_pose.get_unchecked_mut(i) = pose;
-            *data.composite.get_unchecked_mut(i) = b.inertia;
-        }
-        // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
-        // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
-        // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
-        let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
-        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
-        let composite = data.composite.as_mut_ptr();
-        for i in (0..n).rev() {
-            let b = model.canonical.get_unchecked(i);
-            let (s, c) = *data.sin_cos.get_unchecked(i);
-            let parent = match *model.parents.get_unchecked(i) {
-                NONE => core::ptr::null_mut(),
-                p => composite.add(p),
-            };
-            // A reference, not a copy: the only write goes to the parent's entry (p < i).
-            let ic = &*composite.add(i);
-            let pose = data.crba_pose.get_unchecked(i);
-            let f = by_case!(
-                b.case,
-                inward(pose, ic, b, s, c, parent),
-                inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
-            );
-            *h.get_unchecked_mut(i * n + i) = data.world_subspace.get_unchecked(i).dot(&f);
-            for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
-                let j = *anc.get_unchecked(u);
-                let v = data.world_subspace.get_unchecked(j).dot(&f);
-                *h.get_unchecked_mut(j * n + i) = v;
-                *h.get_unchecked_mut(i * n + j) = v;
+multiversion! {
+    /// CRBA at `q` with `data.sin_cos` already computed for it.
+    pub(crate) fn crba_with_sin_cos(model: &Model, data: &mut Data, q: &[f64]) {
+        let n = model.dof();
+        assert!(
+            data.composite.len() == n
+                && data.sin_cos.len() == n
+                && data.crba_pose.len() == n
+                && data.world_subspace.len() == n
+                && data.mass_matrix.len() == n * n
+                && model.parents.len() == n
+                && model.ancestor_offset.len() == n + 1
+                && model.canonical.len() == n
+        );
+        const NONE: usize = crate::model::NO_PARENT;
+        assert!(q.len() == n);
+        // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
+        // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
+        unsafe {
+            // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
+            // joint subspaces in world coordinates.
+            for i in 0..n {
+                let b = model.canonical.get_unchecked(i);
+                let (s, c) = *data.sin_cos.get_unchecked(i);
+                let parent = match *model.parents.get_unchecked(i) {
+                    NONE => &Pose::IDENTITY,
+                    p => data.crba_pose.get_unchecked(p),
+                };
+                let (pose, subspace) = by_case!(
+                    b.case,
+                    outward(parent, b, s, c),
+                    outward_general(parent, b, *q.get_unchecked(i), s, c)
+                );
+                *data.world_subspace.get_unchecked_mut(i) = subspace;
+                *data.crba_pose.get_unchecked_mut(i) = pose;
+                *data.composite.get_unchecked_mut(i) = b.inertia;
+            }
+            // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
+            // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
+            // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
+            let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
+            let (anc, off) = (&model.ancestors, &model.ancestor_offset);
+            let composite = data.composite.as_mut_ptr();
+            for i in (0..n).rev() {
+                let b = model.canonical.get_unchecked(i);
+                let (s, c) = *data.sin_cos.get_unchecked(i);
+                let parent = match *model.parents.get_unchecked(i) {
+                    NONE => core::ptr::null_mut(),
+                    p => composite.add(p),
+                };
+                // A reference, not a copy: the only write goes to the parent's entry (p < i).
+                let ic = &*composite.add(i);
+                let pose = data.crba_pose.get_unchecked(i);
+                let f = by_case!(
+                    b.case,
+                    inward(pose, ic, b, s, c, parent),
+                    inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
+                );
+                *h.get_unchecked_mut(i * n + i) = data.world_subspace.get_unchecked(i).dot(&f);
+                for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
+                    let j = *anc.get_unchecked(u);
+                    let v = data.world_subspace.get_unchecked(j).dot(&f);
+                    *h.get_unchecked_mut(j * n + i) = v;
+                    *h.get_unchecked_mut(i * n + j) = v;
+                }
             }
         }
     }

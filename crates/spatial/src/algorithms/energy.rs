@@ -9,6 +9,7 @@ use crate::model::Model;
 
 /// Kinetic energy `T(q, q̇)` (J). Writes `data.x_up` and `data.v`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
+    data.check(model, "kinetic_energy");
     check_len(model, "q", q.len());
     check_len(model, "qd", qd.len());
     let mut t = 0.0;

@@ -17,6 +17,7 @@ pub fn point_jacobian(
     point: &Vector3<f64>,
     out: &mut DMatrix<f64>,
 ) {
+    data.check(model, "point_jacobian");
     assert!(
         out.nrows() == 6 && out.ncols() == model.dof(),
         "out must be 6 × dof"

@@ -9,6 +9,7 @@ use crate::model::{Location, Model};
 
 /// Computes `data.x_up`, `data.body_pose` and `data.frame_pose` for configuration `q`.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    data.check(model, "forward_kinematics");
     check_len(model, "q", q.len());
     update_transforms(model, data, q);
     update_poses(model, data);
@@ -35,6 +36,7 @@ pub(crate) fn update_poses(model: &Model, data: &mut Data) {
 /// The world pose of a link or frame after [`forward_kinematics`] (the root's is the identity).
 /// For a body this is its link frame (see [`Body::link_offset`](crate::Body::link_offset)).
 pub fn pose_of(model: &Model, data: &Data, location: Location) -> Pose {
+    data.check(model, "pose_of");
     match location {
         Location::Root => Pose::IDENTITY,
         Location::Body(i) => {

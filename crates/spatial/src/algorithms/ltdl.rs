@@ -22,94 +22,94 @@ use nalgebra::{DMatrix, DVector};
 /// update of row i by row k (Featherstone's Table 6.3: `L_ij −= L_ki/D_k · L_kj` for j = i and
 /// i's ancestors) is one contiguous slice operation on both packed rows.
 pub fn ltdl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
+    data.check(model, "ltdl");
     ltdl_dispatch(model, data)
 }
 
-multiversion!(fn ltdl_dispatch => ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError>);
-
-#[inline(always)]
-fn ltdl_impl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
-    let n = model.dof();
-    let h = data.mass_matrix.as_slice(); // column-major: (r, c) at c·n + r
-    let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
-    let (l, d) = (&mut data.ltdl_l[..], &mut data.ltdl_d[..]);
-    assert!(h.len() == n * n && off.len() == n + 1 && d.len() == n);
-    assert!(l.len() == anc.len() && off[n] == anc.len());
-    // SAFETY (unchecked accesses): offsets are non-decreasing up to anc.len() = l.len(), and
-    // bodies and ancestors are < n, so every index is in range.
-    unsafe {
-        for k in 0..n {
-            *d.get_unchecked_mut(k) = *h.get_unchecked(k * n + k);
-            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                *l.get_unchecked_mut(u) = *h.get_unchecked(*anc.get_unchecked(u) * n + k);
-            }
-        }
-        let l = l.as_mut_ptr();
-        for k in (0..n).rev() {
-            let dk = *d.get_unchecked(k);
-            // A NaN pivot fails too.
-            if dk.is_nan() || dk <= model.pivot_tolerance(k) {
-                return Err(singular(model, k));
-            }
-            let inv_d = 1.0 / dk;
-            let start = *off.get_unchecked(k);
-            let m = *off.get_unchecked(k + 1) - start;
-            let row_k = l.add(start);
-            let anc_k = anc.as_ptr().add(start);
-            for t in 0..m {
-                // i = anc_k[t]; its packed row has the m − t − 1 entries of anc_k[t + 1..]
-                // and lies before row k (offsets follow body order), so the rows never overlap.
-                let i = *anc_k.add(t);
-                let lki = *row_k.add(t);
-                let a = lki * inv_d;
-                *d.get_unchecked_mut(i) -= a * lki;
-                let row_i = l.add(*off.get_unchecked(i));
-                let rest = row_k.add(t + 1);
-                for u in 0..m - t - 1 {
-                    *row_i.add(u) -= a * *rest.add(u);
+multiversion! {
+    fn ltdl_dispatch(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
+        let n = model.dof();
+        let h = data.mass_matrix.as_slice(); // column-major: (r, c) at c·n + r
+        let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+        let (l, d) = (&mut data.ltdl_l[..], &mut data.ltdl_d[..]);
+        assert!(h.len() == n * n && off.len() == n + 1 && d.len() == n);
+        assert!(l.len() == anc.len() && off[n] == anc.len());
+        // SAFETY (unchecked accesses): offsets are non-decreasing up to anc.len() = l.len(), and
+        // bodies and ancestors are < n, so every index is in range.
+        unsafe {
+            for k in 0..n {
+                *d.get_unchecked_mut(k) = *h.get_unchecked(k * n + k);
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    *l.get_unchecked_mut(u) = *h.get_unchecked(*anc.get_unchecked(u) * n + k);
                 }
-                *row_k.add(t) = a;
+            }
+            let l = l.as_mut_ptr();
+            for k in (0..n).rev() {
+                let dk = *d.get_unchecked(k);
+                // A NaN pivot fails too.
+                if dk.is_nan() || dk <= model.pivot_tolerance(k) {
+                    return Err(singular(model, k));
+                }
+                let inv_d = 1.0 / dk;
+                let start = *off.get_unchecked(k);
+                let m = *off.get_unchecked(k + 1) - start;
+                let row_k = l.add(start);
+                let anc_k = anc.as_ptr().add(start);
+                for t in 0..m {
+                    // i = anc_k[t]; its packed row has the m − t − 1 entries of anc_k[t + 1..]
+                    // and lies before row k (offsets follow body order), so the rows never overlap.
+                    let i = *anc_k.add(t);
+                    let lki = *row_k.add(t);
+                    let a = lki * inv_d;
+                    *d.get_unchecked_mut(i) -= a * lki;
+                    let row_i = l.add(*off.get_unchecked(i));
+                    let rest = row_k.add(t + 1);
+                    for u in 0..m - t - 1 {
+                        *row_i.add(u) -= a * *rest.add(u);
+                    }
+                    *row_k.add(t) = a;
+                }
             }
         }
+        Ok(())
     }
-    Ok(())
 }
 
 /// Solves `H x = b` in place (`x` holds b on entry) with the factors from [`ltdl`]:
 /// `Lᵀ w = b`, `z = D⁻¹ w`, `L x = z`.
 pub fn ltdl_solve(model: &Model, data: &Data, x: &mut [f64]) {
+    data.check(model, "ltdl_solve");
     check_len(model, "x", x.len());
     ltdl_solve_dispatch(model, data, x)
 }
 
-multiversion!(fn ltdl_solve_dispatch => ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]));
-
-#[inline(always)]
-fn ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]) {
-    let n = model.dof();
-    let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
-    let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
-    assert!(x.len() == n && off.len() == n + 1 && d.len() == n);
-    assert!(l.len() == anc.len() && off[n] == anc.len());
-    // SAFETY (unchecked accesses): as in `ltdl_impl`.
-    unsafe {
-        // Lᵀ w = b: x_i −= L_ki x_k for the ancestors i of k, k from the leaves.
-        for k in (0..n).rev() {
-            let xk = *x.get_unchecked(k);
-            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                *x.get_unchecked_mut(*anc.get_unchecked(u)) -= *l.get_unchecked(u) * xk;
+multiversion! {
+    fn ltdl_solve_dispatch(model: &Model, data: &Data, x: &mut [f64]) {
+        let n = model.dof();
+        let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+        let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
+        assert!(x.len() == n && off.len() == n + 1 && d.len() == n);
+        assert!(l.len() == anc.len() && off[n] == anc.len());
+        // SAFETY (unchecked accesses): as in `ltdl_dispatch`.
+        unsafe {
+            // Lᵀ w = b: x_i −= L_ki x_k for the ancestors i of k, k from the leaves.
+            for k in (0..n).rev() {
+                let xk = *x.get_unchecked(k);
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    *x.get_unchecked_mut(*anc.get_unchecked(u)) -= *l.get_unchecked(u) * xk;
+                }
             }
-        }
-        for k in 0..n {
-            *x.get_unchecked_mut(k) /= *d.get_unchecked(k);
-        }
-        // L x = z: x_k −= Σ L_ki x_i over the ancestors i of k, k from the root.
-        for k in 0..n {
-            let mut acc = *x.get_unchecked(k);
-            for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                acc -= *l.get_unchecked(u) * *x.get_unchecked(*anc.get_unchecked(u));
+            for k in 0..n {
+                *x.get_unchecked_mut(k) /= *d.get_unchecked(k);
             }
-            *x.get_unchecked_mut(k) = acc;
+            // L x = z: x_k −= Σ L_ki x_i over the ancestors i of k, k from the root.
+            for k in 0..n {
+                let mut acc = *x.get_unchecked(k);
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    acc -= *l.get_unchecked(u) * *x.get_unchecked(*anc.get_unchecked(u));
+                }
+                *x.get_unchecked_mut(k) = acc;
+            }
         }
     }
 }
@@ -118,6 +118,7 @@ fn ltdl_solve_impl(model: &Model, data: &Data, x: &mut [f64]) {
 /// triangular and D the n pivots, so that `H = Lᵀ diag(D) L` (allocates; for inspection and
 /// tests).
 pub fn ltdl_factors(model: &Model, data: &Data) -> (DMatrix<f64>, DVector<f64>) {
+    data.check(model, "ltdl_factors");
     let n = model.dof();
     let mut l = DMatrix::identity(n, n);
     for k in 0..n {
@@ -138,6 +139,7 @@ pub fn forward_dynamics_crba<'d>(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<&'d [f64], DynamicsError> {
+    data.check(model, "forward_dynamics_crba");
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
     rnea_general(model, data, q, Some(qd), None, f_ext, true);

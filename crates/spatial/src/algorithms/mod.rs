@@ -4,7 +4,8 @@
 //! `q`, `qd`, `qdd`, `tau` have length `model.dof()` in model joint order (checked: a wrong length
 //! panics, as an indexing error would). External forces `f_ext`, when given, are one spatial
 //! force per body, **expressed in that body's frame** (moment about the body frame origin), and
-//! act on the body.
+//! act on the body. A [`Data`] must be one made for the model (checked: another model's
+//! panics, naming the algorithm).
 pub mod aba;
 pub mod center_of_mass;
 pub mod crba;
@@ -15,65 +16,43 @@ pub mod ltdl;
 pub mod rnea;
 pub mod zmp;
 
-use crate::algebra::{Inertia, Transform};
-
-/// Defines `$name` as a dispatcher to `$imp` compiled twice: for the baseline target and, on
-/// x86-64 with `std`, with AVX2 and FMA enabled (chosen at run time, once per call by a cached
-/// CPU-feature check). Rust never contracts `a * b + c` into an FMA by itself, so both versions
-/// give bit-identical results; the wide version only schedules and packs better.
+/// Defines a function compiled twice: for the baseline target and, on x86-64 with `std`, with
+/// AVX2 and FMA enabled, the version chosen at run time once per call (a cached CPU-feature
+/// check). The signature and body are written once, as a plain `fn` item inside the macro.
+/// Rust never contracts `a * b + c` into an FMA by itself, so both versions give bit-identical
+/// results; the wide version only schedules and packs better.
 macro_rules! multiversion {
-    ($(#[$m:meta])* $vis:vis fn $name:ident => $imp:ident ( $($a:ident : $t:ty),* $(,)? ) $(-> $r:ty)?) => {
+    (
+        $(#[$m:meta])*
+        $vis:vis fn $name:ident ( $($a:ident : $t:ty),* $(,)? ) $(-> $r:ty)? $body:block
+    ) => {
         $(#[$m])*
         $vis fn $name($($a: $t),*) $(-> $r)? {
+            #[inline(always)]
+            fn imp($($a: $t),*) $(-> $r)? $body
             #[cfg(all(feature = "std", target_arch = "x86_64"))]
             {
                 #[target_feature(enable = "avx2,fma")]
                 unsafe fn wide($($a: $t),*) $(-> $r)? {
-                    $imp($($a),*)
+                    imp($($a),*)
                 }
-                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
                     // SAFETY: the CPU supports the features `wide` was compiled for.
                     return unsafe { wide($($a),*) };
                 }
             }
-            $imp($($a),*)
+            imp($($a),*)
         }
     };
 }
 use crate::data::Data;
-use crate::model::{JointKind, Model};
-use alloc::string::String;
-use alloc::vec;
-use alloc::vec::Vec;
-use core::fmt;
+pub use crate::error::DynamicsError;
+use crate::model::Model;
 pub(crate) use multiversion;
 #[allow(unused_imports)] // sin/cos without std
 use nalgebra::ComplexField;
-
-/// A forward-dynamics failure: the joint-space inertia is singular at a joint.
-#[derive(Clone, Debug, PartialEq)]
-pub enum DynamicsError {
-    /// The articulated inertia seen by this joint is zero (e.g. a chain with no mass beyond it),
-    /// so its acceleration is undetermined.
-    SingularInertia {
-        /// The joint's name.
-        joint: String,
-    },
-}
-
-impl fmt::Display for DynamicsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            DynamicsError::SingularInertia { joint } => write!(
-                f,
-                "joint \"{joint}\": singular joint-space inertia (no mass or inertia moves with this joint)"
-            ),
-        }
-    }
-}
-
-#[cfg(feature = "std")]
-impl std::error::Error for DynamicsError {}
 
 pub(crate) fn singular(model: &Model, i: usize) -> DynamicsError {
     DynamicsError::SingularInertia {
@@ -82,6 +61,7 @@ pub(crate) fn singular(model: &Model, i: usize) -> DynamicsError {
 }
 
 #[inline(always)]
+#[track_caller]
 pub(crate) fn check_len(model: &Model, what: &str, len: usize) {
     assert!(
         len == model.dof(),
@@ -90,17 +70,14 @@ pub(crate) fn check_len(model: &Model, what: &str, len: usize) {
     );
 }
 
-multiversion!(
+multiversion! {
     /// Fills `data.x_up` for configuration `q`.
-    pub(crate) fn update_transforms => update_transforms_impl(model: &Model, data: &mut Data, q: &[f64])
-);
-
-#[inline(always)]
-fn update_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
-    update_sin_cos(data, q);
-    for (i, b) in model.bodies.iter().enumerate() {
-        let (s, c) = data.sin_cos[i];
-        data.x_up[i] = b.joint.transform_sin_cos(q[i], s, c, &b.placement);
+    pub(crate) fn update_transforms(model: &Model, data: &mut Data, q: &[f64]) {
+        update_sin_cos(data, q);
+        for (i, b) in model.bodies.iter().enumerate() {
+            let (s, c) = data.sin_cos[i];
+            data.x_up[i] = b.joint.transform_sin_cos(q[i], s, c, &b.placement);
+        }
     }
 }
 
@@ -111,34 +88,9 @@ fn update_transforms_impl(model: &Model, data: &mut Data, q: &[f64]) {
 #[inline(always)]
 pub(crate) fn update_sin_cos(data: &mut Data, q: &[f64]) {
     #[cfg(feature = "std")]
-    crate::simd::sin_cos_slice(q, &mut data.sin_cos);
+    crate::real::trig::sin_cos_slice(q, &mut data.sin_cos);
     #[cfg(not(feature = "std"))]
     for (sc, &qi) in data.sin_cos.iter_mut().zip(q) {
         *sc = qi.sin_cos();
     }
-}
-
-/// Per-DoF threshold for a zero pivot `D_i` (articulated inertia along the joint): `1e-12` times
-/// the trace of the composite rotational inertia about the joint (revolute) or the subtree mass
-/// (prismatic) at q = 0, so that only a structurally or numerically zero pivot is refused.
-pub(crate) fn pivot_scales(model: &Model) -> Vec<f64> {
-    let n = model.dof();
-    let mut composite: Vec<Inertia> = model.bodies.iter().map(|b| b.inertia).collect();
-    let x: Vec<Transform> = model.bodies.iter().map(|b| b.placement).collect();
-    for i in (0..n).rev() {
-        if let Some(p) = model.parent(i) {
-            let c = composite[i].transform_to_parent(&x[i]);
-            composite[p] += c;
-        }
-    }
-    let mut out = vec![0.0; n];
-    for i in 0..n {
-        let c = &composite[i];
-        let scale = match model.bodies[i].joint.kind() {
-            JointKind::Revolute => c.rotational.trace(),
-            JointKind::Prismatic => c.mass,
-        };
-        out[i] = 1e-12 * scale;
-    }
-    out
 }

@@ -37,6 +37,9 @@ impl std::error::Error for NoNormalForce {}
 /// The support wrench `W = [N; F]` on the root (root coordinates, moment about the root
 /// origin) for the motion `(q, q̇, q̈)`; runs the RNEA.
 pub fn support_wrench(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> Force {
+    data.check(model, "support_wrench");
+    super::check_len(model, "qd", qd.len());
+    super::check_len(model, "qdd", qdd.len());
     rnea_general(model, data, q, Some(qd), Some(qdd), None, true);
     let a0 = Motion::new(Vector3::zeros(), -model.gravity);
     let mut w = model.root_inertia.mul_motion(&a0);

@@ -17,11 +17,11 @@ pub mod urdf;
 pub use builder::{BodySpec, FrameSpec, ModelBuilder};
 pub use joint::{rotation_about, rotation_from_rpy, rpy_from_rotation, Joint, JointKind};
 
-use crate::algebra::{Inertia, Transform};
+use crate::algebra::{Inertia, Pose, Transform};
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
-#[cfg(feature = "std")]
+#[cfg(target_has_atomic = "ptr")]
 use core::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::{Matrix3, Vector3};
 
@@ -112,20 +112,21 @@ pub struct Model {
 
 /// Which construction a model comes from: a new value for every model built or transformed,
 /// kept by its clones. A model does not change once built, so two models of one identity are
-/// equal; caches of derived data (the batch workspaces) are keyed on it. Ignored by `==`.
+/// equal; a [`Data`](crate::Data) records the identity of the model it was made for, and caches
+/// of derived data (the batch workspaces) are keyed on it. Ignored by `==`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Identity(#[cfg_attr(not(feature = "std"), allow(dead_code))] pub(crate) usize);
+pub(crate) struct Identity(pub(crate) usize);
 
 impl Identity {
     pub(crate) fn next() -> Identity {
-        // Only the batch workspaces (std) read it; without std no atomic counter is needed,
-        // which keeps targets without atomic read-modify-write (thumbv6m) building.
-        #[cfg(feature = "std")]
+        // Targets without atomic read-modify-write (thumbv6m) give every model the identity 0:
+        // a `Data` is then checked by its dimensions only.
+        #[cfg(target_has_atomic = "ptr")]
         {
             static NEXT: AtomicUsize = AtomicUsize::new(0);
             Identity(NEXT.fetch_add(1, Ordering::Relaxed))
         }
-        #[cfg(not(feature = "std"))]
+        #[cfg(not(target_has_atomic = "ptr"))]
         Identity(0)
     }
 }
@@ -446,9 +447,63 @@ impl Model {
                 self.subtree_end[p] = self.subtree_end[p].max(self.subtree_end[i]);
             }
         }
-        self.pivot_scale = crate::algorithms::pivot_scales(&self);
+        self.pivot_scale = pivot_scales(&self);
         self
     }
+
+    /// The world pose at q = 0 of a link or frame (the root's is the identity): the joint
+    /// placements composed from the root, as forward kinematics computes them at q = 0.
+    pub(crate) fn pose_at_zero(&self, location: Location) -> Pose {
+        let mut body_pose: Vec<Pose> = Vec::with_capacity(self.dof());
+        for (i, b) in self.bodies.iter().enumerate() {
+            let local = b.joint.transform(0.0, &b.placement).to_pose();
+            let pose = match self.parent(i) {
+                Some(p) => body_pose[p].compose(&local),
+                None => local,
+            };
+            body_pose.push(pose);
+        }
+        match location {
+            Location::Root => Pose::IDENTITY,
+            Location::Body(i) => match &self.bodies[i].link_offset {
+                offset if *offset == Transform::IDENTITY => body_pose[i],
+                offset => body_pose[i].compose(&offset.to_pose()),
+            },
+            Location::Frame(k) => {
+                let frame = &self.frames[k];
+                let local = frame.placement.to_pose();
+                match frame.body {
+                    Some(b) => body_pose[b].compose(&local),
+                    None => local,
+                }
+            }
+        }
+    }
+}
+
+/// Per-DoF threshold for a zero pivot `D_i` (articulated inertia along the joint): `1e-12` times
+/// the trace of the composite rotational inertia about the joint (revolute) or the subtree mass
+/// (prismatic) at q = 0, so that only a structurally or numerically zero pivot is refused.
+fn pivot_scales(model: &Model) -> Vec<f64> {
+    let n = model.dof();
+    let mut composite: Vec<Inertia> = model.bodies.iter().map(|b| b.inertia).collect();
+    for i in (0..n).rev() {
+        if let Some(p) = model.parent(i) {
+            let c = composite[i].transform_to_parent(&model.bodies[i].placement);
+            composite[p] += c;
+        }
+    }
+    composite
+        .iter()
+        .zip(&model.bodies)
+        .map(|(c, b)| {
+            let scale = match b.joint.kind() {
+                JointKind::Revolute => c.rotational.trace(),
+                JointKind::Prismatic => c.mass,
+            };
+            1e-12 * scale
+        })
+        .collect()
 }
 
 /// An error in a model description or transformation, naming the element at fault.

@@ -13,7 +13,6 @@
 //! re-expressed in F'.
 use super::{BodySpec, FrameSpec, Location, Model, ModelBuilder, ModelError};
 use crate::algebra::Transform;
-use crate::data::Data;
 use alloc::string::{String, ToString};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -36,9 +35,7 @@ pub fn reroot(model: &Model, target: &str) -> Result<Model, ModelError> {
         return Ok(model.clone());
     }
     // Gravity in N: rotate by N's world orientation at the zero posture.
-    let mut data = Data::new(model);
-    crate::algorithms::kinematics::forward_kinematics(model, &mut data, &vec![0.0; n]);
-    let n_pose = crate::algorithms::kinematics::pose_of(model, &data, location);
+    let n_pose = model.pose_at_zero(location);
     let mut gravity = n_pose.rotation.transpose() * model.gravity;
     // Quarter turns given as rpy leave ~1e-16 round-off: keep an axis-aligned gravity exact.
     let g = gravity.norm();

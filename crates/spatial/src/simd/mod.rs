@@ -4,9 +4,9 @@
 //! # Design
 //! - **Structure of arrays across samples.** A lane value holds one `f64` of each of `W`
 //!   samples (`W` = 4: one AVX register; `W` = 8: two, for more independent work per
-//!   instruction). The spatial algebra is rebuilt on lanes (`spatial.rs`: 3-vectors and 3×3
+//!   instruction). The spatial algebra is rebuilt on lanes (`algebra.rs`: 3-vectors and 3×3
 //!   matrices of lanes, spatial vectors, transforms, rigid-body and articulated inertias) and
-//!   the algorithms on top of it (`kernels.rs`: RNEA, CRBA, the sparse LᵀDL factorisation and
+//!   the algorithms on top of it (one file each: RNEA, CRBA, the sparse LᵀDL factorisation and
 //!   solve, FD through CRBA + LᵀDL, and ABA — Featherstone's Tables 5.1, 6.2, 6.3/6.4 and 7.1).
 //!   Every lane shares the model, so the topology, joint kinds and axes are read once per body
 //!   for all `W` samples and every branch is uniform across lanes.
@@ -20,17 +20,17 @@
 //!   coordinates (a one-plane congruence), and every entry of H an independent dot product
 //!   `S_jᵀ F_k` of world-frame vectors written straight into the compact row, with one case
 //!   dispatch per body and pass (axis × kind of placement offset, or general) inside which
-//!   every index is a constant (see `kernels.rs`).
+//!   every index is a constant (see `crba.rs`).
 //! - **Same roundings where it is cheap.** The RNEA (τ, C, G) and the ABA (q̈) perform the scalar
 //!   algorithms' operations in the scalar order, without FMA (rustc never contracts, and
-//!   nalgebra's small products have a fixed order; see `spatial.rs`), and `sin`/`cos` come from
-//!   the polynomial of `trig.rs`, which the per-call path uses too: their lanes are the scalar
+//!   nalgebra's small products have a fixed order; see `algebra.rs`), and `sin`/`cos` come from
+//!   the polynomial of `crate::real::trig`, which the per-call path uses too: their lanes are the scalar
 //!   results **bit for bit**. The CRBA follows the scalar CRBA's formulation but with FMAs and
 //!   in the compact H, so it rounds differently: H within `1e−13 ‖H‖max` (≈ 13 ε measured),
 //!   and the CRBA forward dynamics (its C by the fused RNEA, which shares the CRBA's sin/cos
 //!   pass) within 1e−13 as a normwise backward error of `H q̈ = τ − C` (and the forward error
 //!   that allows, scaled by κ∞(H)); see `tests/simd.rs`.
-//! - **Runtime dispatch.** [`active_backend`] checks AVX2 and FMA once per batch call; the
+//! - **Runtime dispatch.** [`Backend::resolve`] checks AVX2 and FMA once per batch call; the
 //!   block functions are compiled with `#[target_feature(enable = "avx2,fma")]`. On other CPUs
 //!   (or other architectures) the batch runs the scalar loop, unchanged.
 //! - **Blocks and tails.** `batch` keeps its rayon blocks of 64 samples (a multiple of both
@@ -46,58 +46,46 @@
 //!   tolerance may be judged differently by the two paths.)
 //! - **The mass-matrix output** (n² values per sample) is written once, in order, straight
 //!   from the compact H: 4 consecutive entries of every lane at a time, transposed in registers
-//!   into the samples' rows, zeros for the blocks outside the pattern. (Streaming stores,
-//!   staging, and spreading the stores over the next group's computation were all measured
-//!   slower on the 2-core EPYC VM, whose plain and streaming write bandwidths are the same:
-//!   a plain sequential write of the 42 MB output of 10,000 samples takes 175–200 ns per
-//!   4.2 KB sample on one thread and 120–150 ns on two, so the 8-lane CRBA, ≈ 230 ns of
-//!   computation per sample, spends about half its time writing.)
+//!   into the samples' rows, zeros for the blocks outside the pattern (the alternatives
+//!   measured, and why this output is bound by memory writes: docs/PERFORMANCE.md).
 //!
-//! [`force_backend`] overrides the choice (tests and benchmarks: scalar vs lanes, 4 vs 8).
-//! `Auto` picks 8 lanes: on the 23-DoF humanoid it runs fewer instructions per sample than 4,
-//! or for the RNEA about as many (callgrind, N = 10,000, 1 thread, `examples/count_batch.rs`:
-//! RNEA ≈ 3.9k, CRBA ≈ 3.2k with the n² output, FD-CRBA ≈ 7.1k, ABA ≈ 8.2k; 4 lanes 3.8k,
-//! 4.1k, 9.2k, 8.5k).
+//! The backend is an argument of every batch call ([`Backend`]); `Auto` picks 8 lanes where the
+//! CPU has AVX2 and FMA (on the 23-DoF humanoid it runs fewer instructions per sample than 4, or
+//! for the RNEA about as many: docs/PERFORMANCE.md).
 //!
-//! AVX-512 (one register per 8 lanes, 32 registers) removes most of the register spills of the
-//! 8-lane code, but its intrinsics and `target_feature` need Rust 1.89, above the workspace's
-//! `rust-version` (1.80), and a prototype (session 4: the 8-lane type as one `__m512d`, the same
-//! kernels, RNEA and ABA still bit for bit) ran no faster on the 2-core EPYC VM, whose 512-bit
-//! operations are two 256-bit halves: 1-thread CPU time per sample over 4 alternating runs
-//! RNEA 325–384 ns against 326–376 with AVX2, ABA 732–1,003 against 741–1,039, the CRBA slower.
-use crate::batch::BatchError;
+//! # Files
+//! One file per algorithm, as in [`crate::algorithms`]: `rnea.rs`, `crba.rs`, `ltdl.rs`,
+//! `aba.rs`; beside them `algebra.rs` (the lane spatial algebra, as [`crate::algebra`]),
+//! `model.rs` (what the kernels read from a [`Model`]), `data.rs` (the lane workspace, as
+//! [`crate::Data`]), `joint.rs` (the joint helpers) and `block.rs` (groups, blocks and the
+//! `#[target_feature]` entry points). The lane types and `sin`/`cos` are in [`crate::real`].
+use crate::error::BatchError;
 use crate::model::Model;
-use core::sync::atomic::{AtomicU8, Ordering};
+use crate::real::lanes_supported;
 
 #[cfg(target_arch = "x86_64")]
-mod kernels;
+mod aba;
+pub(crate) mod algebra;
 #[cfg(target_arch = "x86_64")]
-mod lane;
+mod block;
 #[cfg(target_arch = "x86_64")]
-mod spatial;
-pub(crate) mod trig;
+mod crba;
+#[cfg(target_arch = "x86_64")]
+mod data;
+#[cfg(target_arch = "x86_64")]
+mod joint;
+#[cfg(target_arch = "x86_64")]
+mod ltdl;
+#[cfg(target_arch = "x86_64")]
+mod model;
+#[cfg(target_arch = "x86_64")]
+mod rnea;
 
-/// `out[i] = (sin q[i], cos q[i])` for `i < min(len)`: the per-call sin/cos pass of the
-/// algorithms, with the polynomial of the lanes (`trig.rs`), so that a configuration gets the
-/// same bits as in a batch lane. Four joints at a time in AVX registers on CPUs with AVX2 and
-/// FMA (checked at run time, cached), otherwise the same operations on scalars with
-/// `f64::mul_add` (bit-identical). Allocates nothing.
-#[inline]
-pub(crate) fn sin_cos_slice(q: &[f64], out: &mut [(f64, f64)]) {
-    #[cfg(target_arch = "x86_64")]
-    if lanes_supported() {
-        // SAFETY: AVX2 and FMA were detected.
-        return unsafe { trig::sin_cos_slice_avx2(q, out) };
-    }
-    for (o, &x) in out.iter_mut().zip(q) {
-        *o = trig::sin_cos_f64(x);
-    }
-}
-
-/// How the batch functions evaluate their samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a batch call evaluates its samples (an argument of every function of [`crate::batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Backend {
-    /// The fastest the CPU supports (the default).
+    /// The fastest the CPU supports: 8 lanes with AVX2 and FMA, else the scalar loop.
+    #[default]
     Auto,
     /// A loop of single scalar calls (bit-identical to calling the algorithms one by one).
     Scalar,
@@ -107,70 +95,46 @@ pub enum Backend {
     Lanes8,
 }
 
-/// 0 = no override.
-static FORCED: AtomicU8 = AtomicU8::new(0);
+impl Backend {
+    /// The backend a batch call given `self` runs on this CPU: `Auto` resolved, and a lane
+    /// backend the CPU cannot run (no AVX2 + FMA, or not x86-64) replaced by `Scalar`. Never
+    /// `Auto`.
+    pub fn resolve(self) -> Backend {
+        if self == Backend::Scalar || !lanes_supported() {
+            return Backend::Scalar;
+        }
+        match self {
+            Backend::Auto => Backend::Lanes8,
+            b => b,
+        }
+    }
 
-fn code(b: Backend) -> u8 {
-    match b {
-        Backend::Auto => 0,
-        Backend::Scalar => 1,
-        Backend::Lanes4 => 2,
-        Backend::Lanes8 => 3,
+    /// The backend's name: `"auto"`, `"scalar"`, `"lanes4"` or `"lanes8"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Auto => "auto",
+            Backend::Scalar => "scalar",
+            Backend::Lanes4 => "lanes4",
+            Backend::Lanes8 => "lanes8",
+        }
     }
 }
-
-/// Makes every later batch call of the process use `backend` (`Auto` restores the default).
-/// A lane backend the CPU cannot run falls back to the scalar loop. For tests and benchmarks;
-/// it is process-wide, so concurrent callers must agree.
-#[doc(hidden)]
-pub fn force_backend(backend: Backend) {
-    FORCED.store(code(backend), Ordering::Relaxed);
-}
-
-/// True when this CPU can run the lane backends.
-pub fn lanes_supported() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// The backend the batch functions use now: the override of [`force_backend`] if any, else the
-/// fastest supported; never a lane backend the CPU cannot run.
-pub fn active_backend() -> Backend {
-    let wanted = match FORCED.load(Ordering::Relaxed) {
-        1 => Backend::Scalar,
-        2 => Backend::Lanes4,
-        3 => Backend::Lanes8,
-        _ => Backend::Auto,
-    };
-    if wanted == Backend::Scalar || !lanes_supported() {
-        return Backend::Scalar;
-    }
-    match wanted {
-        Backend::Auto => Backend::Lanes8,
-        b => b,
-    }
-}
-
-/// Which batch function a block computes (see `kernels::Kernel`).
-#[cfg(target_arch = "x86_64")]
-pub(crate) use kernels::Kernel;
 
 /// Which batch function a block computes.
-#[cfg(not(target_arch = "x86_64"))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(dead_code)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) enum Kernel {
+    /// τ = ID(q, q̇, q̈); inputs q, q̇, q̈.
     Rnea,
+    /// C(q, q̇); inputs q, q̇.
     NonlinearEffects,
+    /// G(q); input q.
     Gravity,
+    /// H(q), n × n row-major; input q.
     MassMatrix,
+    /// q̈ by the ABA; inputs q, q̇, τ.
     ForwardAba,
+    /// q̈ by CRBA + LᵀDL; inputs q, q̇, τ.
     ForwardCrba,
 }
 
@@ -181,27 +145,25 @@ pub(crate) type Scalar<'a> = dyn FnMut(usize, &mut [f64]) -> Result<(), BatchErr
 pub(crate) enum Workspace {
     Scalar,
     #[cfg(target_arch = "x86_64")]
-    X4(alloc::boxed::Box<kernels::Lanes<lane::F64x4>>),
+    X4(alloc::boxed::Box<data::Lanes<crate::real::lane::F64x4>>),
     #[cfg(target_arch = "x86_64")]
-    X8(alloc::boxed::Box<kernels::Lanes<lane::F64x8>>),
+    X8(alloc::boxed::Box<data::Lanes<crate::real::lane::F64x8>>),
 }
 
 impl Workspace {
-    /// The workspace of `backend` (as returned by [`active_backend`]) for `model`.
+    /// The workspace of `backend` (resolved, see [`Backend::resolve`]) for `model`.
     pub(crate) fn new(model: &Model, backend: Backend) -> Workspace {
         #[cfg(target_arch = "x86_64")]
-        if lanes_supported() {
-            match backend {
-                Backend::Lanes4 => {
-                    return Workspace::X4(alloc::boxed::Box::new(kernels::Lanes::new(model)))
-                }
-                Backend::Lanes8 | Backend::Auto => {
-                    return Workspace::X8(alloc::boxed::Box::new(kernels::Lanes::new(model)))
-                }
-                Backend::Scalar => {}
+        match backend.resolve() {
+            Backend::Lanes4 => {
+                return Workspace::X4(alloc::boxed::Box::new(data::Lanes::new(model)))
             }
+            Backend::Lanes8 => {
+                return Workspace::X8(alloc::boxed::Box::new(data::Lanes::new(model)))
+            }
+            Backend::Scalar | Backend::Auto => {}
         }
-        let _ = (model, backend);
+        let _ = model;
         Workspace::Scalar
     }
 
@@ -222,15 +184,15 @@ impl Workspace {
                 let _ = (kernel, inputs, first, out, n_out, scalar);
                 Ok(0)
             }
-            // SAFETY: a lane workspace is only made for a backend that `active_backend`
-            // returned, i.e. after AVX2 and FMA were detected.
+            // SAFETY: a lane workspace is only made by `Workspace::new` for a resolved lane
+            // backend, i.e. after AVX2 and FMA were detected.
             #[cfg(target_arch = "x86_64")]
             Workspace::X4(ws) => unsafe {
-                kernels::run_block_x4(ws, kernel, inputs, first, out, n_out, scalar)
+                block::run_block_x4(ws, kernel, inputs, first, out, n_out, scalar)
             },
             #[cfg(target_arch = "x86_64")]
             Workspace::X8(ws) => unsafe {
-                kernels::run_block_x8(ws, kernel, inputs, first, out, n_out, scalar)
+                block::run_block_x8(ws, kernel, inputs, first, out, n_out, scalar)
             },
         }
     }

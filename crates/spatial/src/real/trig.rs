@@ -21,7 +21,7 @@
 //!    `1 − 2b`; one of each pair of products is exactly zero, so the selection is exact.
 //!
 //! **One rounding sequence on every machine.** The evaluation ([`kernel`]) is written once,
-//! generic over [`Real`]: AVX2 + FMA lanes, or a plain `f64` whose `mul_add` is
+//! generic over [`Real`](super::Real): AVX2 + FMA lanes, or a plain `f64` whose `mul_add` is
 //! `f64::mul_add`. Every step is an IEEE-754 operation with a single correct rounding (add,
 //! sub, mul, fused multiply–add, round-to-nearest-even, floor, negation), so the scalar form
 //! gives the same bits as the vector one: on CPUs without FMA it is slow (`f64::mul_add` is then
@@ -30,7 +30,7 @@
 //! Arguments with `|x| > 1e5` and ±∞ go through libm's `sin` and `cos`, lane by lane (the other
 //! lanes of a group keep the polynomial, so the result of an argument never depends on its
 //! neighbours); NaN propagates through the polynomial to NaN, as in libm. `sin(±0) = +0`.
-use core::ops::{Add, Mul, Neg, Sub};
+use super::Real;
 
 /// Largest |x| handled by the polynomial.
 const LIMIT: f64 = 1e5;
@@ -58,71 +58,6 @@ const C10: f64 = -1.0 / 3_628_800.0;
 const C12: f64 = 1.0 / 479_001_600.0;
 const C14: f64 = -1.0 / 87_178_291_200.0;
 const C16: f64 = 1.0 / 20_922_789_888_000.0;
-
-/// The operations of [`kernel`], each a single correctly rounded IEEE-754 operation: a lane
-/// type (AVX2 + FMA) or a plain `f64`.
-pub(crate) trait Real:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
-{
-    /// Every lane `x`.
-    fn splat(x: f64) -> Self;
-    /// `self · b + c` with one rounding.
-    fn mul_add(self, b: Self, c: Self) -> Self;
-    /// `c − self · b` with one rounding.
-    fn neg_mul_add(self, b: Self, c: Self) -> Self;
-    /// Round to the nearest integer, ties to even.
-    fn round_even(self) -> Self;
-    /// Round towards −∞.
-    fn floor(self) -> Self;
-}
-
-impl Real for f64 {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        f64::mul_add(self, b, c)
-    }
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        // −(a·b) + c = (−a)·b + c exactly, so one rounding of the same value.
-        f64::mul_add(-self, b, c)
-    }
-    #[inline(always)]
-    fn round_even(self) -> Self {
-        f64::round_ties_even(self)
-    }
-    #[inline(always)]
-    fn floor(self) -> Self {
-        f64::floor(self)
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl<L: super::lane::Lane> Real for L {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        <L as super::lane::Lane>::splat(x)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        <L as super::lane::Lane>::mul_add(self, b, c)
-    }
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        <L as super::lane::Lane>::neg_mul_add(self, b, c)
-    }
-    #[inline(always)]
-    fn round_even(self) -> Self {
-        <L as super::lane::Lane>::round(self)
-    }
-    #[inline(always)]
-    fn floor(self) -> Self {
-        <L as super::lane::Lane>::floor(self)
-    }
-}
 
 /// `(sin x, cos x)` by the polynomial (meaningful for `|x| ≤ 1e5`; NaN gives NaN).
 #[inline(always)]
@@ -197,6 +132,23 @@ fn fix_large<L: super::lane::Lane>(x: L, s: L, c: L) -> (L, L) {
         L::from_fn(|l| pick(l, s, f64::sin)),
         L::from_fn(|l| pick(l, c, f64::cos)),
     )
+}
+
+/// `out[i] = (sin q[i], cos q[i])` for `i < min(len)`: the per-call sin/cos pass of the
+/// algorithms, with the polynomial of the lanes, so that a configuration gets the same bits as
+/// in a batch lane. Four joints at a time in AVX registers on CPUs with AVX2 and FMA (checked at
+/// run time, cached), otherwise the same operations on scalars with `f64::mul_add`
+/// (bit-identical). Allocates nothing.
+#[inline]
+pub(crate) fn sin_cos_slice(q: &[f64], out: &mut [(f64, f64)]) {
+    #[cfg(target_arch = "x86_64")]
+    if super::lanes_supported() {
+        // SAFETY: AVX2 and FMA were detected.
+        return unsafe { sin_cos_slice_avx2(q, out) };
+    }
+    for (o, &x) in out.iter_mut().zip(q) {
+        *o = sin_cos_f64(x);
+    }
 }
 
 /// `out[i] = (sin q[i], cos q[i])`, four at a time in AVX registers (the tail padded).
@@ -306,7 +258,7 @@ mod tests {
         for len in [0, 1, 3, 4, 5, 8, 23, 26, 34, 1000] {
             let q = &xs[xs.len() - len..];
             let mut out = vec![(f64::NAN, f64::NAN); len + 1];
-            crate::simd::sin_cos_slice(q, &mut out);
+            super::sin_cos_slice(q, &mut out);
             for (x, got) in q.iter().zip(&out) {
                 let want = sin_cos_f64(*x);
                 assert_eq!(got.0.to_bits(), want.0.to_bits(), "sin {x}");
@@ -321,7 +273,7 @@ mod tests {
     mod lanes {
         use super::super::{sin_cos, sin_cos_f64};
         use super::{arguments, worst_error};
-        use crate::simd::lane::{F64x4, F64x8, Lane};
+        use crate::real::lane::{F64x4, F64x8, Lane};
 
         #[target_feature(enable = "avx2,fma")]
         unsafe fn four(x: [f64; 4]) -> [(f64, f64); 4] {
@@ -361,7 +313,7 @@ mod tests {
 
         #[test]
         fn lanes_agree_with_libm_to_an_ulp() {
-            if !crate::simd::lanes_supported() {
+            if !crate::real::lanes_supported() {
                 return;
             }
             let xs = arguments();
@@ -383,7 +335,7 @@ mod tests {
         /// groups that mix large, infinite and NaN arguments with ordinary ones.
         #[test]
         fn lanes_and_scalar_are_bit_identical() {
-            if !crate::simd::lanes_supported() {
+            if !crate::real::lanes_supported() {
                 return;
             }
             let mut xs = special();
@@ -416,7 +368,7 @@ mod tests {
 
         #[test]
         fn large_and_special_arguments_use_libm() {
-            if !crate::simd::lanes_supported() {
+            if !crate::real::lanes_supported() {
                 return;
             }
             // SAFETY: AVX2 and FMA were detected.

@@ -19,7 +19,7 @@
 //! rotation of a revolute joint about ±x, ±y or ±z whose placement does not rotate is applied as
 //! a plane rotation (4 products instead of 9), which is where most of the speed comes from on
 //! robots described by URDFs with axis-aligned joints.
-use super::lane::Lane;
+use crate::real::lane::Lane;
 use core::ops::{Add, AddAssign, Sub};
 
 /// A 3-vector of lanes.

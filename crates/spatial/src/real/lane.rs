@@ -8,7 +8,7 @@
 //! # Safety
 //! Every method is `#[inline(always)]` and calls AVX/FMA intrinsics. The types are only ever
 //! created inside the `#[target_feature(enable = "avx2,fma")]` entry points of
-//! [`super::kernels`], which are called only after `is_x86_feature_detected!` confirmed both
+//! `crate::simd` (its `block.rs`), which are called only after `is_x86_feature_detected!` confirmed both
 //! features; there the methods are inlined into code compiled for those features.
 use core::arch::x86_64::*;
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
