@@ -13,6 +13,12 @@ fn panic_message(f: impl FnOnce()) -> String {
         .unwrap_or_default()
 }
 
+/// A call whose result the test does not read.
+fn ignore<T>(_: T) {}
+
+/// An algorithm call on a workspace.
+type Call<'a> = Box<dyn Fn(&mut Data) + 'a>;
+
 fn zeros(m: &Model) -> Vec<f64> {
     vec![0.0; m.dof()]
 }
@@ -25,36 +31,36 @@ fn the_data_of_another_model_is_refused_by_every_algorithm() {
     let mut data = Data::new(&a);
     assert!(data.is_for(&a) && !data.is_for(&b));
     let z = zeros(&b);
-    let calls: Vec<(&str, Box<dyn Fn(&mut Data)>)> = vec![
+    let calls: Vec<(&str, Call)> = vec![
         (
             "rnea",
-            Box::new(|d| drop(spatial::rnea(&b, d, &z, &z, &z, None))),
+            Box::new(|d| ignore(spatial::rnea(&b, d, &z, &z, &z, None))),
         ),
         (
             "nonlinear_effects",
-            Box::new(|d| drop(spatial::nonlinear_effects(&b, d, &z, &z, None))),
+            Box::new(|d| ignore(spatial::nonlinear_effects(&b, d, &z, &z, None))),
         ),
         (
             "gravity_torques",
-            Box::new(|d| drop(spatial::gravity_torques(&b, d, &z))),
+            Box::new(|d| ignore(spatial::gravity_torques(&b, d, &z))),
         ),
-        ("crba", Box::new(|d| drop(spatial::crba(&b, d, &z)))),
-        ("ltdl", Box::new(|d| drop(spatial::ltdl(&b, d)))),
+        ("crba", Box::new(|d| ignore(spatial::crba(&b, d, &z)))),
+        ("ltdl", Box::new(|d| ignore(spatial::ltdl(&b, d)))),
         (
             "ltdl_solve",
             Box::new(|d| spatial::ltdl_solve(&b, d, &mut z.clone())),
         ),
         (
             "ltdl_factors",
-            Box::new(|d| drop(spatial::ltdl_factors(&b, d))),
+            Box::new(|d| ignore(spatial::ltdl_factors(&b, d))),
         ),
         (
             "forward_dynamics_crba",
-            Box::new(|d| drop(spatial::forward_dynamics_crba(&b, d, &z, &z, &z, None))),
+            Box::new(|d| ignore(spatial::forward_dynamics_crba(&b, d, &z, &z, &z, None))),
         ),
         (
             "aba",
-            Box::new(|d| drop(spatial::aba(&b, d, &z, &z, &z, None))),
+            Box::new(|d| ignore(spatial::aba(&b, d, &z, &z, &z, None))),
         ),
         (
             "forward_kinematics",
@@ -62,7 +68,7 @@ fn the_data_of_another_model_is_refused_by_every_algorithm() {
         ),
         (
             "pose_of",
-            Box::new(|d| drop(spatial::pose_of(&b, d, Location::Body(0)))),
+            Box::new(|d| ignore(spatial::pose_of(&b, d, Location::Body(0)))),
         ),
         (
             "point_jacobian",
@@ -74,15 +80,15 @@ fn the_data_of_another_model_is_refused_by_every_algorithm() {
         ),
         (
             "kinetic_energy",
-            Box::new(|d| drop(spatial::kinetic_energy(&b, d, &z, &z))),
+            Box::new(|d| ignore(spatial::kinetic_energy(&b, d, &z, &z))),
         ),
         (
             "center_of_mass",
-            Box::new(|d| drop(spatial::center_of_mass(&b, d, &z))),
+            Box::new(|d| ignore(spatial::center_of_mass(&b, d, &z))),
         ),
         (
             "support_wrench",
-            Box::new(|d| drop(spatial::algorithms::zmp::support_wrench(&b, d, &z, &z, &z))),
+            Box::new(|d| ignore(spatial::algorithms::zmp::support_wrench(&b, d, &z, &z, &z))),
         ),
     ];
     for (name, call) in &calls {
@@ -110,7 +116,7 @@ fn a_clone_is_the_same_model_a_transformed_one_is_not() {
     assert_eq!(tau, spatial::rnea(&a, &mut Data::new(&a), &z, &z, &z, None));
     let heavier = a.with_gravity(nalgebra::Vector3::new(0.0, 0.0, -20.0));
     assert!(!data.is_for(&heavier));
-    let msg = panic_message(|| drop(spatial::gravity_torques(&heavier, &mut data, &z)));
+    let msg = panic_message(|| ignore(spatial::gravity_torques(&heavier, &mut data, &z)));
     assert!(
         msg.starts_with("gravity_torques: this Data was made for another model"),
         "{msg}"
@@ -118,7 +124,7 @@ fn a_clone_is_the_same_model_a_transformed_one_is_not() {
     // A different shape is refused before anything is read.
     let bigger = random_tree(4, 9, &TreeOptions::default());
     let zb = zeros(&bigger);
-    let msg = panic_message(|| drop(spatial::crba(&bigger, &mut data, &zb)));
+    let msg = panic_message(|| ignore(spatial::crba(&bigger, &mut data, &zb)));
     assert!(
         msg.starts_with("crba: this Data was made for another model"),
         "{msg}"
