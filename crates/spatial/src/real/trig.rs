@@ -314,6 +314,7 @@ mod tests {
         #[test]
         fn lanes_agree_with_libm_to_an_ulp() {
             if !crate::real::lanes_supported() {
+                eprintln!("SKIPPED: the lane sin/cos needs x86-64 with AVX2 and FMA");
                 return;
             }
             let xs = arguments();
@@ -336,6 +337,7 @@ mod tests {
         #[test]
         fn lanes_and_scalar_are_bit_identical() {
             if !crate::real::lanes_supported() {
+                eprintln!("SKIPPED: the lane sin/cos needs x86-64 with AVX2 and FMA");
                 return;
             }
             let mut xs = special();
@@ -369,6 +371,7 @@ mod tests {
         #[test]
         fn large_and_special_arguments_use_libm() {
             if !crate::real::lanes_supported() {
+                eprintln!("SKIPPED: the lane sin/cos needs x86-64 with AVX2 and FMA");
                 return;
             }
             // SAFETY: AVX2 and FMA were detected.
