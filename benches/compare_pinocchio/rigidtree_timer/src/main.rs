@@ -6,7 +6,7 @@
 mod common;
 
 use common::{Outputs, Timing};
-use spatial::batch::{self, ForwardMethod};
+use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::{Data, Model};
 
 fn main() {
@@ -90,14 +90,14 @@ fn main() {
         let r = k * n..(k + 1) * n;
         spatial::rnea(&model, &mut data, &q[r.clone()], &qd[r.clone()], &qdd[r], None)[0]
     });
-    let (b1, ball, twin) = batch_rounds(n, &|[q, qd, qdd, _], out| batch::inverse_dynamics(&model, q, qd, qdd, out));
+    let (b1, ball, twin) = batch_rounds(n, &|[q, qd, qdd, _], out| batch::inverse_dynamics_batch(&model, Backend::Auto, q, qd, qdd, out));
     timings.push(Timing { name: "rnea", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // CRBA
     let t_single = common::time_single(&o, single, |k| {
         spatial::crba(&model, &mut data, &q[k * n..(k + 1) * n])[(0, n - 1)]
     });
-    let (b1, ball, twin) = batch_rounds(n * n, &|[q, ..], out| batch::mass_matrix(&model, q, out));
+    let (b1, ball, twin) = batch_rounds(n * n, &|[q, ..], out| batch::mass_matrix_batch(&model, Backend::Auto, q, out));
     timings.push(Timing { name: "crba", single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
 
     // FD through CRBA + LᵀDL, and ABA
@@ -112,7 +112,7 @@ fn main() {
             .expect("regular")[0]
         });
         let (b1, ball, twin) = batch_rounds(n, &|[q, qd, _, tau], out| {
-            batch::forward_dynamics(&model, method, q, qd, tau, out).expect("regular")
+            batch::forward_dynamics_batch(&model, Backend::Auto, method, q, qd, tau, out).expect("regular")
         });
         timings.push(Timing { name, single: Some(t_single.0), single_cpu: Some(t_single.1), batch_all: ball, batch_1: b1, batch_twin: twin });
     }
