@@ -398,7 +398,7 @@ impl SolePoses {
                 spatial::model::Location::Body(i) => (i + 1, spatial::pose_of(model, &data, at)),
                 spatial::model::Location::Frame(f) => (
                     model.frames()[f].body.map_or(0, |b| b + 1),
-                    data.frame_pose[f],
+                    data.frame_poses()[f],
                 ),
             };
             let link_world = spatial::pose_of(model, &data, scene::location(link));

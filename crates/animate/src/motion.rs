@@ -193,7 +193,7 @@ impl<'m> Walker<'m> {
                 .map(|p| world.transform_point(&p));
             let mut t = vec![0.0; q.len()];
             for (k, &i) in var.to_base.iter().enumerate() {
-                t[i] = var.data.tau[k];
+                t[i] = var.data.tau()[k];
             }
             tau = Some(t);
         }

@@ -94,7 +94,7 @@ impl Scene {
                 if k == 0 {
                     Pose::IDENTITY
                 } else {
-                    data.body_pose[k - 1]
+                    data.body_poses()[k - 1]
                 }
             })
             .collect();
@@ -131,7 +131,7 @@ impl Scene {
         }
         for (f, frame) in model.frames().iter().enumerate() {
             let k = frame.body.map_or(0, |b| b + 1);
-            ends[k].push(data.frame_pose[f].translation);
+            ends[k].push(data.frame_poses()[f].translation);
         }
         for k in 0..=n {
             let inertia = if k == 0 {
@@ -178,7 +178,7 @@ impl Scene {
         for p in joint_pose
             .iter()
             .map(|p| p.translation)
-            .chain((0..model.frames().len()).map(|f| data.frame_pose[f].translation))
+            .chain((0..model.frames().len()).map(|f| data.frame_poses()[f].translation))
         {
             lo = lo.inf(&p);
             hi = hi.sup(&p);
