@@ -136,8 +136,7 @@ fn inverse_then_forward_gives_back_the_accelerations() {
         &tau.stdout,
     );
     assert_ok(&back);
-    let t =
-        rigidtree_trajectory::read_trajectory_from(&back.stdout[..], "stdout").unwrap();
+    let t = rigidtree_trajectory::read_trajectory_from(&back.stdout[..], "stdout").unwrap();
     let got = values(&t, &model, "qdd");
     assert!(got.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-10));
     let _ = fs::remove_dir_all(&dir);
