@@ -1,4 +1,4 @@
-//! Physical checks of the HOAP-3 models (issue 3): mass, height, CoM, mirror symmetry, gravity
+//! Physical checks of the HOAP-3 models: mass, height, CoM, mirror symmetry, gravity
 //! torques at rest, and the transformations on the real robot.
 use hoap3::models::{self, builtin, BUILTIN_NAMES};
 use nalgebra::{Matrix3, Vector3};

@@ -1,5 +1,5 @@
-//! Kajita cart-table ZMP preview walking for the 23-DoF HOAP-3 (`hoap3::walk`): the checks of
-//! issue 4 with real numbers. Each check recomputes its quantity with the engine (forward
+//! Kajita cart-table ZMP preview walking for the 23-DoF HOAP-3 (`hoap3::walk`), checked
+//! with real numbers. Each check recomputes its quantity with the engine (forward
 //! kinematics, centre of mass, multibody ZMP on the re-rooted models) rather than trusting the
 //! generator's diagnostics, and prints the measured figure.
 //!

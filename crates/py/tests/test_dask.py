@@ -1,4 +1,4 @@
-"""Issue 9: pickled models and rigidtree.dask on a local multi-process Dask cluster.
+"""Pickled models and rigidtree.dask on a local multi-process Dask cluster.
 
 The pickle test needs only rigidtree; the others skip unless dask[dataframe], distributed,
 pandas and pyarrow are installed (``pip install "./crates/py[dask]"``).
