@@ -371,6 +371,11 @@ fn cases() -> Vec<(&'static str, Setup)> {
             fs::write(d.join("ro.csv"), "old\n").unwrap();
             fs::set_permissions(d.join("ro.csv"), fs::Permissions::from_mode(0o444)).unwrap();
         }),
+        ("cli-output-device", nothing),
+        ("cli-output-symlink", |d| {
+            fs::write(d.join("target.csv"), "old\n").unwrap();
+            std::os::unix::fs::symlink("target.csv", d.join("link.csv")).unwrap();
+        }),
         ("cli-export-output-directory", nothing),
         ("cli-figure-format", nothing),
         ("cli-plot-no-column", nothing),
@@ -403,14 +408,37 @@ fn comment_column(dir: &Path) {
 
 /// The checks of the rows that are accepted (exit code 0).
 fn check_accepted(id: &str, dir: &Path) -> Result<(), String> {
-    let out = fs::read_to_string(dir.join("out.csv")).map_err(|e| format!("out.csv: {e}"))?;
+    use std::os::unix::fs::FileTypeExt;
+    // Outputs that are not a regular file are written in place, never replaced.
+    match id {
+        "cli-output-device" => {
+            let t = fs::metadata("/dev/null").map_err(|e| format!("/dev/null: {e}"))?;
+            if !t.file_type().is_char_device() {
+                return Err(format!("{id}: /dev/null is no longer a character device"));
+            }
+            let out = fs::read(dir.join("out.csv")).map_err(|e| format!("out.csv: {e}"))?;
+            if out != EXISTING_OUTPUT {
+                return Err(format!("{id}: out.csv changed"));
+            }
+            return Ok(());
+        }
+        "cli-output-symlink" => {
+            let link = fs::symlink_metadata(dir.join("link.csv")).map_err(|e| format!("{e}"))?;
+            if !link.file_type().is_symlink() {
+                return Err(format!("{id}: link.csv is no longer a symbolic link"));
+            }
+        }
+        _ => {}
+    }
+    let target = if id == "cli-output-symlink" { "target.csv" } else { "out.csv" };
+    let out = fs::read_to_string(dir.join(target)).map_err(|e| format!("{target}: {e}"))?;
     let lines: Vec<&str> = out.lines().collect();
     let header = "time,tau:CHEST_R_SFE_joint,tau:R_SFE_R_SAA_joint,tau:R_SAA_R_SHR_joint,\
                   tau:R_SHR_R_EB_joint,tau:CHEST_L_SFE_joint,tau:L_SFE_L_SAA_joint,\
                   tau:L_SAA_L_SHR_joint,tau:L_SHR_L_EB_joint";
     let want_rows = match id {
         "cli-header-only" => 0,
-        "cli-unknown-column" => 3,
+        "cli-unknown-column" | "cli-output-symlink" => 3,
         _ => return Err(format!("{id}: no check for an accepted row")),
     };
     if lines.first() != Some(&header) || lines.len() != 1 + want_rows {

@@ -465,7 +465,8 @@ fn joint_rates_reproduce_cart_com_motion_and_swing_velocity() {
     let tr = &w.trajectory;
     let d = &w.diagnostics;
     let rooted = Rooted::new(&tr.joint_names);
-    let mut data = Data::new(&rooted.right);
+    // One workspace per support model (a Data belongs to the model it was made for).
+    let (mut data_right, mut data_left) = (Data::new(&rooted.right), Data::new(&rooted.left));
     let roots = tr.root.as_ref().unwrap();
     let (mut err_v, mut err_a, mut peak_v, mut peak_a) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let eps = 1e-3;
@@ -474,11 +475,16 @@ fn joint_rates_reproduce_cart_com_motion_and_swing_velocity() {
         let (model, q) = rooted.pick(side, &tr.q[k]);
         let (_, qd) = rooted.pick(side, &tr.qd[k]);
         let (_, qdd) = rooted.pick(side, &tr.qdd[k]);
+        let data = if data_right.is_for(model) {
+            &mut data_right
+        } else {
+            &mut data_left
+        };
         let mut com = |a: f64, b: f64| {
             let qq: Vec<f64> = (0..q.len())
                 .map(|i| q[i] + a * qd[i] + b * qdd[i])
                 .collect();
-            center_of_mass(model, &mut data, &qq)
+            center_of_mass(model, data, &qq)
         };
         let v = (com(eps, 0.0) - com(-eps, 0.0)) / (2.0 * eps);
         let b = eps * eps / 2.0;
