@@ -3,7 +3,7 @@ use crate::chunk::Chunk;
 use crate::error::{excerpt, Error, Result};
 use crate::input_display_name;
 use crate::layout::{Layout, Request, Target, Wanted};
-use crate::tokenizer::{Next, RowView, Span, Tokenizer, MAX_ROW_BYTES};
+use crate::tokenizer::{Next, RowView, Tokenizer, MAX_ROW_BYTES};
 use std::fs::File;
 use std::io::{self, Read};
 use std::path::Path;
@@ -157,8 +157,7 @@ impl<R: Read> TrajectoryReader<R> {
 #[derive(Debug, Clone, Default)]
 pub struct RawChunk {
     bytes: Vec<u8>,
-    scratch: Vec<u8>,
-    spans: Vec<Span>,
+    ends: Vec<usize>,
     rows: Vec<RawRow>,
 }
 
@@ -166,8 +165,7 @@ pub struct RawChunk {
 struct RawRow {
     line: u64,
     bytes: (usize, usize),
-    scratch: (usize, usize),
-    spans: (usize, usize),
+    ends: (usize, usize),
 }
 
 impl RawChunk {
@@ -183,24 +181,16 @@ impl RawChunk {
 
     fn clear(&mut self) {
         self.bytes.clear();
-        self.scratch.clear();
-        self.spans.clear();
+        self.ends.clear();
         self.rows.clear();
     }
 
     fn push(&mut self, row: RowView, line: u64) {
         let bytes = (self.bytes.len(), self.bytes.len() + row.record.len());
-        let scratch = (self.scratch.len(), self.scratch.len() + row.scratch.len());
-        let spans = (self.spans.len(), self.spans.len() + row.spans.len());
+        let ends = (self.ends.len(), self.ends.len() + row.ends.len());
         self.bytes.extend_from_slice(row.record);
-        self.scratch.extend_from_slice(row.scratch);
-        self.spans.extend_from_slice(row.spans);
-        self.rows.push(RawRow {
-            line,
-            bytes,
-            scratch,
-            spans,
-        });
+        self.ends.extend_from_slice(row.ends);
+        self.rows.push(RawRow { line, bytes, ends });
     }
 
     /// Convert the rows into `chunk` (shaped for `layout`, the layout of the reader these rows
@@ -211,8 +201,7 @@ impl RawChunk {
         for row in &self.rows {
             let view = RowView {
                 record: &self.bytes[row.bytes.0..row.bytes.1],
-                scratch: &self.scratch[row.scratch.0..row.scratch.1],
-                spans: &self.spans[row.spans.0..row.spans.1],
+                ends: &self.ends[row.ends.0..row.ends.1],
             };
             if let Err(e) = layout.parse_row(view, row.line, chunk) {
                 chunk.truncate_to_rows();
@@ -239,9 +228,9 @@ impl Layout {
         for v in &mut chunk.values {
             v.resize(base + width, 0.0);
         }
-        let texts = row.texts();
+        let record_text = row.text();
         for &(i, target) in &self.plan {
-            let text = row.field_text(i, texts);
+            let text = row.field_text(i, record_text);
             match target {
                 Target::Value { group, offset } => {
                     let value =

@@ -1,39 +1,25 @@
-//! Splitting the bytes of a CSV file into records and fields.
+//! Splitting the bytes of a CSV file into records and fields, through `csv-core`.
 //!
-//! **Why this hand-written tokenizer, not `csv-core`, and what the measurement says.** Issue 15
-//! asks to keep it only if it is measured more than 10 % faster end to end than `csv-core`.
-//! `examples/tokenizer_choice.rs` reads the 1,000,000-row file of docs/PERFORMANCE.md
-//! (838 MB, 71 columns) end to end both ways (release, interleaved, 3 rounds, 2-core VM shared
-//! by 5 builds, load ≈ 12): median 21.3 s through this tokenizer, 16.1 s with `csv-core`
-//! splitting (which skipped the `time` and `root` columns, about 3 % of the work). On that
-//! noisy measurement this tokenizer is *not* 10 % faster, so by the rule it is to be replaced
-//! by `csv-core` (keeping every error message: an unterminated quote, the line of a row, the
-//! 64 MiB row guard). That port is not done yet; until it is, this file stays as it is.
+//! **Why `csv-core` and not the hand-written tokenizer it replaced.** Issue 15 keeps a
+//! hand-written tokenizer only if it is more than 10 % faster end to end. Measured on the
+//! 1,000,000-row file of docs/PERFORMANCE.md (889 MB, 71 columns with `root`), `rigidtree
+//! inverse --model hoap3-right` end to end, the same build settings for both (release with
+//! `CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16`, to build in time),
+//! 6 interleaved rounds, 2-core AMD EPYC VM shared with other builds (load 4.4–5.7), outputs
+//! byte-identical: the word-at-a-time (SWAR) tokenizer took a median 9.00 s wall and 8.12 s of
+//! CPU (user + sys), this one 9.54 s and 8.48 s. The hand-written one is 6 % faster in wall time
+//! and 4 % in CPU, under the 10 % bar, so it was deleted (about 200 lines of subtle byte
+//! scanning, for which `csv-core` costs one more copy of each row, into `record`). Behaviour is
+//! the same: a differential run of both over 200,000 random inputs (quotes, doubled quotes,
+//! CRLF, lone CR, BOMs, split UTF-8, reads of 1–5 bytes) agreed on every record, line and error
+//! and on every field after the white-space trimming all readers of fields apply (the old one
+//! dropped white space between a closing quote and the delimiter; this one keeps it).
 use std::io::{self, Read};
 
-/// Size of the first read buffer, in bytes (it grows for rows longer than that).
+/// Size of the read buffer, in bytes.
 const READ_BUFFER: usize = 256 * 1024;
 /// Longest row accepted, in bytes (a guard against an unterminated quote swallowing the file).
 pub(crate) const MAX_ROW_BYTES: usize = 64 * 1024 * 1024;
-
-/// Where a field's text is.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Span {
-    /// `record[start..end]`, relative to the start of the record.
-    Buf(usize, usize),
-    /// `scratch[start..end]` (a quoted field with doubled quotes, unescaped).
-    Scratch(usize, usize),
-}
-
-/// The outcome of scanning one record in the buffer.
-pub(crate) enum Scan {
-    /// A complete record ending before `end`, with `newlines` line breaks (terminator included).
-    Record { end: usize, newlines: u64 },
-    /// The buffer ends inside the record: read more.
-    Incomplete,
-    /// The input ends inside a quoted field.
-    Unterminated,
-}
 
 /// The outcome of reading one record.
 pub(crate) enum Next {
@@ -45,84 +31,51 @@ pub(crate) enum Next {
 }
 
 /// A CSV tokenizer (RFC 4180: `,` separates fields, `"` quotes a field that starts with it,
-/// `""` inside quotes is a quote; `\n` ends a record) over a growable buffer. Unquoted fields,
-/// the common case, are found with a word-at-a-time scan and never copied.
+/// `""` inside quotes is a quote; `\n` ends a record, so the `\r` of CRLF stays at the end of
+/// the last field, where the white-space trimming of every reader of fields removes it). The
+/// splitting is `csv-core`'s; this adds what the contract needs on top: the byte-order mark,
+/// blank lines, the line of each row, the unterminated quote and the row-length guard.
 pub(crate) struct Tokenizer<R> {
     input: R,
+    csv: csv_core::Reader,
     buf: Vec<u8>,
     /// Unread data is `buf[pos..len]`.
     pos: usize,
     len: usize,
     eof: bool,
     started: bool,
-    /// The 1-based line of `buf[pos]`.
-    line: u64,
-    /// The fields of the current record.
-    spans: Vec<Span>,
-    scratch: Vec<u8>,
-    /// The current record's bytes are `buf[record_start..record_end]`.
-    record_start: usize,
-    record_end: usize,
-}
-
-const LO: u64 = 0x0101_0101_0101_0101;
-const HI: u64 = 0x8080_8080_8080_8080;
-
-/// The high bit of every byte of `w` equal to `byte` (exact for the lowest such byte).
-#[inline(always)]
-fn byte_mask(w: u64, byte: u8) -> u64 {
-    let x = w ^ (LO * u64::from(byte));
-    x.wrapping_sub(LO) & !x & HI
-}
-
-/// The index of the first `,` or `\n` in `b` at or after `i`, or `b.len()`.
-#[inline]
-fn find_delimiter(b: &[u8], mut i: usize) -> usize {
-    while i + 8 <= b.len() {
-        let w = u64::from_le_bytes(b[i..i + 8].try_into().expect("8 bytes"));
-        let m = byte_mask(w, b',') | byte_mask(w, b'\n');
-        if m != 0 {
-            return i + (m.trailing_zeros() / 8) as usize;
-        }
-        i += 8;
-    }
-    while i < b.len() && b[i] != b',' && b[i] != b'\n' {
-        i += 1;
-    }
-    i
-}
-
-fn count_newlines(b: &[u8]) -> u64 {
-    b.iter().filter(|&&c| c == b'\n').count() as u64
+    /// The fields of the current record, unescaped and back to back, ending at `ends`.
+    record: Vec<u8>,
+    ends: Vec<usize>,
+    record_len: usize,
+    fields: usize,
 }
 
 impl<R: Read> Tokenizer<R> {
     pub(crate) fn new(input: R) -> Self {
         Tokenizer {
             input,
+            csv: csv_core::ReaderBuilder::new()
+                .terminator(csv_core::Terminator::Any(b'\n'))
+                .build(),
             buf: vec![0; READ_BUFFER],
             pos: 0,
             len: 0,
             eof: false,
             started: false,
-            line: 1,
-            spans: Vec::new(),
-            scratch: Vec::new(),
-            record_start: 0,
-            record_end: 0,
+            record: vec![0; 4096],
+            ends: vec![0; 128],
+            record_len: 0,
+            fields: 0,
         }
     }
 
-    /// Move the unread data to the front and read more (growing the buffer when full).
+    /// Read more after the unread data (moved to the front).
     fn fill(&mut self) -> io::Result<()> {
         if self.pos > 0 {
             self.buf.copy_within(self.pos..self.len, 0);
             self.len -= self.pos;
             self.pos = 0;
-        }
-        if self.len == self.buf.len() {
-            let size = self.buf.len() * 2;
-            self.buf.resize(size, 0);
         }
         loop {
             match self.input.read(&mut self.buf[self.len..]) {
@@ -149,8 +102,25 @@ impl<R: Read> Tokenizer<R> {
             if self.buf[..self.len].starts_with(b"\xef\xbb\xbf") {
                 self.pos = 3;
             }
+            // csv-core strips a byte-order mark from its first input too; this call, which has
+            // no room for output and so consumes nothing, keeps it from stripping a second one.
+            self.csv.read_record(b",", &mut [], &mut []);
             self.started = true;
         }
+        loop {
+            let next = self.read_one()?;
+            if let Next::Record(_) = next {
+                if self.fields == 1 && self.row().field(0).trim_ascii().is_empty() {
+                    continue;
+                }
+            }
+            return Ok(next);
+        }
+    }
+
+    /// Read one record, blank or not.
+    fn read_one(&mut self) -> io::Result<Next> {
+        // Empty lines: skipped here, where they are counted, so the record's line is known.
         loop {
             if self.pos >= self.len {
                 if self.eof {
@@ -159,102 +129,66 @@ impl<R: Read> Tokenizer<R> {
                 self.fill()?;
                 continue;
             }
-            match self.scan(self.eof) {
-                Scan::Record { end, newlines } => {
-                    let line = self.line;
-                    self.record_start = self.pos;
-                    self.record_end = end;
-                    self.pos = end;
-                    self.line += newlines;
-                    if self.spans.len() == 1 && self.row().field(0).trim_ascii().is_empty() {
-                        continue;
-                    }
-                    return Ok(Next::Record(line));
+            match self.buf[self.pos..self.len]
+                .iter()
+                .position(|&c| c != b'\n')
+            {
+                Some(k) => {
+                    self.csv.set_line(self.csv.line() + k as u64);
+                    self.pos += k;
+                    break;
                 }
-                Scan::Incomplete => {
-                    if self.len - self.pos >= MAX_ROW_BYTES {
-                        return Ok(Next::TooLong(self.line));
-                    }
-                    self.fill()?;
+                None => {
+                    self.csv
+                        .set_line(self.csv.line() + (self.len - self.pos) as u64);
+                    self.pos = self.len;
                 }
-                Scan::Unterminated => return Ok(Next::Unterminated(self.line)),
             }
         }
-    }
-
-    /// Split the record at `buf[pos..]` into `spans`.
-    fn scan(&mut self, at_eof: bool) -> Scan {
-        let b = &self.buf[..self.len];
-        let n = b.len();
-        let base = self.pos;
-        let mut i = base;
-        let mut newlines = 0;
-        self.spans.clear();
-        self.scratch.clear();
+        let line = self.csv.line();
+        let mut consumed = 0;
+        self.record_len = 0;
+        self.fields = 0;
         loop {
-            if i < n && b[i] == b'"' {
-                let start = i + 1;
-                let mut j = start;
-                let mut doubled = false;
-                let end = loop {
-                    let Some(k) = b[j..].iter().position(|&c| c == b'"') else {
-                        return if at_eof {
-                            Scan::Unterminated
-                        } else {
-                            Scan::Incomplete
-                        };
-                    };
-                    let q = j + k;
-                    if q + 1 < n && b[q + 1] == b'"' {
-                        doubled = true;
-                        j = q + 2;
-                    } else if q + 1 >= n && !at_eof {
-                        // The next byte decides between `""` and a closing quote.
-                        return Scan::Incomplete;
-                    } else {
-                        break q;
-                    }
-                };
-                newlines += count_newlines(&b[start..end]);
-                // Text between the closing quote and the delimiter belongs to the field too.
-                let k = find_delimiter(b, end + 1);
-                let extra = &b[end + 1..k];
-                if doubled || !extra.trim_ascii().is_empty() {
-                    let s = self.scratch.len();
-                    let mut quote = false;
-                    for &c in &b[start..end] {
-                        if c == b'"' && !quote {
-                            quote = true;
-                            continue;
-                        }
-                        quote = false;
-                        self.scratch.push(c);
-                    }
-                    self.scratch.extend_from_slice(extra);
-                    self.spans.push(Span::Scratch(s, self.scratch.len()));
-                } else {
-                    self.spans.push(Span::Buf(start - base, end - base));
+            if self.record_len == self.record.len() {
+                self.record.resize(self.record.len() * 2, 0);
+            }
+            if self.fields == self.ends.len() {
+                self.ends.resize(self.ends.len() * 2, 0);
+            }
+            let at_end = self.pos >= self.len;
+            if at_end && !self.eof {
+                if consumed >= MAX_ROW_BYTES {
+                    return Ok(Next::TooLong(line));
                 }
-                i = k;
-            } else {
-                let k = find_delimiter(b, i);
-                self.spans.push(Span::Buf(i - base, k - base));
-                i = k;
+                self.fill()?;
+                continue;
             }
-            if i >= n {
-                return if at_eof {
-                    Scan::Record { end: n, newlines }
-                } else {
-                    Scan::Incomplete
-                };
-            }
-            if b[i] == b',' {
-                i += 1;
+            // At the end of the input, a line break ends the record unless a quoted field is
+            // still open (then it is field text and the record is not complete).
+            let input = if at_end {
+                &b"\n"[..]
             } else {
-                return Scan::Record {
-                    end: i + 1,
-                    newlines: newlines + 1,
-                };
+                &self.buf[self.pos..self.len]
+            };
+            let (result, nin, nout, nends) = self.csv.read_record(
+                input,
+                &mut self.record[self.record_len..],
+                &mut self.ends[self.fields..],
+            );
+            self.record_len += nout;
+            self.fields += nends;
+            if !at_end {
+                self.pos += nin;
+                consumed += nin;
+            }
+            match result {
+                csv_core::ReadRecordResult::Record => return Ok(Next::Record(line)),
+                csv_core::ReadRecordResult::InputEmpty if at_end => {
+                    return Ok(Next::Unterminated(line))
+                }
+                csv_core::ReadRecordResult::End => return Ok(Next::End),
+                _ => {}
             }
         }
     }
@@ -262,58 +196,48 @@ impl<R: Read> Tokenizer<R> {
     /// The current record.
     pub(crate) fn row(&self) -> RowView<'_> {
         RowView {
-            record: &self.buf[self.record_start..self.record_end],
-            scratch: &self.scratch,
-            spans: &self.spans,
+            record: &self.record[..self.record_len],
+            ends: &self.ends[..self.fields],
         }
     }
 }
 
-/// One record split into fields, wherever it is stored.
+/// One record split into fields: the fields' bytes back to back, and where each ends.
 #[derive(Clone, Copy)]
 pub(crate) struct RowView<'a> {
     pub(crate) record: &'a [u8],
-    pub(crate) scratch: &'a [u8],
-    pub(crate) spans: &'a [Span],
+    pub(crate) ends: &'a [usize],
 }
 
 impl<'a> RowView<'a> {
     pub(crate) fn field_count(&self) -> usize {
-        self.spans.len()
+        self.ends.len()
+    }
+
+    #[inline]
+    fn range(&self, i: usize) -> std::ops::Range<usize> {
+        let start = if i == 0 { 0 } else { self.ends[i - 1] };
+        start..self.ends[i]
     }
 
     /// The bytes of field `i`.
     pub(crate) fn field(&self, i: usize) -> &'a [u8] {
-        match self.spans[i] {
-            Span::Buf(s, e) => &self.record[s..e],
-            Span::Scratch(s, e) => &self.scratch[s..e],
-        }
+        &self.record[self.range(i)]
     }
 
-    /// The record and the scratch as text, when both are valid UTF-8 (one check per row
-    /// instead of one per field).
-    pub(crate) fn texts(&self) -> Option<(&'a str, &'a str)> {
-        let record = std::str::from_utf8(self.record).ok()?;
-        let scratch = std::str::from_utf8(self.scratch).ok()?;
-        Some((record, scratch))
+    /// The record as text, when it is valid UTF-8 (one check per row instead of one per
+    /// field).
+    pub(crate) fn text(&self) -> Option<&'a str> {
+        std::str::from_utf8(self.record).ok()
     }
 
-    /// Field `i` as text, given [`RowView::texts`] (`None` if it is not valid UTF-8).
+    /// Field `i` as text, given [`RowView::text`] (`None` if it is not valid UTF-8).
     #[inline]
-    pub(crate) fn field_text(
-        &self,
-        i: usize,
-        texts: Option<(&'a str, &'a str)>,
-    ) -> Option<&'a str> {
-        if let Some((record, scratch)) = texts {
-            // Field boundaries are at ASCII bytes, so these slices always succeed.
-            let text = match self.spans[i] {
-                Span::Buf(s, e) => record.get(s..e),
-                Span::Scratch(s, e) => scratch.get(s..e),
-            };
-            if text.is_some() {
-                return text;
-            }
+    pub(crate) fn field_text(&self, i: usize, text: Option<&'a str>) -> Option<&'a str> {
+        // A field of a valid record is valid on its own unless a character straddles two
+        // fields; then the slice fails and the field alone is checked.
+        if let Some(field) = text.and_then(|t| t.get(self.range(i))) {
+            return Some(field);
         }
         std::str::from_utf8(self.field(i)).ok()
     }
