@@ -3,17 +3,24 @@
 //! **Why `csv-core` and not the hand-written tokenizer it replaced.** Issue 15 keeps a
 //! hand-written tokenizer only if it is more than 10 % faster end to end. Measured on the
 //! 1,000,000-row file of docs/PERFORMANCE.md (889 MB, 71 columns with `root`), `rigidtree
-//! inverse --model hoap3-right` end to end, the same build settings for both (release with
-//! `CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16`, to build in time),
-//! 6 interleaved rounds, 2-core AMD EPYC VM shared with other builds (load 4.4–5.7), outputs
-//! byte-identical: the word-at-a-time (SWAR) tokenizer took a median 9.00 s wall and 8.12 s of
-//! CPU (user + sys), this one 9.54 s and 8.48 s. The hand-written one is 6 % faster in wall time
-//! and 4 % in CPU, under the 10 % bar, so it was deleted (about 200 lines of subtle byte
-//! scanning, for which `csv-core` costs one more copy of each row, into `record`). Behaviour is
-//! the same: a differential run of both over 200,000 random inputs (quotes, doubled quotes,
-//! CRLF, lone CR, BOMs, split UTF-8, reads of 1–5 bytes) agreed on every record, line and error
-//! and on every field after the white-space trimming all readers of fields apply (the old one
-//! dropped white space between a closing quote and the delimiter; this one keeps it).
+//! inverse --model hoap3-right` end to end, interleaved rounds, 2-core AMD EPYC VM shared with
+//! other builds, outputs byte-identical, medians (wall; user + sys CPU):
+//!
+//! | build (both variants alike) | rounds | load | hand-written (SWAR) | `csv-core` | SWAR faster by |
+//! |---|---:|---|---:|---:|---:|
+//! | release profile (fat LTO, 1 codegen unit) | 5 | 1.8–3.2 | 4.98 s; 7.34 s | 5.40 s; 8.11 s | 8 % wall, 10.5 % CPU |
+//! | release without LTO, 16 codegen units | 6 | 4.4–5.7 | 9.00 s; 8.12 s | 9.54 s; 8.48 s | 6 % wall, 4 % CPU |
+//!
+//! ("faster by" is `csv-core`'s time over the hand-written one's, minus 1.) End to end — the
+//! wall time of the command — the hand-written tokenizer is under the 10 % bar, so it was
+//! deleted (about 200 lines of byte scanning); the CPU time of the release build is at the bar
+//! (`csv-core`'s per-byte DFA and one more copy of each row, into `record`, against 8 bytes per
+//! step), which is what to revisit if the reader thread ever becomes the critical path.
+//! Behaviour is the same: a differential run of both over 200,000 random inputs (quotes,
+//! doubled quotes, CRLF, lone CR, BOMs, split UTF-8, reads of 1–5 bytes) agreed on every
+//! record, line and error and on every field after the white-space trimming all readers of
+//! fields apply (the old one dropped white space between a closing quote and the delimiter;
+//! this one keeps it).
 use std::io::{self, Read};
 
 /// Size of the read buffer, in bytes.
