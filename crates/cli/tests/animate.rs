@@ -300,7 +300,7 @@ fn bad_input_is_one_line_and_no_file() {
             "nodir/out.html",
         ],
         &dir,
-        "nodir/out.html: cannot create temporary file: No such file or directory (os error 2)",
+        "nodir/out.html: directory nodir does not exist",
     );
     assert_error(
         &[

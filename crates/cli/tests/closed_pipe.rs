@@ -60,7 +60,7 @@ fn commands() -> Vec<Vec<String>> {
             "json",
         ]),
         v(&["generate", "dance", "-o", "-"]),
-        v(&["export-urdf", "-m", "hoap3-right", "-o", "-"]),
+        v(&["export-urdf", "-m", "hoap3-right", "-o", "-", "--quiet"]),
         v(&["--help"]),
         v(&["inverse", "--help"]),
     ]
