@@ -430,7 +430,11 @@ fn check_accepted(id: &str, dir: &Path) -> Result<(), String> {
         }
         _ => {}
     }
-    let target = if id == "cli-output-symlink" { "target.csv" } else { "out.csv" };
+    let target = if id == "cli-output-symlink" {
+        "target.csv"
+    } else {
+        "out.csv"
+    };
     let out = fs::read_to_string(dir.join(target)).map_err(|e| format!("{target}: {e}"))?;
     let lines: Vec<&str> = out.lines().collect();
     let header = "time,tau:CHEST_R_SFE_joint,tau:R_SFE_R_SAA_joint,tau:R_SAA_R_SHR_joint,\
