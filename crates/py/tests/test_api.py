@@ -193,9 +193,9 @@ def test_import_warning_points_at_the_callers_line(tmp_path):
     assert [w.category for w in caught] == [UserWarning, UserWarning]
     assert [(w.filename, w.lineno) for w in caught] == [(__file__, line), (__file__, line + 1)]
     assert str(caught[0].message) == (
-        f'{path}: joint "g2": <mimic> is not supported yet; loaded as an independent joint'
+        f'{path}: line 6, column 3: joint "g2": <mimic> is not supported yet; loaded as an independent joint'
     )
-    assert str(caught[1].message) == 'joint "g2": <mimic> is not supported yet; loaded as an independent joint'
+    assert str(caught[1].message) == 'line 6, column 3: joint "g2": <mimic> is not supported yet; loaded as an independent joint'
 
 
 # ---------------------------------------------------------------------------------------------

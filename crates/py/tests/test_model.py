@@ -195,7 +195,13 @@ def test_stub_covers_the_runtime_api():
     runtime = {n for n in dir(rigidtree.Model) if not n.startswith("_")}
     assert stub == runtime
     init = ast.parse((pkg / "__init__.py").read_text())
-    top = {n.name for t in (tree, init) for n in t.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    animate = ast.parse((pkg / "_animate.py").read_text())
+    top = {
+        n.name
+        for t in (tree, init, animate)
+        for n in t.body
+        if isinstance(n, (ast.ClassDef, ast.FunctionDef))
+    }
     assert top >= set(rigidtree.__all__) - {"hoap3", "__version__"}
 
 
