@@ -7,7 +7,7 @@
 //! number of joints, and runs too.
 #![no_main]
 use libfuzzer_sys::{fuzz_mutator, fuzz_target, fuzzer_mutate};
-use rigidtree_fuzz::{run_at_zero_state, urdf_mutator, SplitMix};
+use rigidtree_fuzz::{run_at_zero_state, urdf_mutator, Rng};
 use spatial::model::{export, urdf};
 
 fuzz_target!(|data: &[u8]| {
@@ -33,7 +33,7 @@ fuzz_target!(|data: &[u8]| {
 });
 
 fuzz_mutator!(|data: &mut [u8], size: usize, max_size: usize, seed: u32| {
-    let mut rng = SplitMix(u64::from(seed) << 1 | 1);
+    let mut rng = Rng::new(u64::from(seed));
     // A quarter of the time, and for text that is not UTF-8, libFuzzer's own byte mutations.
     if rng.below(4) == 0 {
         return fuzzer_mutate(data, size, max_size);

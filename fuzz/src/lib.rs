@@ -29,29 +29,12 @@ pub fn run_at_zero_state(model: &Model) -> bool {
     factored && by_aba && by_crba
 }
 
-/// A tiny deterministic generator (SplitMix64) for the custom mutator.
-#[derive(Clone, Debug)]
-pub struct SplitMix(pub u64);
+/// The custom mutator's generator: the project's one SplitMix64 (`spatial::random::Rng`).
+pub use spatial::random::Rng;
 
-impl SplitMix {
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (`n` > 0).
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n.max(1) as u64) as usize
-    }
-
-    /// One element of a non-empty slice.
-    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
-        &items[self.below(items.len())]
-    }
+/// One element of a non-empty slice.
+pub fn pick<'a, T>(rng: &mut Rng, items: &'a [T]) -> &'a T {
+    &items[rng.below(items.len())]
 }
 
 pub mod urdf_mutator;

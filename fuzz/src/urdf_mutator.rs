@@ -4,7 +4,7 @@
 //!
 //! Every function works on text (no XML library), finding attributes as ` name="value"` and
 //! elements as `<tag ...>...</tag>` or `<tag .../>`: crude, but enough to keep the structure.
-use crate::SplitMix;
+use crate::{pick, Rng};
 
 /// Attributes whose values are numbers (or lists of three numbers).
 const NUMERIC_ATTRS: &[&str] = &[
@@ -153,12 +153,12 @@ fn replace(text: &str, (s, e): (usize, usize), with: &str) -> String {
     out
 }
 
-fn number(rng: &mut SplitMix, old: &str) -> String {
+fn number(rng: &mut Rng, old: &str) -> String {
     match rng.below(3) {
-        0 => rng.pick(INTERESTING).to_string(),
+        0 => pick(rng, INTERESTING).to_string(),
         1 => {
             let x: f64 = old.trim().parse().unwrap_or(1.0);
-            let factor = *rng.pick(&[-1.0, 2.0, 0.5, 1e6, 1e-6, 1.0 + 1e-9, 0.0, 1e150]);
+            let factor = *pick(rng, &[-1.0, 2.0, 0.5, 1e6, 1e-6, 1.0 + 1e-9, 0.0, 1e150]);
             format!("{}", x * factor)
         }
         _ => {
@@ -170,7 +170,7 @@ fn number(rng: &mut SplitMix, old: &str) -> String {
     }
 }
 
-fn mutate_number(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn mutate_number(text: &str, rng: &mut Rng) -> Option<String> {
     let candidates: Vec<(usize, usize)> = NUMERIC_ATTRS
         .iter()
         .flat_map(|a| attribute_values(text, a))
@@ -178,7 +178,7 @@ fn mutate_number(text: &str, rng: &mut SplitMix) -> Option<String> {
     if candidates.is_empty() {
         return None;
     }
-    let range = *rng.pick(&candidates);
+    let range = *pick(rng, &candidates);
     let value = &text[range.0..range.1];
     let tokens: Vec<&str> = value.split_whitespace().collect();
     let new = if tokens.is_empty() || rng.below(8) == 0 {
@@ -192,7 +192,7 @@ fn mutate_number(text: &str, rng: &mut SplitMix) -> Option<String> {
     Some(replace(text, range, &new))
 }
 
-fn swap_numbers(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn swap_numbers(text: &str, rng: &mut Rng) -> Option<String> {
     let mut c: Vec<(usize, usize)> = NUMERIC_ATTRS
         .iter()
         .flat_map(|a| attribute_values(text, a))
@@ -213,50 +213,50 @@ fn swap_numbers(text: &str, rng: &mut SplitMix) -> Option<String> {
     Some(replace(&t, a, &vb))
 }
 
-fn mutate_joint_type(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn mutate_joint_type(text: &str, rng: &mut Rng) -> Option<String> {
     let joints = elements(text, "joint");
     if joints.is_empty() {
         return None;
     }
-    let (s, e) = *rng.pick(&joints);
+    let (s, e) = *pick(rng, &joints);
     let el = &text[s..e];
     let types = attribute_values(el, "type");
     let &(a, b) = types.first()?;
-    let new = *rng.pick::<&str>(JOINT_TYPES);
+    let new = *pick::<&str>(rng, JOINT_TYPES);
     Some(replace(text, (s + a, s + b), new))
 }
 
-fn rewire(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn rewire(text: &str, rng: &mut Rng) -> Option<String> {
     let refs = attribute_values(text, "link");
     if refs.is_empty() {
         return None;
     }
-    let range = *rng.pick(&refs);
+    let range = *pick(rng, &refs);
     let names = link_names(text);
     let new = if names.is_empty() || rng.below(6) == 0 {
         "no_such_link".to_string()
     } else {
-        rng.pick(&names).clone()
+        pick(rng, &names).clone()
     };
     Some(replace(text, range, &new))
 }
 
-fn delete_element(text: &str, rng: &mut SplitMix) -> Option<String> {
-    let tag = rng.pick(ELEMENTS);
+fn delete_element(text: &str, rng: &mut Rng) -> Option<String> {
+    let tag = pick(rng, ELEMENTS);
     let found = elements(text, tag);
     if found.is_empty() {
         return None;
     }
-    Some(replace(text, *rng.pick(&found), ""))
+    Some(replace(text, *pick(rng, &found), ""))
 }
 
-fn duplicate_element(text: &str, rng: &mut SplitMix) -> Option<String> {
-    let tag = *rng.pick(&["link", "joint"]);
+fn duplicate_element(text: &str, rng: &mut Rng) -> Option<String> {
+    let tag = *pick(rng, &["link", "joint"]);
     let found = elements(text, tag);
     if found.is_empty() {
         return None;
     }
-    let (s, e) = *rng.pick(&found);
+    let (s, e) = *pick(rng, &found);
     let mut copy = text[s..e].to_string();
     if rng.below(3) > 0 {
         // Rename the copy (and, for a joint, sometimes give it another child).
@@ -269,24 +269,27 @@ fn duplicate_element(text: &str, rng: &mut SplitMix) -> Option<String> {
     Some(replace(text, (at, at), &copy))
 }
 
-fn add_body(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn add_body(text: &str, rng: &mut Rng) -> Option<String> {
     let end = text.rfind("</robot>")?;
     let names = link_names(text);
     let parent = if names.is_empty() {
         "base".to_string()
     } else {
-        rng.pick(&names).clone()
+        pick(rng, &names).clone()
     };
     let id = rng.below(1000);
-    let axis = *rng.pick(&[
-        "1 0 0",
-        "0 1 0",
-        "0 0 1",
-        "0 0 0",
-        "0.6 0.8 0",
-        "1e-300 0 0",
-    ]);
-    let mass = *rng.pick(&["1", "0", "1e-9", "1e6", "0.1"]);
+    let axis = *pick(
+        rng,
+        &[
+            "1 0 0",
+            "0 1 0",
+            "0 0 1",
+            "0 0 0",
+            "0.6 0.8 0",
+            "1e-300 0 0",
+        ],
+    );
+    let mass = *pick(rng, &["1", "0", "1e-9", "1e6", "0.1"]);
     let inertial = if rng.below(4) == 0 {
         String::new()
     } else {
@@ -294,27 +297,27 @@ fn add_body(text: &str, rng: &mut SplitMix) -> Option<String> {
             "<inertial><origin xyz=\"0 0 {}\" rpy=\"0 0 0\"/><mass value=\"{mass}\"/>\
              <inertia ixx=\"{i}\" ixy=\"0\" ixz=\"0\" iyy=\"{i}\" iyz=\"0\" izz=\"{i}\"/></inertial>",
             number(rng, "0.1"),
-            i = rng.pick(&["0.01", "0", "1e-12", "1"]),
+            i = pick(rng, &["0.01", "0", "1e-12", "1"]),
         )
     };
     let new = format!(
         "<link name=\"fz{id}\">{inertial}</link>\n<joint name=\"fzj{id}\" type=\"{ty}\">\
          <parent link=\"{parent}\"/><child link=\"fz{id}\"/><origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/>\
          <axis xyz=\"{axis}\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
-        ty = rng.pick(JOINT_TYPES),
+        ty = pick(rng, JOINT_TYPES),
     );
     Some(replace(text, (end, end), &new))
 }
 
-fn rename(text: &str, rng: &mut SplitMix) -> Option<String> {
+fn rename(text: &str, rng: &mut Rng) -> Option<String> {
     let found = attribute_values(text, "name");
     if found.is_empty() {
         return None;
     }
-    let range = *rng.pick(&found);
+    let range = *pick(rng, &found);
     let names = link_names(text);
     let new = match rng.below(5) {
-        0 if !names.is_empty() => rng.pick(&names).clone(),
+        0 if !names.is_empty() => pick(rng, &names).clone(),
         1 => String::new(),
         2 => "a&amp;b&lt;c&quot;".to_string(),
         3 => "é ü\u{1F916}".to_string(),
@@ -324,7 +327,7 @@ fn rename(text: &str, rng: &mut SplitMix) -> Option<String> {
 }
 
 /// One structure-aware mutation of URDF text; `None` when the chosen one does not apply.
-pub fn mutate(text: &str, rng: &mut SplitMix) -> Option<String> {
+pub fn mutate(text: &str, rng: &mut Rng) -> Option<String> {
     match rng.below(10) {
         0..=2 => mutate_number(text, rng),
         3 => swap_numbers(text, rng),

@@ -7,32 +7,16 @@ use std::path::{Path, PathBuf};
 
 use rigidtree_trajectory::*;
 
-/// splitmix64: a small deterministic generator, enough for test data.
-struct Rng(u64);
+/// Test data from the project's one SplitMix64 generator (`spatial::random::Rng`).
+use spatial::random::Rng;
 
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Any finite f64, every exponent equally likely (subnormals included).
-    fn any_finite(&mut self) -> f64 {
-        loop {
-            let v = f64::from_bits(self.next_u64());
-            if v.is_finite() {
-                return v;
-            }
+/// Any finite f64, every exponent equally likely (subnormals included).
+fn any_finite(rng: &mut Rng) -> f64 {
+    loop {
+        let v = f64::from_bits(rng.next_u64());
+        if v.is_finite() {
+            return v;
         }
-    }
-
-    /// A value in [-scale, scale) with full mantissa.
-    fn uniform(&mut self, scale: f64) -> f64 {
-        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        (2.0 * unit - 1.0) * scale
     }
 }
 
@@ -119,18 +103,18 @@ fn special_values() -> Vec<f64> {
 
 #[test]
 fn round_trip_in_memory_preserves_bits() {
-    let mut rng = Rng(1);
+    let mut rng = Rng::new(1);
     let columns: Vec<String> = (0..7).map(|i| format!("c{i}")).collect();
     let mut data = special_values();
     // Fill the last row.
     for _ in 0..(columns.len() - data.len() % columns.len()) % columns.len() {
-        data.push(rng.any_finite());
+        data.push(any_finite(&mut rng));
     }
     for _ in 0..(500 * columns.len()) {
-        data.push(rng.any_finite());
+        data.push(any_finite(&mut rng));
     }
     let rows = data.len() / columns.len();
-    let time: Vec<f64> = (0..rows).map(|_| rng.uniform(1e3)).collect();
+    let time: Vec<f64> = (0..rows).map(|_| rng.range(-1e3, 1e3)).collect();
     let trajectory = Trajectory {
         time: Some(time),
         root: None,
@@ -170,11 +154,11 @@ fn round_trip_in_memory_preserves_bits() {
 fn round_trip_through_files_preserves_bits() {
     let dir = temp_dir("files");
     let path = dir.join("traj.csv");
-    let mut rng = Rng(2);
+    let mut rng = Rng::new(2);
     let columns = vec!["q:a".to_owned(), "q:b".to_owned(), "tau:a".to_owned()];
     let data: Vec<f64> = special_values()
         .into_iter()
-        .chain((0..300).map(|_| rng.any_finite()))
+        .chain((0..300).map(|_| any_finite(&mut rng)))
         .collect();
     let data = data[..data.len() / 3 * 3].to_vec();
     let rows = data.len() / 3;
@@ -200,13 +184,15 @@ fn round_trip_through_files_preserves_bits() {
 
 #[test]
 fn round_trip_streaming_writer_and_reader() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let rows = 257;
     let dof = JOINTS.len();
     let time: Vec<f64> = (0..rows).map(|r| r as f64 * 0.001).collect();
-    let q: Vec<f64> = (0..rows * dof).map(|_| rng.any_finite()).collect();
-    let qd: Vec<f64> = (0..rows * dof).map(|_| rng.uniform(10.0)).collect();
-    let qdd: Vec<f64> = (0..rows * dof).map(|_| rng.uniform(1e-300)).collect();
+    let q: Vec<f64> = (0..rows * dof).map(|_| any_finite(&mut rng)).collect();
+    let qd: Vec<f64> = (0..rows * dof).map(|_| rng.range(-10.0, 10.0)).collect();
+    let qdd: Vec<f64> = (0..rows * dof)
+        .map(|_| rng.range(-1e-300, 1e-300))
+        .collect();
     let layout = OutputLayout::new(&JOINTS, &[Q, QD, QDD]).with_time(true);
     assert_eq!(layout.header().join(","), HEADER);
     let mut writer = TrajectoryWriter::new(Vec::new(), "gen.csv", layout).unwrap();
@@ -261,7 +247,7 @@ fn read_column(values: &[String]) -> Result<Vec<f64>> {
 
 #[test]
 fn numbers_parse_exactly_like_the_standard_library() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut texts: Vec<String> = Vec::new();
     let digits = |rng: &mut Rng, n: usize| -> String {
         (0..n)
@@ -269,9 +255,9 @@ fn numbers_parse_exactly_like_the_standard_library() {
             .collect()
     };
     for _ in 0..20_000 {
-        let v = rng.any_finite();
+        let v = any_finite(&mut rng);
         let e = (rng.next_u64() % 12) as i32 - 4;
-        let u = rng.uniform(10f64.powi(e));
+        let u = rng.range(-10f64.powi(e), 10f64.powi(e));
         let p = (rng.next_u64() % 21) as usize;
         texts.push(format!("{v}"));
         texts.push(format!("{v:e}"));
@@ -776,7 +762,7 @@ fn writer_refuses_non_finite_values_and_bad_shapes() {
 /// `decimals`: round q, qd, qdd to that many decimals (as `%.6f`-style exports do); `None`
 /// keeps full precision (17 significant digits, the worst case for parsing).
 fn synthetic_file(path: &Path, joints: &[String], rows: usize, seed: u64, decimals: Option<i32>) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut names: Vec<String> = vec![TIME.to_owned()];
     for q in [Q, QD, QDD] {
         names.extend(joints.iter().map(|j| format!("{q}:{j}")));
@@ -795,11 +781,11 @@ fn synthetic_file(path: &Path, joints: &[String], rows: usize, seed: u64, decima
             row[k] = if name == TIME {
                 r as f64 * 1e-3
             } else if name.starts_with("q:") {
-                rng.uniform(std::f64::consts::PI)
+                rng.range(-std::f64::consts::PI, std::f64::consts::PI)
             } else if name.starts_with("qd:") {
-                rng.uniform(10.0)
+                rng.range(-10.0, 10.0)
             } else {
-                rng.uniform(100.0)
+                rng.range(-100.0, 100.0)
             };
             if let (Some(d), false) = (decimals, name == TIME) {
                 let scale = 10f64.powi(d);
