@@ -285,6 +285,38 @@ impl Model {
         self.bodies.len()
     }
 
+    /// Length of the configuration vector q. Equal to [`Model::nv`] for a fixed base; a floating
+    /// base adds 7 coordinates `[x, y, z, qx, qy, qz, qw]` in front of the joints.
+    #[inline(always)]
+    pub fn nq(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Length of the velocity, acceleration and generalized-force vectors (q̇, q̈, τ). A floating
+    /// base adds 6 entries `[ω; v]` (base frame) in front of the joints.
+    #[inline(always)]
+    pub fn nv(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Whether the root link is a free body (a floating base) rather than fixed to the world.
+    #[inline(always)]
+    pub fn is_floating(&self) -> bool {
+        false
+    }
+
+    /// Index in q of body `i`'s joint coordinate (`i`, plus 7 with a floating base).
+    #[inline(always)]
+    pub fn q_index(&self, i: usize) -> usize {
+        i
+    }
+
+    /// Index in q̇, q̈ and τ of body `i`'s joint (`i`, plus 6 with a floating base).
+    #[inline(always)]
+    pub fn v_index(&self, i: usize) -> usize {
+        i
+    }
+
     /// The moving bodies in model (depth-first) order.
     #[inline]
     pub fn bodies(&self) -> &[Body] {
