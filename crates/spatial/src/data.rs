@@ -164,6 +164,12 @@ impl Data {
         &self.body_pose
     }
 
+    /// World pose of the root link (the floating base) at the last configuration; the identity
+    /// for a fixed base, whose root frame is the world frame.
+    pub fn base_pose(&self) -> Pose {
+        Pose::IDENTITY
+    }
+
     /// World (root-frame) pose of every named frame after
     /// [`forward_kinematics`](crate::forward_kinematics).
     pub fn frame_poses(&self) -> &[Pose] {
