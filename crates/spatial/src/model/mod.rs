@@ -392,6 +392,25 @@ impl Model {
         self.bodies.iter().map(|b| b.joint_name.as_str())
     }
 
+    /// The names of the nq configuration coordinates, model order: the joint names, and with a
+    /// floating base first `<base joint>:x, :y, :z, :qx, :qy, :qz, :qw`. The CSV columns of q are
+    /// `q:<name>`.
+    pub fn configuration_names(&self) -> Vec<String> {
+        self.joint_names().map(String::from).collect()
+    }
+
+    /// The names of the nv velocity coordinates (also those of q̈): the joint names, and with a
+    /// floating base first `<base joint>:wx, :wy, :wz, :vx, :vy, :vz` (base frame).
+    pub fn velocity_names(&self) -> Vec<String> {
+        self.joint_names().map(String::from).collect()
+    }
+
+    /// The names of the nv generalized forces τ: the joint names, and with a floating base first
+    /// `<base joint>:nx, :ny, :nz, :fx, :fy, :fz` (the wrench on the base, base frame).
+    pub fn effort_names(&self) -> Vec<String> {
+        self.joint_names().map(String::from).collect()
+    }
+
     /// Index of the joint with this name.
     pub fn joint_index(&self, joint: &str) -> Option<usize> {
         self.bodies.iter().position(|b| b.joint_name == joint)
