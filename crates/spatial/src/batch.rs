@@ -134,7 +134,9 @@ fn run<F>(
 where
     F: Fn(&mut Data, &[&[f64]], &mut [f64]) -> Result<(), DynamicsError> + Sync,
 {
-    let n = model.dof();
+    // Input 0 is q (nq per sample), the others velocity-space rows (nv).
+    let (nq, n) = (model.nq(), model.nv());
+    let width = |i: usize| if i == 0 { nq } else { n };
     let samples = out.len().checked_div(n_out).unwrap_or(0);
     assert_eq!(
         out.len(),
@@ -144,16 +146,22 @@ where
     for (i, x) in inputs.iter().enumerate() {
         assert_eq!(
             x.len(),
-            samples * n,
-            "input {i} has {} values, expected {samples} × {n}",
-            x.len()
+            samples * width(i),
+            "input {i} has {} values, expected {samples} × {}",
+            x.len(),
+            width(i)
         );
     }
-    let backend = backend.resolve();
+    // The lane kernels are for fixed bases; a floating base goes through the per-call path.
+    let backend = if model.is_floating() {
+        Backend::Scalar
+    } else {
+        backend.resolve()
+    };
     let one = |data: &mut Data, s: usize, out_row: &mut [f64]| -> Result<(), BatchError> {
         let mut rows: [&[f64]; 4] = [&[]; 4];
         for (i, x) in inputs.iter().enumerate() {
-            rows[i] = &x[s * n..(s + 1) * n];
+            rows[i] = &x[s * width(i)..(s + 1) * width(i)];
         }
         f(data, &rows[..inputs.len()], out_row).map_err(|error| BatchError { sample: s, error })
     };

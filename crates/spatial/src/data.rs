@@ -63,23 +63,35 @@ pub struct Data {
     pub(crate) body_pose: Vec<Pose>,
     /// World (root-frame) pose of every named frame (forward kinematics).
     pub(crate) frame_pose: Vec<Pose>,
+    /// The floating base (root link): world pose, spatial velocity, spatial acceleration (in
+    /// the RNEA and ABA including −a_g) and the net force on it (RNEA), base coordinates; the
+    /// identity and zeros for a fixed base.
+    pub(crate) base_pose: Pose,
+    pub(crate) base_v: Motion,
+    pub(crate) base_a: Motion,
+    pub(crate) base_f: Force,
+    /// The base's articulated inertia and bias force (ABA) and composite inertia (CRBA).
+    pub(crate) base_articulated: ArticulatedInertia,
+    pub(crate) base_bias: Force,
+    pub(crate) base_composite: Inertia,
 }
 
 impl Data {
     /// Allocates every buffer for `model`.
     pub fn new(model: &Model) -> Data {
-        let n = model.dof();
+        let n = model.bodies().len();
+        let nv = model.nv();
         Data {
             model: model.identity.0,
             x_up: vec![Transform::IDENTITY; n],
             v: vec![Motion::ZERO; n],
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
-            tau: vec![0.0; n],
-            qdd: vec![0.0; n],
-            mass_matrix: DMatrix::zeros(n, n),
-            ltdl_l: vec![0.0; model.ancestors.len()],
-            ltdl_d: vec![0.0; n],
+            tau: vec![0.0; nv],
+            qdd: vec![0.0; nv],
+            mass_matrix: DMatrix::zeros(nv, nv),
+            ltdl_l: vec![0.0; model.dof_ancestors.len()],
+            ltdl_d: vec![0.0; nv],
             composite: vec![Inertia::ZERO; n],
             crba_pose: vec![Pose::IDENTITY; n],
             world_subspace: vec![Motion::ZERO; n],
@@ -92,6 +104,13 @@ impl Data {
             sin_cos: vec![(0.0, 1.0); n],
             body_pose: vec![Pose::IDENTITY; n],
             frame_pose: vec![Pose::IDENTITY; model.frames().len()],
+            base_pose: Pose::IDENTITY,
+            base_v: Motion::ZERO,
+            base_a: Motion::ZERO,
+            base_f: Force::ZERO,
+            base_articulated: ArticulatedInertia::default(),
+            base_bias: Force::ZERO,
+            base_composite: Inertia::ZERO,
         }
     }
 
@@ -99,8 +118,9 @@ impl Data {
     #[inline(always)]
     pub fn is_for(&self, model: &Model) -> bool {
         self.model == model.identity.0
-            && self.tau.len() == model.dof()
-            && self.ltdl_l.len() == model.ancestors.len()
+            && self.tau.len() == model.nv()
+            && self.v.len() == model.bodies().len()
+            && self.ltdl_l.len() == model.dof_ancestors.len()
             && self.frame_pose.len() == model.frames().len()
     }
 
@@ -113,7 +133,7 @@ impl Data {
         }
     }
 
-    /// Number of degrees of freedom this workspace was made for.
+    /// Number of degrees of freedom (nv) this workspace was made for.
     pub fn dof(&self) -> usize {
         self.tau.len()
     }
@@ -167,7 +187,20 @@ impl Data {
     /// World pose of the root link (the floating base) at the last configuration; the identity
     /// for a fixed base, whose root frame is the world frame.
     pub fn base_pose(&self) -> Pose {
-        Pose::IDENTITY
+        self.base_pose
+    }
+
+    /// The base's spatial velocity `[ω; v]` (base coordinates) of the last RNEA, ABA or kinetic
+    /// energy; zero for a fixed base.
+    pub fn base_velocity(&self) -> Motion {
+        self.base_v
+    }
+
+    /// The base's spatial acceleration (base coordinates) of the last RNEA or ABA, including
+    /// −a_g like the bodies' [`accelerations`](Data::accelerations) (q̈'s first six entries are
+    /// the true acceleration); zero for a fixed base.
+    pub fn base_acceleration(&self) -> Motion {
+        self.base_a
     }
 
     /// World (root-frame) pose of every named frame after

@@ -8,6 +8,8 @@ use crate::model::{
 };
 use alloc::format;
 use alloc::vec::Vec;
+#[allow(unused_imports)] // sqrt, sin_cos without std
+use nalgebra::ComplexField;
 use nalgebra::{Matrix3, Vector3};
 
 /// SplitMix64: a tiny, fast, seedable generator (not for cryptography).
@@ -218,4 +220,35 @@ pub fn humanoid_tree(seed: u64) -> Model {
 /// A random state `(q, q̇, q̈)` with components uniform in [−1, 1).
 pub fn random_state(rng: &mut Rng, dof: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (rng.vec(dof, 1.0), rng.vec(dof, 1.0), rng.vec(dof, 1.0))
+}
+
+/// A random configuration of `model`: joints uniform within their position limits (else in
+/// [−1, 1)), and with a floating base a position in [−1, 1)³ and a uniformly distributed unit
+/// quaternion (Shoemake's method). Length nq.
+pub fn random_configuration(model: &Model, rng: &mut Rng) -> Vec<f64> {
+    let mut q = Vec::with_capacity(model.nq());
+    if model.is_floating() {
+        let p = rng.vector3(1.0);
+        q.extend_from_slice(p.as_slice());
+        let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
+        let tau = 2.0 * core::f64::consts::PI;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let (s2, c2) = (tau * u2).sin_cos();
+        let (s3, c3) = (tau * u3).sin_cos();
+        q.extend_from_slice(&[a * s2, a * c2, b * s3, b * c3]);
+    }
+    for b in model.bodies() {
+        q.push(match b.limits.position {
+            Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => rng.range(lo, hi),
+            _ => rng.range(-1.0, 1.0),
+        });
+    }
+    q
+}
+
+/// A random state `(q, q̇, q̈)` of `model`: [`random_configuration`], and q̇, q̈ with nv
+/// components uniform in [−1, 1).
+pub fn random_model_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q = random_configuration(model, rng);
+    (q, rng.vec(model.nv(), 1.0), rng.vec(model.nv(), 1.0))
 }

@@ -1,21 +1,38 @@
 //! No heap allocation inside the algorithms: a counting global allocator over 1,000 calls each
 //! (and none in a repeated small batch call, which reuses its thread's kept workspace).
+//!
+//! Only the allocations of the measuring thread count: the calls measured here all run on it
+//! (the batches are small enough for the calling thread), and the test harness's own threads
+//! allocate at times of their own (e.g. when it reports), which made a global count flaky.
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+std::thread_local! {
+    /// This thread's allocations (a const-initialised `Cell`: reading it never allocates).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn counted() {
+    // `try_with`: during thread teardown the counter may be gone.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        counted();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        counted();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -27,15 +44,15 @@ use spatial::random::{humanoid_tree, random_state, Rng};
 use spatial::*;
 
 fn count(mut f: impl FnMut()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for _ in 0..1000 {
         f();
     }
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    allocations() - before
 }
 
 #[test]
-fn algorithms_do_not_allocate() {
+fn fixed_base_algorithms_do_not_allocate() {
     let model = humanoid_tree(7);
     let n = model.dof();
     let mut data = Data::new(&model);
@@ -205,6 +222,83 @@ fn algorithms_do_not_allocate() {
         assert_eq!(
             *allocations, 0,
             "{name} allocated {allocations} times in 1,000 calls"
+        );
+    }
+}
+
+#[test]
+fn floating_base_algorithms_do_not_allocate() {
+    let model = humanoid_tree(7).with_floating_base().unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(2);
+    let (q, qd, qdd) = spatial::random::random_model_state(&model, &mut rng);
+    let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
+    let f_ext = vec![Force::new(rng.vector3(1.0), rng.vector3(1.0)); model.bodies().len() + 1];
+    let mut x = qdd.clone();
+    let mut q_next = q.clone();
+    let mut dq = qd.clone();
+    let checks: Vec<(&str, usize)> = vec![
+        (
+            "rnea",
+            count(|| {
+                std::hint::black_box(rnea(&model, &mut data, &q, &qd, &qdd, Some(&f_ext)));
+            }),
+        ),
+        (
+            "crba",
+            count(|| {
+                std::hint::black_box(crba(&model, &mut data, &q));
+            }),
+        ),
+        (
+            "ltdl",
+            count(|| {
+                crba(&model, &mut data, &q);
+                ltdl(&model, &mut data).unwrap();
+                ltdl_solve(&model, &data, &mut x);
+            }),
+        ),
+        (
+            "aba",
+            count(|| {
+                aba(&model, &mut data, &q, &qd, &tau, Some(&f_ext)).unwrap();
+            }),
+        ),
+        (
+            "forward_dynamics_crba",
+            count(|| {
+                forward_dynamics_crba(&model, &mut data, &q, &qd, &tau, None).unwrap();
+            }),
+        ),
+        (
+            "forward_kinematics",
+            count(|| forward_kinematics(&model, &mut data, &q)),
+        ),
+        (
+            "kinetic_energy",
+            count(|| {
+                std::hint::black_box(kinetic_energy(&model, &mut data, &q, &qd));
+            }),
+        ),
+        (
+            "center_of_mass",
+            count(|| {
+                std::hint::black_box(center_of_mass(&model, &mut data, &q));
+            }),
+        ),
+        (
+            "integrate_into",
+            count(|| model.integrate_into(&q, &qd, 0.01, &mut q_next)),
+        ),
+        (
+            "difference_into",
+            count(|| model.difference_into(&q, &q_next, &mut dq)),
+        ),
+    ];
+    for (name, allocations) in &checks {
+        assert_eq!(
+            *allocations, 0,
+            "{name} allocated {allocations} times in 1,000 calls (floating base)"
         );
     }
 }

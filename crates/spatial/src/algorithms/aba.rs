@@ -10,16 +10,24 @@
 //! a₀ = −a_g
 //! for i = 1..n:   a' = X_up,i a_λ(i) + cᵢ,  q̈ᵢ = (uᵢ − Uᵢᵀ a') / Dᵢ,  aᵢ = a' + Sᵢ q̈ᵢ
 //! ```
-use super::{check_len, multiversion, singular, DynamicsError};
+use super::rnea::motion_of;
+use super::{check_f_ext, check_len, check_q, multiversion, singular, split_f_ext, DynamicsError};
 use crate::algebra::{ArticulatedInertia, Force, Motion};
 use crate::data::Data;
 use crate::model::Model;
 use alloc::vec::Vec;
 use nalgebra::Vector3;
 
-/// ABA: joint accelerations for `(q, q̇, τ)` and optional external forces (one per body, body
-/// coordinates). Writes `data.qdd` (and the ABA buffers of `data`) and returns `&data.qdd`.
-/// Fails, naming the joint, when an articulated pivot `Dᵢ` is zero (singular H).
+/// ABA: accelerations q̈ (length nv) for `(q, q̇, τ)` and optional external forces (one per
+/// moving body, body coordinates). Writes `data.qdd` (and the ABA buffers of `data`) and returns
+/// `&data.qdd`. Fails, naming the joint, when an articulated pivot `Dᵢ` is zero (singular H),
+/// or the floating base's articulated inertia is singular.
+///
+/// A floating base is body 0 of the table with `v₀ = [ω; v]` and no joint: its articulated
+/// inertia `I^A_0` and bias `p^A_0` collect the whole tree, then
+/// `a₀ = (I^A_0)⁻¹ (τ_base − p^A_0)` (a 6 × 6 Cholesky solve; a₀ includes −a_g, so the base
+/// entries of q̈ are `a₀ + [0; Rᵀ g]`), and the forward pass starts from it (Featherstone
+/// 2008, §9.2, Table 9.6).
 pub fn aba<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -29,26 +37,76 @@ pub fn aba<'d>(
     f_ext: Option<&[Force]>,
 ) -> Result<&'d [f64], DynamicsError> {
     data.check(model, "aba");
-    check_len(model, "q", q.len());
+    check_q(model, q);
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
-    if let Some(f) = f_ext {
-        check_len(model, "f_ext", f.len());
+    check_f_ext(model, f_ext);
+    if !model.is_floating() {
+        let a0 = Motion::new(Vector3::zeros(), -model.gravity);
+        aba_joints(model, data, q, qd, tau, f_ext, AbaRoot::Fixed(a0))?;
+        return Ok(&data.qdd);
     }
-    aba_dispatch(model, data, q, qd, tau, f_ext)?;
+    let pose = model.base_pose(q);
+    let (fe0, fe) = split_f_ext(model, f_ext);
+    let v0 = motion_of(&qd[..6]);
+    let inertia = &model.root_inertia;
+    let base = BaseInput {
+        v: v0,
+        tau: Force::new(
+            Vector3::new(tau[0], tau[1], tau[2]),
+            Vector3::new(tau[3], tau[4], tau[5]),
+        ),
+        bias: v0.cross_force(&inertia.mul_motion(&v0)) - fe0,
+        gravity: pose.rotation.tr_mul(&model.gravity),
+    };
+    data.base_pose = pose;
+    aba_joints(
+        model,
+        data,
+        &q[7..],
+        &qd[6..],
+        &tau[6..],
+        fe,
+        AbaRoot::Floating(&base),
+    )?;
     Ok(&data.qdd)
 }
 
+/// What the ABA's passes need of a floating base: its velocity, its generalized force
+/// `τ_base` (as a wrench), its own bias force and gravity in base coordinates.
+pub(crate) struct BaseInput {
+    v: Motion,
+    tau: Force,
+    bias: Force,
+    gravity: Vector3<f64>,
+}
+
+/// The root of the ABA's tree: fixed, with the acceleration `−a_g`, or a floating base.
+pub(crate) enum AbaRoot<'b> {
+    Fixed(Motion),
+    Floating(&'b BaseInput),
+}
+
 multiversion! {
-    fn aba_dispatch(
+    /// The ABA's passes over the joints (`q`, `qd`, `tau` of the joints, length n; q̈ written
+    /// from index `model.base_nv()`). For a fixed base the root's acceleration is
+    /// `−a_g`; with a floating base it is solved for from the base's articulated inertia.
+    fn aba_joints(
         model: &Model,
         data: &mut Data,
         q: &[f64],
         qd: &[f64],
         tau: &[f64],
         f_ext: Option<&[Force]>,
+        root: AbaRoot,
     ) -> Result<(), DynamicsError> {
-        let n = model.dof();
+        let (base, a0) = match root {
+            AbaRoot::Fixed(a0) => (None, a0),
+            AbaRoot::Floating(b) => (Some(b), Motion::ZERO),
+        };
+        let n = model.bodies.len();
+        let nv0 = model.base_nv();
+        assert!(q.len() == n && qd.len() == n && tau.len() == n && data.qdd.len() == n + nv0);
         super::update_sin_cos(data, q);
         for (i, body) in model.bodies.iter().enumerate() {
             let joint = &body.joint;
@@ -56,12 +114,16 @@ multiversion! {
             let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
             data.x_up[i] = x;
             let vj = joint.motion(qd[i]);
-            let (v, c) = match model.parent(i) {
-                Some(p) => {
+            let (v, c) = match (model.parent(i), base) {
+                (Some(p), _) => {
                     let v = x.apply_motion(&data.v[p]) + vj;
                     (v, joint.cross_motion(&v, qd[i]))
                 }
-                None => (vj, Motion::ZERO),
+                (None, Some(b)) => {
+                    let v = x.apply_motion(&b.v) + vj;
+                    (v, joint.cross_motion(&v, qd[i]))
+                }
+                (None, None) => (vj, Motion::ZERO),
             };
             let inertia = &body.inertia;
             let mut pa = v.cross_force(&inertia.mul_motion(&v));
@@ -72,6 +134,10 @@ multiversion! {
             data.bias_acceleration[i] = c;
             data.articulated[i] = ArticulatedInertia::from(inertia);
             data.bias_force[i] = pa;
+        }
+        if let Some(b) = base {
+            data.base_articulated = ArticulatedInertia::from(&model.root_inertia);
+            data.base_bias = b.bias;
         }
         for i in (0..n).rev() {
             let joint = &model.bodies[i].joint;
@@ -86,7 +152,8 @@ multiversion! {
             data.u_force[i] = u_force;
             data.d[i] = d;
             data.u[i] = u;
-            if let Some(p) = model.parent(i) {
+            let parent = model.parent(i);
+            if parent.is_some() || base.is_some() {
                 let inv_d = 1.0 / d;
                 let mut ia = *ia;
                 ia.sub_outer(&u_force, inv_d);
@@ -95,12 +162,41 @@ multiversion! {
                     + u_force * (u * inv_d);
                 let x = &data.x_up[i];
                 let ia_parent = ia.transform_to_parent(x);
-                data.articulated[p].add_assign(&ia_parent);
                 let pa_parent = x.transpose_apply_force(&pa);
-                data.bias_force[p] += pa_parent;
+                match parent {
+                    Some(p) => {
+                        data.articulated[p].add_assign(&ia_parent);
+                        data.bias_force[p] += pa_parent;
+                    }
+                    None => {
+                        data.base_articulated.add_assign(&ia_parent);
+                        data.base_bias += pa_parent;
+                    }
+                }
             }
         }
-        let a0 = Motion::new(Vector3::zeros(), -model.gravity);
+        let a0 = match base {
+            None => a0,
+            Some(b) => {
+                let rhs = (b.tau - data.base_bias).to_vector();
+                let a = data
+                    .base_articulated
+                    .to_matrix()
+                    .cholesky()
+                    .map(|ch| ch.solve(&rhs))
+                    .filter(|a| a.iter().all(|x| x.is_finite()))
+                    .ok_or_else(|| DynamicsError::SingularInertia {
+                        joint: model.floating.clone().unwrap_or_default(),
+                    })?;
+                let a = Motion::from_vector(&a);
+                let qdd0 = a + Motion::new(Vector3::zeros(), b.gravity);
+                data.qdd[..3].copy_from_slice(qdd0.angular.as_slice());
+                data.qdd[3..6].copy_from_slice(qdd0.linear.as_slice());
+                data.base_v = b.v;
+                data.base_a = a;
+                a
+            }
+        };
         for i in 0..n {
             let joint = &model.bodies[i].joint;
             let ap = match model.parent(i) {
@@ -109,7 +205,7 @@ multiversion! {
             };
             let a = data.x_up[i].apply_motion(&ap) + data.bias_acceleration[i];
             let qdd = (data.u[i] - data.u_force[i].dot(&a)) / data.d[i];
-            data.qdd[i] = qdd;
+            data.qdd[nv0 + i] = qdd;
             data.a[i] = a + joint.motion(qdd);
         }
         Ok(())

@@ -15,8 +15,14 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Vector3<f64>
 /// The centre of mass from the poses already in `data.body_pose`.
 pub fn center_of_mass_from_poses(model: &Model, data: &Data) -> Vector3<f64> {
     data.check(model, "center_of_mass_from_poses");
-    let mut moment = model.root_inertia.first_moment;
-    let mut mass = model.root_inertia.mass;
+    let base = &data.base_pose;
+    let root = &model.root_inertia;
+    let mut moment = if model.is_floating() {
+        base.rotation * root.first_moment + base.translation * root.mass
+    } else {
+        root.first_moment
+    };
+    let mut mass = root.mass;
     for (b, pose) in model.bodies.iter().zip(&data.body_pose) {
         moment += pose.rotation * b.inertia.first_moment + pose.translation * b.inertia.mass;
         mass += b.inertia.mass;

@@ -19,18 +19,25 @@
 //!
 //! Entries `H_ij` with neither of i, j an ancestor of the other are zero (branch-induced
 //! sparsity) and are never written.
-use super::{check_len, multiversion, update_sin_cos};
+use super::{check_q, multiversion, update_sin_cos};
 use crate::algebra::{Force, Inertia, Motion, Pose};
 use crate::data::Data;
 use crate::model::{AxisCase, CanonicalBody, Model};
 use nalgebra::{DMatrix, Vector3};
 
 /// CRBA: the joint-space inertia matrix `H(q)` into `data.mass_matrix` (full symmetric).
+///
+/// With a floating base H is nv × nv with the blocks `[[I^c_0, Fᵀ], [F, H_joints]]`: `I^c_0` the
+/// composite inertia of the whole robot in the base frame (the 6 × 6 base block), column i of
+/// the coupling `Fᵀ` the force `I^c_i S_i` of joint i in base coordinates, and `H_joints` the
+/// fixed-base matrix (it does not depend on the base).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     data.check(model, "crba");
-    check_len(model, "q", q.len());
-    update_sin_cos(data, q);
-    crba_with_sin_cos(model, data, q);
+    check_q(model, q);
+    data.base_pose = model.base_pose(q);
+    let qj = &q[model.base_nq()..];
+    update_sin_cos(data, qj);
+    crba_with_sin_cos(model, data, qj);
     &data.mass_matrix
 }
 
@@ -238,69 +245,114 @@ macro_rules! by_case {
 }
 
 multiversion! {
-    /// CRBA at `q` with `data.sin_cos` already computed for it.
+    /// CRBA at the joint coordinates `q` (length n) with `data.sin_cos` already computed for
+    /// them.
     pub(crate) fn crba_with_sin_cos(model: &Model, data: &mut Data, q: &[f64]) {
-        let n = model.dof();
-        assert!(
-            data.composite.len() == n
-                && data.sin_cos.len() == n
-                && data.crba_pose.len() == n
-                && data.world_subspace.len() == n
-                && data.mass_matrix.len() == n * n
-                && model.parents.len() == n
-                && model.ancestor_offset.len() == n + 1
-                && model.canonical.len() == n
-        );
-        const NONE: usize = crate::model::NO_PARENT;
-        assert!(q.len() == n);
-        // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
-        // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
-        unsafe {
-            // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
-            // joint subspaces in world coordinates.
-            for i in 0..n {
-                let b = model.canonical.get_unchecked(i);
-                let (s, c) = *data.sin_cos.get_unchecked(i);
-                let parent = match *model.parents.get_unchecked(i) {
-                    NONE => &Pose::IDENTITY,
-                    p => data.crba_pose.get_unchecked(p),
-                };
-                let (pose, subspace) = by_case!(
-                    b.case,
-                    outward(parent, b, s, c),
-                    outward_general(parent, b, *q.get_unchecked(i), s, c)
-                );
-                *data.world_subspace.get_unchecked_mut(i) = subspace;
-                *data.crba_pose.get_unchecked_mut(i) = pose;
-                *data.composite.get_unchecked_mut(i) = b.inertia;
+        if model.is_floating() {
+            crba_impl::<true>(model, data, q)
+        } else {
+            crba_impl::<false>(model, data, q)
+        }
+    }
+}
+
+/// The CRBA's passes; `FLOATING` adds the base block and the coupling columns (offset 6).
+#[inline(always)]
+fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
+    let n = model.bodies.len();
+    let o = if FLOATING { 6 } else { 0 };
+    let nv = n + o;
+    assert!(
+        data.composite.len() == n
+            && data.sin_cos.len() == n
+            && data.crba_pose.len() == n
+            && data.world_subspace.len() == n
+            && data.mass_matrix.len() == nv * nv
+            && model.parents.len() == n
+            && model.ancestor_offset.len() == n + 1
+            && model.canonical.len() == n
+    );
+    const NONE: usize = crate::model::NO_PARENT;
+    assert!(q.len() == n);
+    // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
+    // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
+    unsafe {
+        // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
+        // joint subspaces in world coordinates.
+        for i in 0..n {
+            let b = model.canonical.get_unchecked(i);
+            let (s, c) = *data.sin_cos.get_unchecked(i);
+            let parent = match *model.parents.get_unchecked(i) {
+                NONE => &Pose::IDENTITY,
+                p => data.crba_pose.get_unchecked(p),
+            };
+            let (pose, subspace) = by_case!(
+                b.case,
+                outward(parent, b, s, c),
+                outward_general(parent, b, *q.get_unchecked(i), s, c)
+            );
+            *data.world_subspace.get_unchecked_mut(i) = subspace;
+            *data.crba_pose.get_unchecked_mut(i) = pose;
+            *data.composite.get_unchecked_mut(i) = b.inertia;
+        }
+        // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
+        // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
+        // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
+        let h = data.mass_matrix.as_mut_slice(); // column-major nv × nv: (r, c) at c·nv + r
+        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
+        let composite = data.composite.as_mut_ptr();
+        data.base_composite = model.root_inertia;
+        let base: *mut Inertia = if FLOATING {
+            &mut data.base_composite
+        } else {
+            core::ptr::null_mut()
+        };
+        for i in (0..n).rev() {
+            let b = model.canonical.get_unchecked(i);
+            let (s, c) = *data.sin_cos.get_unchecked(i);
+            let parent = match *model.parents.get_unchecked(i) {
+                NONE => base,
+                p => composite.add(p),
+            };
+            // A reference, not a copy: the only write goes to the parent's entry (p < i).
+            let ic = &*composite.add(i);
+            let pose = data.crba_pose.get_unchecked(i);
+            let f = by_case!(
+                b.case,
+                inward(pose, ic, b, s, c, parent),
+                inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
+            );
+            let (r, ci) = (o + i, (o + i) * nv);
+            *h.get_unchecked_mut(ci + r) = data.world_subspace.get_unchecked(i).dot(&f);
+            for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
+                let j = o + *anc.get_unchecked(u);
+                let v = data.world_subspace.get_unchecked(j - o).dot(&f);
+                *h.get_unchecked_mut(j * nv + r) = v;
+                *h.get_unchecked_mut(ci + j) = v;
             }
-            // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
-            // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
-            // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
-            let h = data.mass_matrix.as_mut_slice(); // column-major n × n: (r, c) at c·n + r
-            let (anc, off) = (&model.ancestors, &model.ancestor_offset);
-            let composite = data.composite.as_mut_ptr();
-            for i in (0..n).rev() {
-                let b = model.canonical.get_unchecked(i);
-                let (s, c) = *data.sin_cos.get_unchecked(i);
-                let parent = match *model.parents.get_unchecked(i) {
-                    NONE => core::ptr::null_mut(),
-                    p => composite.add(p),
-                };
-                // A reference, not a copy: the only write goes to the parent's entry (p < i).
-                let ic = &*composite.add(i);
-                let pose = data.crba_pose.get_unchecked(i);
-                let f = by_case!(
-                    b.case,
-                    inward(pose, ic, b, s, c, parent),
-                    inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
-                );
-                *h.get_unchecked_mut(i * n + i) = data.world_subspace.get_unchecked(i).dot(&f);
-                for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
-                    let j = *anc.get_unchecked(u);
-                    let v = data.world_subspace.get_unchecked(j).dot(&f);
-                    *h.get_unchecked_mut(j * n + i) = v;
-                    *h.get_unchecked_mut(i * n + j) = v;
+            if FLOATING {
+                // The base's unit motions are the root frame's axes: H_{base, i} = F.
+                let column = [
+                    f.angular.x,
+                    f.angular.y,
+                    f.angular.z,
+                    f.linear.x,
+                    f.linear.y,
+                    f.linear.z,
+                ];
+                for (k, &v) in column.iter().enumerate() {
+                    *h.get_unchecked_mut(k * nv + r) = v;
+                    *h.get_unchecked_mut(ci + k) = v;
+                }
+            }
+        }
+        if FLOATING {
+            let block = data.base_composite.to_matrix();
+            // The upper triangle, mirrored: H stays exactly symmetric.
+            for c in 0..6 {
+                for r in 0..=c {
+                    *h.get_unchecked_mut(c * nv + r) = block[(r, c)];
+                    *h.get_unchecked_mut(r * nv + c) = block[(r, c)];
                 }
             }
         }

@@ -4,10 +4,10 @@
 //! `H = Lᵀ D L` with L unit lower triangular and D diagonal. Because bodies are numbered so that
 //! `λ(i) < i`, L has exactly the sparsity of H below the diagonal: row k is non-zero only at the
 //! ancestors of k. The factorisation works only on those entries, in O(Σ depth²) time, and
-//! the solves in O(Σ depth).
-use super::{
-    check_len, crba::crba_with_sin_cos, multiversion, rnea::rnea_general, singular, DynamicsError,
-};
+//! the solves in O(Σ depth). A floating base's six coordinates come first, as a chain that every
+//! joint descends from (`Model::dof_ancestors`): its 6 × 6 block is dense and factorised last,
+//! the joints keep their sparsity, each row gaining the six base entries.
+use super::{check_len, crba::crba_with_sin_cos, multiversion, rnea::rnea_general, DynamicsError};
 use crate::algebra::Force;
 use crate::data::Data;
 use crate::model::Model;
@@ -28,9 +28,9 @@ pub fn ltdl(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
 
 multiversion! {
     fn ltdl_dispatch(model: &Model, data: &mut Data) -> Result<(), DynamicsError> {
-        let n = model.dof();
+        let n = model.nv();
         let h = data.mass_matrix.as_slice(); // column-major: (r, c) at c·n + r
-        let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+        let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
         let (l, d) = (&mut data.ltdl_l[..], &mut data.ltdl_d[..]);
         assert!(h.len() == n * n && off.len() == n + 1 && d.len() == n);
         assert!(l.len() == anc.len() && off[n] == anc.len());
@@ -47,8 +47,10 @@ multiversion! {
             for k in (0..n).rev() {
                 let dk = *d.get_unchecked(k);
                 // A NaN pivot fails too.
-                if dk.is_nan() || dk <= model.pivot_tolerance(k) {
-                    return Err(singular(model, k));
+                if dk.is_nan() || dk <= model.dof_pivot_tolerance(k) {
+                    return Err(DynamicsError::SingularInertia {
+                        joint: model.velocity_name(k),
+                    });
                 }
                 let inv_d = 1.0 / dk;
                 let start = *off.get_unchecked(k);
@@ -85,8 +87,8 @@ pub fn ltdl_solve(model: &Model, data: &Data, x: &mut [f64]) {
 
 multiversion! {
     fn ltdl_solve_dispatch(model: &Model, data: &Data, x: &mut [f64]) {
-        let n = model.dof();
-        let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+        let n = model.nv();
+        let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
         let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
         assert!(x.len() == n && off.len() == n + 1 && d.len() == n);
         assert!(l.len() == anc.len() && off[n] == anc.len());
@@ -119,11 +121,11 @@ multiversion! {
 /// tests).
 pub fn ltdl_factors(model: &Model, data: &Data) -> (DMatrix<f64>, DVector<f64>) {
     data.check(model, "ltdl_factors");
-    let n = model.dof();
+    let n = model.nv();
     let mut l = DMatrix::identity(n, n);
     for k in 0..n {
-        for u in model.ancestor_offset[k]..model.ancestor_offset[k + 1] {
-            l[(k, model.ancestors[u])] = data.ltdl_l[u];
+        for u in model.dof_ancestor_offset[k]..model.dof_ancestor_offset[k + 1] {
+            l[(k, model.dof_ancestors[u])] = data.ltdl_l[u];
         }
     }
     (l, DVector::from_column_slice(&data.ltdl_d))
@@ -146,7 +148,7 @@ pub fn forward_dynamics_crba<'d>(
     for ((x, t), c) in data.qdd.iter_mut().zip(tau).zip(&data.tau) {
         *x = t - c;
     }
-    crba_with_sin_cos(model, data, q);
+    crba_with_sin_cos(model, data, &q[model.base_nq()..]);
     ltdl(model, data)?;
     let mut qdd = core::mem::take(&mut data.qdd);
     ltdl_solve(model, data, &mut qdd);

@@ -1,10 +1,12 @@
 //! The dynamics algorithms, one file each, as free functions `algo(&Model, &mut Data, …)`.
 //!
-//! Every in-place function writes into [`Data`] and allocates nothing; slices
-//! `q`, `qd`, `qdd`, `tau` have length `model.dof()` in model joint order (checked: a wrong length
-//! panics, as an indexing error would). External forces `f_ext`, when given, are one spatial
-//! force per body, **expressed in that body's frame** (moment about the body frame origin), and
-//! act on the body. A [`Data`] must be one made for the model (checked: another model's
+//! Every in-place function writes into [`Data`] and allocates nothing; `q` has length
+//! `model.nq()` and `qd`, `qdd`, `tau` length `model.nv()`, in model order (the floating base's
+//! coordinates first, see [`crate::model::configuration`]; checked: a wrong length or a base
+//! quaternion that is not of unit norm panics, as an indexing error would — check user input
+//! with [`Model::check_configuration`] first). External forces `f_ext`, when given, are one
+//! spatial force per moving body (the floating base first, then the bodies in model order),
+//! **expressed in that body's frame** (moment about the body frame origin), and act on it. A [`Data`] must be one made for the model (checked: another model's
 //! panics, naming the algorithm).
 pub mod aba;
 pub mod center_of_mass;
@@ -60,23 +62,74 @@ pub(crate) fn singular(model: &Model, i: usize) -> DynamicsError {
     }
 }
 
+/// Panics unless a velocity-space vector (q̇, q̈, τ, …) has length nv.
 #[inline(always)]
 #[track_caller]
 pub(crate) fn check_len(model: &Model, what: &str, len: usize) {
     assert!(
-        len == model.dof(),
-        "{what} has length {len}, the model has {} DoF",
-        model.dof()
+        len == model.nv(),
+        "{what} has length {len}, the model has nv = {} velocity coordinates",
+        model.nv()
     );
 }
 
+/// Panics unless a configuration has length nq.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn check_q(model: &Model, q: &[f64]) {
+    assert!(
+        q.len() == model.nq(),
+        "q has length {}, the model has nq = {} configuration coordinates",
+        q.len(),
+        model.nq()
+    );
+}
+
+/// Panics unless `f_ext` has one force per moving body: the bodies, and the base first when it
+/// floats.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn check_f_ext(model: &Model, f_ext: Option<&[crate::algebra::Force]>) {
+    if let Some(f) = f_ext {
+        let want = model.bodies.len() + usize::from(model.is_floating());
+        assert!(
+            f.len() == want,
+            "f_ext has length {}, the model has {want} moving bodies{}",
+            f.len(),
+            if model.is_floating() {
+                " (the floating base first)"
+            } else {
+                ""
+            }
+        );
+    }
+}
+
+/// Splits `f_ext` into the base's force (zero for a fixed base) and the bodies'.
+#[inline(always)]
+pub(crate) fn split_f_ext<'f>(
+    model: &Model,
+    f_ext: Option<&'f [crate::algebra::Force]>,
+) -> (crate::algebra::Force, Option<&'f [crate::algebra::Force]>) {
+    match f_ext {
+        Some(f) if model.is_floating() => (f[0], Some(&f[1..])),
+        f => (crate::algebra::Force::ZERO, f),
+    }
+}
+
+/// Sets `data.base_pose` for `q` (checked) and fills `data.x_up` for the joint coordinates.
+pub(crate) fn update_transforms(model: &Model, data: &mut Data, q: &[f64]) {
+    data.base_pose = model.base_pose(q);
+    update_joint_transforms(model, data, &q[model.base_nq()..]);
+}
+
 multiversion! {
-    /// Fills `data.x_up` for configuration `q`.
-    pub(crate) fn update_transforms(model: &Model, data: &mut Data, q: &[f64]) {
-        update_sin_cos(data, q);
+    /// Fills `data.x_up` for the joint coordinates `qj` (length n).
+    fn update_joint_transforms(model: &Model, data: &mut Data, qj: &[f64]) {
+        update_sin_cos(data, qj);
         for (i, b) in model.bodies.iter().enumerate() {
             let (s, c) = data.sin_cos[i];
-            data.x_up[i] = b.joint.transform_sin_cos(q[i], s, c, &b.placement);
+            data.x_up[i] = b.joint.transform_sin_cos(qj[i], s, c, &b.placement);
         }
     }
 }

@@ -11,7 +11,10 @@
 //! for i = n..1:   τᵢ = Sᵢᵀ fᵢ,   f_λ(i) += X_up,iᵀ fᵢ
 //! ```
 //! Gravity enters as the fictitious base acceleration `a₀ = [0; −g]` (g in root coordinates).
-use super::{check_len, multiversion};
+//! A floating base is body 0 of this table (see [`rnea_general`]): τ then has nv = 6 + n entries,
+//! the first six the wrench `[n; f]` the base needs (base frame; zero for a motion that the
+//! free robot makes by itself).
+use super::{check_f_ext, check_len, check_q, multiversion, split_f_ext};
 use crate::algebra::{Force, Motion};
 use crate::data::Data;
 use crate::model::Model;
@@ -62,36 +65,116 @@ pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Ve
     rnea(model, &mut data, q, qd, qdd, None).to_vec()
 }
 
+/// The RNEA with `None` meaning a zero vector, and gravity switchable (off gives `H q̈ + c`).
+/// The caller has checked that `data` is for `model`. `q` has length nq, `qd`, `qdd` nv.
+///
+/// With a floating base the base is body 0 of the table with `v₀ = [ω; v]` (q̇'s first six
+/// entries) and `a₀ = q̈_base − a_g` in base coordinates (`a_g = Rᵀ g`); its row of the
+/// backward pass, `f₀ = I₀ a₀ + v₀ ×* I₀ v₀ − f_ext,0 + Σ_{λ(i)=0} X_up,iᵀ fᵢ`, is τ's first six
+/// entries: the wrench the base needs.
+pub(crate) fn rnea_general(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+    gravity: bool,
+) {
+    check_q(model, q);
+    check_f_ext(model, f_ext);
+    let (nq0, nv0) = (model.base_nq(), model.base_nv());
+    assert!(qd.is_none_or(|v| v.len() == model.nv()) && qdd.is_none_or(|v| v.len() == model.nv()));
+    let g = if gravity {
+        model.gravity
+    } else {
+        Vector3::zeros()
+    };
+    if !model.is_floating() {
+        let a0 = Motion::new(Vector3::zeros(), -g);
+        let root = RootMotion {
+            v: Motion::ZERO,
+            a: a0,
+            moving: false,
+        };
+        rnea_joints(model, data, q, qd, qdd, f_ext, &root);
+        return;
+    }
+    let pose = model.base_pose(q);
+    let (fe0, fe) = split_f_ext(model, f_ext);
+    let motion = |x: Option<&[f64]>| x.map_or(Motion::ZERO, |x| motion_of(&x[..6]));
+    let v0 = motion(qd);
+    let a0 = motion(qdd) + Motion::new(Vector3::zeros(), -pose.rotation.tr_mul(&g));
+    data.base_pose = pose;
+    rnea_joints(
+        model,
+        data,
+        &q[nq0..],
+        qd.map(|x| &x[nv0..]),
+        qdd.map(|x| &x[nv0..]),
+        fe,
+        &RootMotion {
+            v: v0,
+            a: a0,
+            moving: true,
+        },
+    );
+    let inertia = &model.root_inertia;
+    let mut f0 = inertia.mul_motion(&a0) + v0.cross_force(&inertia.mul_motion(&v0)) - fe0;
+    for i in 0..model.bodies.len() {
+        if model.parents[i] == crate::model::NO_PARENT {
+            f0 += data.x_up[i].transpose_apply_force(&data.f[i]);
+        }
+    }
+    data.base_v = v0;
+    data.base_a = a0;
+    data.base_f = f0;
+    data.tau[..3].copy_from_slice(f0.angular.as_slice());
+    data.tau[3..6].copy_from_slice(f0.linear.as_slice());
+}
+
+/// The spatial vector `[x₀ x₁ x₂; x₃ x₄ x₅]`.
+#[inline(always)]
+pub(crate) fn motion_of(x: &[f64]) -> Motion {
+    Motion::new(
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+    )
+}
+
+/// The motion the children of the root see: velocity `v` (zero and left out unless `moving`)
+/// and acceleration `a` (including −a_g), root coordinates.
+pub(crate) struct RootMotion {
+    v: Motion,
+    a: Motion,
+    moving: bool,
+}
+
 multiversion! {
-    /// The RNEA with `None` meaning a zero vector, and gravity switchable (off gives `H q̈ + c`).
-    /// The caller has checked that `data` is for `model`.
-    pub(crate) fn rnea_general(
+    /// The RNEA's passes over the joints (`qj` length n; `qd`, `qdd`, and τ written from index
+    /// `model.base_nv()`): the children of the root see the root motion; with `root.moving`
+    /// false its velocity is zero and left out (the fixed-base table, bit for bit).
+    fn rnea_joints(
         model: &Model,
         data: &mut Data,
         q: &[f64],
         qd: Option<&[f64]>,
         qdd: Option<&[f64]>,
         f_ext: Option<&[Force]>,
-        gravity: bool,
+        root: &RootMotion,
     ) {
-        check_len(model, "q", q.len());
-        if let Some(f) = f_ext {
-            check_len(model, "f_ext", f.len());
-        }
-        let a0 = if gravity {
-            Motion::new(Vector3::zeros(), -model.gravity)
-        } else {
-            Motion::ZERO
-        };
-        let n = model.dof();
+        let n = model.bodies.len();
+        let nv0 = model.base_nv();
         assert!(
-            data.v.len() == n
+            q.len() == n
+                && data.v.len() == n
                 && data.a.len() == n
                 && data.f.len() == n
                 && data.x_up.len() == n
-                && data.tau.len() == n
+                && data.tau.len() == n + nv0
         );
         assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
+        assert!(f_ext.is_none_or(|f| f.len() == n));
         super::update_sin_cos(data, q);
         for (i, body) in model.bodies.iter().enumerate() {
             let joint = &body.joint;
@@ -108,11 +191,16 @@ multiversion! {
                 let v = x.apply_motion(vp) + joint.motion(qd_i);
                 let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
                 (v, a)
+            } else if root.moving {
+                let v = x.apply_motion(&root.v) + joint.motion(qd_i);
+                let a =
+                    x.apply_motion(&root.a) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
+                (v, a)
             } else {
                 // v_λ = 0, so v × S q̇ = 0.
                 (
                     joint.motion(qd_i),
-                    x.apply_motion(&a0) + joint.motion(qdd_i),
+                    x.apply_motion(&root.a) + joint.motion(qdd_i),
                 )
             };
             let inertia = &body.inertia;
@@ -127,10 +215,10 @@ multiversion! {
             }
         }
         for (i, body) in model.bodies.iter().enumerate().rev() {
-            // SAFETY: as above.
+            // SAFETY: as above; τ has n + nv0 entries.
             unsafe {
                 let f = *data.f.get_unchecked(i);
-                *data.tau.get_unchecked_mut(i) = body.joint.project(&f);
+                *data.tau.get_unchecked_mut(nv0 + i) = body.joint.project(&f);
                 let p = *model.parents.get_unchecked(i);
                 if p != crate::model::NO_PARENT {
                     let fp = data.x_up.get_unchecked(i).transpose_apply_force(&f);

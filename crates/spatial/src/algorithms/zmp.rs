@@ -35,15 +35,22 @@ impl fmt::Display for NoNormalForce {
 impl std::error::Error for NoNormalForce {}
 
 /// The support wrench `W = [N; F]` on the root (root coordinates, moment about the root
-/// origin) for the motion `(q, q̇, q̈)`; runs the RNEA.
+/// origin) for the motion `(q, q̇, q̈)`; runs the RNEA. With a floating base: the wrench the
+/// motion needs on the base (τ's first six entries) in world coordinates about the world origin
+/// — what the contacts must supply in total.
 pub fn support_wrench(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> Force {
     data.check(model, "support_wrench");
     super::check_len(model, "qd", qd.len());
     super::check_len(model, "qdd", qdd.len());
     rnea_general(model, data, q, Some(qd), Some(qdd), None, true);
+    if model.is_floating() {
+        let (r, p) = (&data.base_pose.rotation, &data.base_pose.translation);
+        let f = r * data.base_f.linear;
+        return Force::new(r * data.base_f.angular + p.cross(&f), f);
+    }
     let a0 = Motion::new(Vector3::zeros(), -model.gravity);
     let mut w = model.root_inertia.mul_motion(&a0);
-    for i in 0..model.dof() {
+    for i in 0..model.bodies.len() {
         if model.parent(i).is_none() {
             w += data.x_up[i].transpose_apply_force(&data.f[i]);
         }

@@ -237,6 +237,7 @@ impl ModelBuilder {
             bodies,
             frames,
             gravity: self.gravity,
+            floating: None,
             parents: Vec::new(),
             subtree_end: Vec::new(),
             depth: Vec::new(),
@@ -244,6 +245,9 @@ impl ModelBuilder {
             ancestor_offset: Vec::new(),
             canonical: Vec::new(),
             pivot_scale: Vec::new(),
+            dof_ancestors: Vec::new(),
+            dof_ancestor_offset: Vec::new(),
+            dof_pivot_scale: Vec::new(),
             identity: super::Identity(usize::MAX), // set by `finish`
         }
         .finish())

@@ -9,7 +9,7 @@ use alloc::vec::Vec;
 /// The model with each named joint locked at the given position (rad or m). The locked joints'
 /// links remain as named frames. Fails on an unknown or repeated joint name or a non-finite value.
 pub fn lock(model: &Model, joints: &[(String, f64)]) -> Result<Model, ModelError> {
-    let n = model.dof();
+    let n = model.bodies.len();
     let mut locked: Vec<Option<f64>> = vec![None; n];
     for (name, value) in joints {
         let i = model
@@ -107,5 +107,10 @@ pub fn lock(model: &Model, joints: &[(String, f64)]) -> Result<Model, ModelError
             placement,
         });
     }
-    builder.build()
+    let locked = builder.build()?;
+    // The floating base (the root's free-flyer) is not a lockable joint and stays.
+    match &model.floating {
+        Some(joint) => locked.with_floating_base_named(joint),
+        None => Ok(locked),
+    }
 }

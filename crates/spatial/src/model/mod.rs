@@ -4,8 +4,11 @@
 //! of body `i` is the contiguous range `i..subtree_end(i)`. Every body carries exactly one degree
 //! of freedom (links welded by fixed joints are merged into the body they hang from and kept as
 //! named [`Frame`]s), so body index = DoF index = the joint order of `q`, `q̇`, `q̈` and `τ`.
-//! The root link is fixed to the world; its frame is the world frame.
+//! The root link is fixed to the world (its frame is the world frame), or, with a floating base
+//! ([`Model::with_floating_base`]), a free body: a 6-DoF free-flyer joint between the world and
+//! the root link comes first in the generalized coordinates (see [`configuration`]).
 mod builder;
+pub mod configuration;
 #[cfg(feature = "std")]
 pub mod export;
 mod joint;
@@ -95,6 +98,9 @@ pub struct Model {
     pub(crate) bodies: Vec<Body>,
     pub(crate) frames: Vec<Frame>,
     pub(crate) gravity: Vector3<f64>,
+    /// The name of the free-flyer joint between the world and the root link, when the base
+    /// floats.
+    pub(crate) floating: Option<String>,
     // Precomputed topology and scales (derived from the above in `finish`).
     pub(crate) parents: Vec<usize>,
     pub(crate) subtree_end: Vec<usize>,
@@ -107,6 +113,14 @@ pub struct Model {
     /// The tree in "canonical" body frames (see [`CanonicalBody`]), used by the CRBA.
     pub(crate) canonical: Vec<CanonicalBody>,
     pub(crate) pivot_scale: Vec<f64>,
+    /// The LᵀDL's tree over the nv velocity coordinates (Featherstone's expanded parent array,
+    /// §6.5): for a fixed base the bodies' ancestors; with a floating base its six coordinates
+    /// are a chain 0 ← 1 ← … ← 5 that every joint descends from, so coordinate `6 + i` has the
+    /// ancestors `6 + a` of body i, then 5, 4, …, 0. Packed like `ancestors`.
+    pub(crate) dof_ancestors: Vec<usize>,
+    pub(crate) dof_ancestor_offset: Vec<usize>,
+    /// The zero-pivot thresholds of the LᵀDL over the nv coordinates.
+    pub(crate) dof_pivot_scale: Vec<f64>,
     pub(crate) identity: Identity,
 }
 
@@ -279,42 +293,69 @@ impl SignedPermutation {
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 impl Model {
-    /// Number of degrees of freedom (= number of moving bodies).
+    /// Number of degrees of freedom, [`Model::nv`]: the number of moving bodies, plus 6 with a
+    /// floating base.
     #[inline(always)]
     pub fn dof(&self) -> usize {
-        self.bodies.len()
+        self.nv()
     }
 
     /// Length of the configuration vector q. Equal to [`Model::nv`] for a fixed base; a floating
     /// base adds 7 coordinates `[x, y, z, qx, qy, qz, qw]` in front of the joints.
     #[inline(always)]
     pub fn nq(&self) -> usize {
-        self.bodies.len()
+        self.bodies.len() + self.base_nq()
     }
 
     /// Length of the velocity, acceleration and generalized-force vectors (q̇, q̈, τ). A floating
     /// base adds 6 entries `[ω; v]` (base frame) in front of the joints.
     #[inline(always)]
     pub fn nv(&self) -> usize {
-        self.bodies.len()
+        self.bodies.len() + self.base_nv()
     }
 
     /// Whether the root link is a free body (a floating base) rather than fixed to the world.
     #[inline(always)]
     pub fn is_floating(&self) -> bool {
-        false
+        self.floating.is_some()
+    }
+
+    /// The name of the free-flyer joint (`None` for a fixed base).
+    pub fn floating_joint_name(&self) -> Option<&str> {
+        self.floating.as_deref()
+    }
+
+    /// Number of base coordinates in front of the joints in q: 7 with a floating base, else 0.
+    #[inline(always)]
+    pub fn base_nq(&self) -> usize {
+        if self.floating.is_some() {
+            7
+        } else {
+            0
+        }
+    }
+
+    /// Number of base coordinates in front of the joints in q̇, q̈ and τ: 6 with a floating
+    /// base, else 0.
+    #[inline(always)]
+    pub fn base_nv(&self) -> usize {
+        if self.floating.is_some() {
+            6
+        } else {
+            0
+        }
     }
 
     /// Index in q of body `i`'s joint coordinate (`i`, plus 7 with a floating base).
     #[inline(always)]
     pub fn q_index(&self, i: usize) -> usize {
-        i
+        i + self.base_nq()
     }
 
     /// Index in q̇, q̈ and τ of body `i`'s joint (`i`, plus 6 with a floating base).
     #[inline(always)]
     pub fn v_index(&self, i: usize) -> usize {
-        i
+        i + self.base_nv()
     }
 
     /// The moving bodies in model (depth-first) order.
@@ -396,19 +437,71 @@ impl Model {
     /// floating base first `<base joint>:x, :y, :z, :qx, :qy, :qz, :qw`. The CSV columns of q are
     /// `q:<name>`.
     pub fn configuration_names(&self) -> Vec<String> {
-        self.joint_names().map(String::from).collect()
+        self.names_with_base(&["x", "y", "z", "qx", "qy", "qz", "qw"])
     }
 
     /// The names of the nv velocity coordinates (also those of q̈): the joint names, and with a
     /// floating base first `<base joint>:wx, :wy, :wz, :vx, :vy, :vz` (base frame).
     pub fn velocity_names(&self) -> Vec<String> {
-        self.joint_names().map(String::from).collect()
+        self.names_with_base(&["wx", "wy", "wz", "vx", "vy", "vz"])
     }
 
     /// The names of the nv generalized forces τ: the joint names, and with a floating base first
     /// `<base joint>:nx, :ny, :nz, :fx, :fy, :fz` (the wrench on the base, base frame).
     pub fn effort_names(&self) -> Vec<String> {
-        self.joint_names().map(String::from).collect()
+        self.names_with_base(&["nx", "ny", "nz", "fx", "fy", "fz"])
+    }
+
+    fn names_with_base(&self, base: &[&str]) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.bodies.len() + base.len());
+        if let Some(fj) = &self.floating {
+            names.extend(base.iter().map(|c| alloc::format!("{fj}:{c}")));
+        }
+        names.extend(self.joint_names().map(String::from));
+        names
+    }
+
+    /// The name of velocity coordinate `k` (as [`Model::velocity_names`]), for messages.
+    pub(crate) fn velocity_name(&self, k: usize) -> String {
+        match (&self.floating, k.checked_sub(self.base_nv())) {
+            (_, Some(i)) => self.bodies[i].joint_name.clone(),
+            (Some(fj), None) => alloc::format!("{fj}:{}", ["wx", "wy", "wz", "vx", "vy", "vz"][k]),
+            (None, None) => unreachable!(),
+        }
+    }
+
+    /// The same model with a free-flyer joint named `root_joint` between the world and the root
+    /// link (Pinocchio's `JointModelFreeFlyer` at the root): nq = 7 + n, nv = 6 + n. The root
+    /// frame is the base frame; gravity stays the given vector of world coordinates. Fails if
+    /// the base already floats or a joint is already named `root_joint`.
+    pub fn with_floating_base(&self) -> Result<Model, ModelError> {
+        self.with_floating_base_named("root_joint")
+    }
+
+    /// [`Model::with_floating_base`] with the free-flyer joint named `joint` (a URDF `floating`
+    /// joint keeps its name).
+    pub fn with_floating_base_named(&self, joint: &str) -> Result<Model, ModelError> {
+        if let Some(fj) = &self.floating {
+            return Err(ModelError::Other(alloc::format!(
+                "the model already has a floating base (joint \"{fj}\")"
+            )));
+        }
+        if self.joint_index(joint).is_some() || self.locate(joint).is_some() {
+            return Err(ModelError::DuplicateName(joint.into()));
+        }
+        let mut m = self.clone();
+        m.floating = Some(joint.into());
+        Ok(m.finish())
+    }
+
+    /// The same model with its root fixed to the world again (the free-flyer removed); a
+    /// fixed-base model is returned as it is.
+    pub fn with_fixed_base(&self) -> Model {
+        let mut m = self.clone();
+        if m.floating.take().is_some() {
+            m = m.finish();
+        }
+        m
     }
 
     /// Index of the joint with this name.
@@ -446,6 +539,12 @@ impl Model {
     #[inline(always)]
     pub(crate) fn pivot_tolerance(&self, i: usize) -> f64 {
         self.pivot_scale[i]
+    }
+
+    /// The threshold below which the LᵀDL pivot of velocity coordinate `k` counts as zero.
+    #[inline(always)]
+    pub(crate) fn dof_pivot_tolerance(&self, k: usize) -> f64 {
+        self.dof_pivot_scale[k]
     }
 
     /// Recomputes the derived topology arrays; called by the builder and transformations.
@@ -499,13 +598,54 @@ impl Model {
             }
         }
         self.pivot_scale = pivot_scales(&self);
+        self.dof_topology();
         self
+    }
+
+    /// `dof_ancestors`, `dof_ancestor_offset`, `dof_pivot_scale` (see their docs).
+    fn dof_topology(&mut self) {
+        let (n, nb) = (self.bodies.len(), self.base_nv());
+        self.dof_ancestors = Vec::with_capacity(self.ancestors.len() + n * nb + 15);
+        self.dof_ancestor_offset = Vec::with_capacity(n + nb + 1);
+        for k in 0..nb {
+            self.dof_ancestor_offset.push(self.dof_ancestors.len());
+            self.dof_ancestors.extend((0..k).rev());
+        }
+        for i in 0..n {
+            self.dof_ancestor_offset.push(self.dof_ancestors.len());
+            let own = &self.ancestors[self.ancestor_offset[i]..self.ancestor_offset[i + 1]];
+            self.dof_ancestors.extend(own.iter().map(|a| a + nb));
+            self.dof_ancestors.extend((0..nb).rev());
+        }
+        self.dof_ancestor_offset.push(self.dof_ancestors.len());
+        self.dof_pivot_scale = Vec::with_capacity(n + nb);
+        if nb > 0 {
+            // The whole model as one rigid body about the base origin at q = 0.
+            let mut composite: Vec<Inertia> = self.bodies.iter().map(|b| b.inertia).collect();
+            let mut total = self.root_inertia;
+            for i in (0..n).rev() {
+                let c = composite[i].transform_to_parent(
+                    &self.bodies[i]
+                        .joint
+                        .transform(0.0, &self.bodies[i].placement),
+                );
+                match self.parent(i) {
+                    Some(p) => composite[p] += c,
+                    None => total += c,
+                }
+            }
+            let angular = 1e-12 * total.rotational.trace();
+            let linear = 1e-12 * total.mass;
+            self.dof_pivot_scale
+                .extend([angular, angular, angular, linear, linear, linear]);
+        }
+        self.dof_pivot_scale.extend_from_slice(&self.pivot_scale);
     }
 
     /// The world pose at q = 0 of a link or frame (the root's is the identity): the joint
     /// placements composed from the root, as forward kinematics computes them at q = 0.
     pub(crate) fn pose_at_zero(&self, location: Location) -> Pose {
-        let mut body_pose: Vec<Pose> = Vec::with_capacity(self.dof());
+        let mut body_pose: Vec<Pose> = Vec::with_capacity(self.bodies.len());
         for (i, b) in self.bodies.iter().enumerate() {
             let local = b.joint.transform(0.0, &b.placement).to_pose();
             let pose = match self.parent(i) {
@@ -536,7 +676,7 @@ impl Model {
 /// the trace of the composite rotational inertia about the joint (revolute) or the subtree mass
 /// (prismatic) at q = 0, so that only a structurally or numerically zero pivot is refused.
 fn pivot_scales(model: &Model) -> Vec<f64> {
-    let n = model.dof();
+    let n = model.bodies.len();
     let mut composite: Vec<Inertia> = model.bodies.iter().map(|b| b.inertia).collect();
     for i in (0..n).rev() {
         if let Some(p) = model.parent(i) {

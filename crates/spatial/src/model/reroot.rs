@@ -22,7 +22,13 @@ pub fn reroot(model: &Model, target: &str) -> Result<Model, ModelError> {
     let location = model
         .locate(target)
         .ok_or_else(|| ModelError::UnknownName(target.to_string()))?;
-    let n = model.dof();
+    if let Some(joint) = &model.floating {
+        return Err(ModelError::Other(alloc::format!(
+            "cannot re-root a model with a floating base (joint \"{joint}\"): re-root the \
+             fixed-base model, then add the floating base"
+        )));
+    }
+    let n = model.bodies.len();
     const ROOT: usize = usize::MAX;
     let key = |b: Option<usize>| b.unwrap_or(ROOT);
     // The owner of the new root frame N and `N_X_owner` (owner body frame → N).

@@ -525,9 +525,10 @@ fn moving_joint(
                 doc,
                 j.element,
                 format_args!(
-                    "{jname}: floating joints are not supported: models are fixed-base trees \
-                     (bolted to the world at their root link); remove the joint so that link \
-                     \"{}\" is the root, and choose the link bolted to the world with --root",
+                    "{jname}: a floating joint is supported only as the one joint of an empty \
+                     root link (the world) to the robot's base; elsewhere remove it so that link \
+                     \"{}\" is the root, and choose the link bolted to the world with --root, or \
+                     give the model a floating base with --floating-base",
                     j.child
                 ),
             )))
@@ -759,7 +760,39 @@ fn assemble(
     options: &UrdfOptions,
     warnings: &mut Vec<String>,
 ) -> Result<Model, UrdfError> {
-    let root = model_root(robot, tree);
+    // A `floating` joint from an empty root link (e.g. "world") to the robot's base: a free-flyer.
+    let floating = match tree.children.get(tree.root).map(Vec::as_slice) {
+        Some([only]) if only.kind == JointType::Floating => {
+            if tree.links[tree.root].inertial.is_some() {
+                return Err(err(located(
+                    doc,
+                    only.element,
+                    format_args!(
+                        "joint \"{}\": a floating joint must hang from a link without <inertial> \
+                         (the world), but link \"{}\" has one",
+                        only.name, tree.root
+                    ),
+                )));
+            }
+            if pose_transform(doc, &only.origin, &only.name)? != Transform::IDENTITY {
+                return Err(err(located(
+                    doc,
+                    only.element,
+                    format_args!(
+                        "joint \"{}\": a floating joint with a non-zero <origin> is not \
+                         supported (its configuration is the base pose in the world)",
+                        only.name
+                    ),
+                )));
+            }
+            Some(only)
+        }
+        _ => None,
+    };
+    let root = match floating {
+        Some(j) => j.child.as_str(),
+        None => model_root(robot, tree),
+    };
     // For every link: the moving body (or root) it belongs to, and its placement in that body
     // (owner body frame → this link frame).
     let mut owner: HashMap<&str, (&str, Transform)> = HashMap::new();
@@ -828,5 +861,11 @@ fn assemble(
     for f in frames {
         builder.push_frame(f);
     }
-    builder.build().map_err(|e| err(e.to_string()))
+    let model = builder.build().map_err(|e| err(e.to_string()))?;
+    match floating {
+        Some(j) => model
+            .with_floating_base_named(&j.name)
+            .map_err(|e| err(e.to_string())),
+        None => Ok(model),
+    }
 }
