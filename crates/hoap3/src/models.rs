@@ -6,12 +6,17 @@
 //! | `hoap3-upper` | 8 | `CHEST` | two 4-DoF arms; everything else rigid with the chest, wrists at 0 |
 //! | `hoap3-right` | 23 | `R_FOOT` (right sole) | right-support model: wrists and head roll locked at 0 |
 //! | `hoap3-left` | 23 | `L_FOOT` (left sole) | left-support model, the mirror of `hoap3-right` |
+//! | `hoap3-floating` | 23 + 6 | free-flyer at `WAIST` | the joints of `hoap3-right`, a floating base (nq = 30, nv = 29) |
 //!
 //! Gravity is −9.81 m/s² along the world vertical. In the URDF's `WAIST` frame the robot's up is
 //! +y (forward +x, left −z), so the `hoap3` model has gravity `(0, −9.81, 0)` in WAIST
 //! coordinates; the re-rooted models carry the same physical gravity into their root frames (the
 //! soles' z is up: `(0, 0, −9.81)`). The joint order of each model, which is the CSV column order
 //! of outputs, is given by [`joint_order`] and listed in the README.
+//!
+//! `hoap3-floating` lives in a world with gravity `(0, 0, −9.81)` (z up, as Pinocchio's default):
+//! its neutral configuration (base quaternion = identity) lays the robot on its back, and
+//! [`STANDING_BASE_QUATERNION`] (+90° about x: WAIST's +y to the world's +z) stands it up.
 use spatial::model::{lock::lock, reroot::reroot, urdf};
 use spatial::{Model, ModelError};
 use std::fmt;
@@ -20,7 +25,22 @@ use std::fmt;
 pub const HOAP3_URDF: &str = include_str!("../../../models/hoap3.urdf");
 
 /// The names accepted by [`builtin`].
-pub const BUILTIN_NAMES: [&str; 4] = ["hoap3-upper", "hoap3-right", "hoap3-left", "hoap3"];
+pub const BUILTIN_NAMES: [&str; 5] = [
+    "hoap3-upper",
+    "hoap3-right",
+    "hoap3-left",
+    "hoap3",
+    "hoap3-floating",
+];
+
+/// The base quaternion `[qx, qy, qz, qw]` of `hoap3-floating` standing upright in its z-up
+/// world: +90° about x.
+pub const STANDING_BASE_QUATERNION: [f64; 4] = [
+    std::f64::consts::FRAC_1_SQRT_2,
+    0.0,
+    0.0,
+    std::f64::consts::FRAC_1_SQRT_2,
+];
 
 /// The robot's up direction in the URDF's WAIST frame.
 pub const WAIST_UP: [f64; 3] = [0.0, 1.0, 0.0];
@@ -131,6 +151,23 @@ pub fn hoap3_left() -> Result<Model, BuiltinError> {
     whole_body("L_FOOT")
 }
 
+/// The whole body with a floating base at the pelvis: the 23 joints of [`hoap3_right`] (wrists
+/// and head roll locked at 0) and a free-flyer `root_joint` at `WAIST`; nq = 30, nv = 29, gravity
+/// `(0, 0, −9.81)` in the world (see the module documentation).
+pub fn hoap3_floating() -> Result<Model, BuiltinError> {
+    let locked: Vec<(String, f64)> = LOCKED_IN_WHOLE_BODY
+        .iter()
+        .map(|j| (j.to_string(), 0.0))
+        .collect();
+    let model = urdf::from_str(HOAP3_URDF).map_err(|e| BuiltinError::Model(e.to_string()))?;
+    let model = model.with_gravity(nalgebra::Vector3::new(
+        0.0,
+        0.0,
+        -spatial::model::STANDARD_GRAVITY,
+    ));
+    Ok(lock(&model, &locked)?.with_floating_base()?)
+}
+
 /// A built-in model by name (see [`BUILTIN_NAMES`]).
 pub fn builtin(name: &str) -> Result<Model, BuiltinError> {
     match name {
@@ -138,6 +175,7 @@ pub fn builtin(name: &str) -> Result<Model, BuiltinError> {
         "hoap3-upper" => hoap3_upper(),
         "hoap3-right" => hoap3_right(),
         "hoap3-left" => hoap3_left(),
+        "hoap3-floating" => hoap3_floating(),
         _ => Err(BuiltinError::Unknown(name.to_string())),
     }
 }

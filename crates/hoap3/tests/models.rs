@@ -20,12 +20,13 @@ fn builtins_have_the_documented_sizes_roots_and_joint_orders() {
         ("hoap3-right", 23, "R_FOOT"),
         ("hoap3-left", 23, "L_FOOT"),
         ("hoap3", 26, "WAIST"),
+        ("hoap3-floating", 29, "WAIST"),
     ];
     for (name, dof, root) in expect {
         let m = builtin(name).unwrap();
         assert_eq!((m.dof(), m.root_name()), (dof, root), "{name}");
     }
-    assert_eq!(BUILTIN_NAMES.len(), 4);
+    assert_eq!(BUILTIN_NAMES.len(), 5);
     let right = models::joint_order(&builtin("hoap3-right").unwrap());
     assert_eq!(
         &right[..6],
