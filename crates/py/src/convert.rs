@@ -189,23 +189,34 @@ pub fn batch_of(name: &str, x: &F64<'_>, inner: &[usize]) -> PyResult<Option<usi
     }
 }
 
-/// Converts and validates state arguments (dtype, shape, agreement, finiteness) in order.
-pub fn states<'py>(args: &[(&str, &Bound<'py, PyAny>)], dof: usize) -> PyResult<States<'py>> {
+/// Converts and validates state arguments (dtype, shape, agreement, finiteness) in order: `q`
+/// has `model.nq()` values per sample, every other argument `model.nv()`; all share the batch
+/// size; with a floating base every `q`'s quaternion must be of unit norm (the message names the
+/// sample of a batch).
+pub fn states<'py>(
+    args: &[(&str, &Bound<'py, PyAny>)],
+    model: &spatial::Model,
+) -> PyResult<States<'py>> {
     let mut arrays = Vec::with_capacity(args.len());
     let mut batch = None;
     let mut first: Option<(&str, Vec<usize>)> = None;
     for (name, obj) in args {
+        let width = if *name == "q" { model.nq() } else { model.nv() };
         let x = to_f64(obj, name)?;
-        let b = batch_of(name, &x, &[dof])?;
+        let b = batch_of(name, &x, &[width])?;
         match &first {
             None => {
                 batch = b;
                 first = Some((name, x.shape().to_vec()));
             }
             Some((first_name, first_shape)) => {
-                if x.shape() != first_shape.as_slice() {
+                if b != batch {
+                    let want = match batch {
+                        None => shape_str(&[width]),
+                        Some(n) => shape_str(&[n, width]),
+                    };
                     return Err(PyValueError::new_err(format!(
-                        "{name}: expected shape {} (the shape of {first_name}), got {}",
+                        "{name}: expected shape {want} (to match {first_name} of shape {}), got {}",
                         shape_str(first_shape),
                         shape_str(x.shape())
                     )));
@@ -213,6 +224,16 @@ pub fn states<'py>(args: &[(&str, &Bound<'py, PyAny>)], dof: usize) -> PyResult<
             }
         }
         check_finite(name, &x)?;
+        if *name == "q" && model.is_floating() {
+            for (k, row) in x.slice().chunks_exact(width).enumerate() {
+                if let Err(e) = model.check_configuration(row) {
+                    return Err(PyValueError::new_err(match b {
+                        Some(_) => format!("q[{k}]: {e}"),
+                        None => format!("q: {e}"),
+                    }));
+                }
+            }
+        }
         arrays.push(x);
     }
     Ok(States { arrays, batch })

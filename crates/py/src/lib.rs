@@ -9,6 +9,7 @@
 use pyo3::prelude::*;
 
 mod animate;
+mod configuration;
 mod convert;
 mod errors;
 mod generators;

@@ -28,6 +28,8 @@ pub enum Step {
     Reroot(String),
     Lock(Vec<(String, f64)>),
     Gravity([f64; 3]),
+    /// A free-flyer joint at the root (`Model::with_floating_base`).
+    FloatingBase,
 }
 
 /// A rigid-body tree (immutable).
@@ -70,7 +72,7 @@ impl PyModel {
         }
     }
 
-    fn derived(&self, model: SpModel, step: Step) -> PyModel {
+    pub(crate) fn derived(&self, model: SpModel, step: Step) -> PyModel {
         let mut steps = self.steps.clone();
         steps.push(step);
         PyModel::new(model, self.source.clone(), steps)
@@ -88,14 +90,20 @@ impl PyModel {
         r
     }
 
+    /// nv: the length of q̇, q̈ and τ (and of q for a fixed base).
     fn n(&self) -> usize {
         self.model.dof()
+    }
+
+    /// The rows of `f_ext`: the moving bodies, the floating base first.
+    pub(crate) fn n_forces(&self) -> usize {
+        self.model.bodies().len() + usize::from(self.model.is_floating())
     }
 
     /// All link and frame names, in the order of `forward_kinematics`: root, moving links, frames.
     fn all_frame_names(&self) -> Vec<String> {
         let m = &self.model;
-        let mut names = Vec::with_capacity(1 + m.dof() + m.frames().len());
+        let mut names = Vec::with_capacity(1 + m.bodies().len() + m.frames().len());
         names.push(m.root_name().to_string());
         names.extend(m.bodies().iter().map(|b| b.name.clone()));
         names.extend(m.frames().iter().map(|f| f.name.clone()));
@@ -104,9 +112,9 @@ impl PyModel {
 
     fn all_locations(&self) -> Vec<Location> {
         let m = &self.model;
-        let mut locs = Vec::with_capacity(1 + m.dof() + m.frames().len());
+        let mut locs = Vec::with_capacity(1 + m.bodies().len() + m.frames().len());
         locs.push(Location::Root);
-        locs.extend((0..m.dof()).map(Location::Body));
+        locs.extend((0..m.bodies().len()).map(Location::Body));
         locs.extend((0..m.frames().len()).map(Location::Frame));
         locs
     }
@@ -120,10 +128,10 @@ impl PyModel {
         f_ext: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.n();
-        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let (n, nforces) = (self.n(), self.n_forces());
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], &self.model)?;
         let f = match f_ext {
-            Some(f) if !f.is_none() => Some(convert::forces(f, n, s.batch, "q")?),
+            Some(f) if !f.is_none() => Some(convert::forces(f, self.n_forces(), s.batch, "q")?),
             _ => None,
         };
         let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
@@ -161,11 +169,12 @@ impl PyModel {
                 let (tau, (r, bad)) = fill_out(py, out, &[samples, n], |tau| {
                     let r = for_each_sample(model, samples, n, tau, |d, k, out| {
                         let r = k * n..(k + 1) * n;
-                        let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
+                        let (nq, nf) = (model.nq(), 6 * nforces);
+                        let forces = to_forces(model, &fs[k * nf..(k + 1) * nf]);
                         let t = spatial::rnea(
                             model,
                             d,
-                            &q[r.clone()],
+                            &q[k * nq..(k + 1) * nq],
                             &qd[r.clone()],
                             &qdd[r],
                             Some(&forces),
@@ -191,7 +200,7 @@ impl PyModel {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let s = convert::states(&[("q", q)], n)?;
+        let s = convert::states(&[("q", q)], &self.model)?;
         let q = s.slice(0);
         match s.batch {
             // H is symmetric: its column-major storage is the row-major one.
@@ -228,10 +237,10 @@ impl PyModel {
                 )))
             }
         };
-        let n = self.n();
-        let s = convert::states(&[("q", q), ("qd", qd), ("tau", tau)], n)?;
+        let (n, nforces) = (self.n(), self.n_forces());
+        let s = convert::states(&[("q", q), ("qd", qd), ("tau", tau)], &self.model)?;
         let f = match f_ext {
-            Some(f) if !f.is_none() => Some(convert::forces(f, n, s.batch, "q")?),
+            Some(f) if !f.is_none() => Some(convert::forces(f, self.n_forces(), s.batch, "q")?),
             _ => None,
         };
         let (q, qd, tau) = (s.slice(0), s.slice(1), s.slice(2));
@@ -292,11 +301,12 @@ impl PyModel {
                 let (qdd, (r, bad)) = fill_out(py, out, &[samples, n], |qdd| {
                     let r = for_each_sample(model, samples, n, qdd, |d, k, out| {
                         let r = k * n..(k + 1) * n;
-                        let forces = to_forces(model, &fs[k * n * 6..(k + 1) * n * 6]);
+                        let (nq, nf) = (model.nq(), 6 * nforces);
+                        let forces = to_forces(model, &fs[k * nf..(k + 1) * nf]);
                         let x = one(
                             model,
                             d,
-                            &q[r.clone()],
+                            &q[k * nq..(k + 1) * nq],
                             &qd[r.clone()],
                             &tau[r],
                             Some(&forces),
@@ -322,6 +332,18 @@ impl PyModel {
 /// on the reversed joints of a re-rooted model (`Body::link_offset = L_X_B`, so
 /// `f_B = (L_X_B)ᵀ f_L`).
 fn to_forces(model: &SpModel, x: &[f64]) -> Vec<Force> {
+    // The floating base's row first (its link frame is the base frame), then the bodies'.
+    let base = model.is_floating().then(|| {
+        Force::new(
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        )
+    });
+    let rows = &x[6 * usize::from(base.is_some())..];
+    base.into_iter().chain(to_body_forces(model, rows)).collect()
+}
+
+fn to_body_forces<'a>(model: &'a SpModel, x: &'a [f64]) -> impl Iterator<Item = Force> + 'a {
     x.chunks_exact(6)
         .zip(model.bodies())
         .map(|(c, b)| {
@@ -335,7 +357,6 @@ fn to_forces(model: &SpModel, x: &[f64]) -> Vec<Force> {
                 b.link_offset.transpose_apply_force(&f)
             }
         })
-        .collect()
 }
 
 /// A pose as a row-major 4 × 4 homogeneous matrix.
@@ -407,6 +428,7 @@ fn load_steps(
     root: Option<&Bound<'_, PyAny>>,
     lock: Option<&Bound<'_, PyAny>>,
     gravity: Option<&Bound<'_, PyAny>>,
+    floating_base: bool,
 ) -> PyResult<Vec<Step>> {
     let root = match root.filter(|r| !r.is_none()) {
         Some(r) => Some(convert::str_arg(r, "root")?),
@@ -421,6 +443,9 @@ fn load_steps(
     }
     if let Some(g) = gravity.filter(|g| !g.is_none()) {
         steps.push(Step::Gravity(convert::gravity(g)?));
+    }
+    if floating_base {
+        steps.push(Step::FloatingBase);
     }
     Ok(steps)
 }
@@ -476,6 +501,9 @@ fn apply_step(model: &SpModel, step: &Step) -> PyResult<SpModel> {
         Step::Reroot(link) => crate::transform::reroot(model, link),
         Step::Lock(values) => crate::transform::lock(model, values),
         Step::Gravity(g) => Ok(model.with_gravity(Vector3::new(g[0], g[1], g[2]))),
+        Step::FloatingBase => model
+            .with_floating_base()
+            .map_err(|e| model_error(e.to_string())),
     }
 }
 
@@ -509,6 +537,7 @@ pub fn model_from_recipe(
             "reroot" => Step::Reroot(arg.extract()?),
             "lock" => Step::Lock(arg.extract()?),
             "gravity" => Step::Gravity(arg.extract()?),
+            "floating_base" => Step::FloatingBase,
             other => {
                 return Err(PyValueError::new_err(format!(
                     "unknown model step {other:?}"
@@ -533,6 +562,10 @@ impl PyModel {
     ///     lock: if given, ``{joint name: position}`` of joints to weld at that position (see
     ///         ``lock``), applied before ``root``; positions in the URDF's joint convention.
     ///     gravity: if given, gravity in m/s² in the final root frame; default ``(0, 0, -9.81)``.
+    ///     floating_base: give the root link a free-flyer joint ``root_joint`` (after ``lock``,
+    ///         ``root`` and ``gravity``): ``nq = 7 + n``, ``nv = 6 + n``, as Pinocchio's
+    ///         ``buildModelFromUrdf(path, JointModelFreeFlyer())`` (see ``nq``). A URDF whose root
+    ///         joint is ``floating`` has one already.
     ///
     /// Raises:
     ///     FileNotFoundError: there is no such file (``PermissionError``, ``OSError``: it cannot
@@ -545,15 +578,16 @@ impl PyModel {
     /// Warnings about the file (``<mimic>`` joints, inertias breaking the triangle
     /// inequality) are issued as ``UserWarning``.
     #[staticmethod]
-    #[pyo3(signature = (path, root=None, lock=None, gravity=None))]
+    #[pyo3(signature = (path, root=None, lock=None, gravity=None, floating_base=false))]
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
         root: Option<&Bound<'_, PyAny>>,
         lock: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
+        floating_base: bool,
     ) -> PyResult<PyModel> {
-        let steps = load_steps(root, lock, gravity)?;
+        let steps = load_steps(root, lock, gravity, floating_base)?;
         let text = read_urdf_file(&path)?;
         let model = import_urdf(py, &text, Some(&path.display().to_string()))?;
         from_text(model, text, steps)
@@ -568,16 +602,17 @@ impl PyModel {
     ///         file name), or ``xml`` is the name of a file rather than URDF text.
     ///     TypeError: ``xml`` is not a ``str``.
     #[staticmethod]
-    #[pyo3(signature = (xml, root=None, lock=None, gravity=None))]
+    #[pyo3(signature = (xml, root=None, lock=None, gravity=None, floating_base=false))]
     fn from_urdf_string(
         py: Python<'_>,
         xml: &Bound<'_, PyAny>,
         root: Option<&Bound<'_, PyAny>>,
         lock: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
+        floating_base: bool,
     ) -> PyResult<PyModel> {
         let text = convert::str_arg(xml, "xml")?;
-        let steps = load_steps(root, lock, gravity)?;
+        let steps = load_steps(root, lock, gravity, floating_base)?;
         if !looks_like_xml(&text) && text.len() < 4096 && std::path::Path::new(&text).is_file() {
             return Err(model_error(
                 "xml: looks like a file name, not URDF text: use Model.from_urdf(path)",
@@ -588,7 +623,8 @@ impl PyModel {
     }
 
     /// A built-in HOAP-3 model: ``"hoap3"`` (whole body, fixed at the waist),
-    /// ``"hoap3-upper"``, ``"hoap3-right"`` or ``"hoap3-left"``.
+    /// ``"hoap3-upper"``, ``"hoap3-right"``, ``"hoap3-left"`` or ``"hoap3-floating"`` (the
+    /// joints of ``hoap3-right`` and a free-flyer at the waist, in a z-up world).
     ///
     /// Raises:
     ///     ModelError: unknown name.
@@ -653,16 +689,17 @@ impl PyModel {
         Ok(spatial::model::export::to_urdf(&self.model, &robot_name))
     }
 
-    /// Number of degrees of freedom (= number of moving bodies, ``nbodies``).
+    /// Number of degrees of freedom, ``nv`` (the number of joints, plus 6 with a floating base).
     #[getter]
     fn dof(&self) -> usize {
         self.model.dof()
     }
 
-    /// Number of moving bodies (= ``dof``); the first axis of ``f_ext``.
+    /// Number of moving bodies, the floating base included: the first axis of ``f_ext`` (its
+    /// row 0 is the base when the base floats).
     #[getter]
     fn nbodies(&self) -> usize {
-        self.model.dof()
+        self.n_forces()
     }
 
     /// Joint names in model order: the column order of ``q``, ``qd``, ``qdd`` and ``tau``.
@@ -863,7 +900,7 @@ impl PyModel {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let s = convert::states(&[("q", q), ("qd", qd)], n)?;
+        let s = convert::states(&[("q", q), ("qd", qd)], &self.model)?;
         let (q, qd) = (s.slice(0), s.slice(1));
         let model: &SpModel = &self.model;
         const WHAT: &str = "the nonlinear-effects torque";
@@ -904,7 +941,7 @@ impl PyModel {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let s = convert::states(&[("q", q)], n)?;
+        let s = convert::states(&[("q", q)], &self.model)?;
         let q = s.slice(0);
         match s.batch {
             None => {
@@ -989,7 +1026,6 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         frame: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.n();
         let frame = match frame.filter(|f| !f.is_none()) {
             Some(f) => Some(convert::str_arg(f, "frame")?),
             None => None,
@@ -1003,7 +1039,7 @@ impl PyModel {
             }
             None => (self.all_frame_names(), self.all_locations()),
         };
-        let s = convert::states(&[("q", q)], n)?;
+        let s = convert::states(&[("q", q)], &self.model)?;
         let q = s.slice(0);
         let k = locs.len();
         let samples = s.samples();
@@ -1039,7 +1075,7 @@ impl PyModel {
                 };
                 let (all, r) = detached_fill(py, shape, |poses| {
                     for_each_sample(model, samples, k * 16, poses, |data, i, out| {
-                        fill(model, data, &q[i * n..(i + 1) * n], out);
+                        fill(model, data, &q[i * model.nq()..(i + 1) * model.nq()], out);
                         Ok(())
                     })
                 });
@@ -1074,8 +1110,7 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.n();
-        let s = convert::states(&[("q", q)], n)?;
+        let s = convert::states(&[("q", q)], &self.model)?;
         let q = s.slice(0);
         let samples = s.samples();
         let mut c = vec![0.0; samples * 3];
@@ -1088,7 +1123,7 @@ impl PyModel {
                 let model: &SpModel = &self.model;
                 py.detach(|| {
                     for_each_sample(model, samples, 3, &mut c, |d, i, out| {
-                        let com = spatial::center_of_mass(model, d, &q[i * n..(i + 1) * n]);
+                        let com = spatial::center_of_mass(model, d, &q[i * model.nq()..(i + 1) * model.nq()]);
                         out.copy_from_slice(com.as_slice());
                         Ok(())
                     })
@@ -1129,7 +1164,7 @@ impl PyModel {
         normal: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], &self.model)?;
         let origin = match origin.filter(|o| !o.is_none()) {
             Some(o) => Vector3::from(convert::vector3(o, "origin")?),
             None => Vector3::zeros(),
@@ -1158,10 +1193,11 @@ impl PyModel {
         let model: &SpModel = &self.model;
         let one = |d: &mut Data, k: usize, row: &mut [f64]| -> Result<(), f64> {
             let r = k * n..(k + 1) * n;
+            let nq = model.nq();
             let p = spatial::algorithms::zmp::zmp(
                 model,
                 d,
-                &q[r.clone()],
+                &q[k * nq..(k + 1) * nq],
                 &qd[r.clone()],
                 &qdd[r],
                 &origin,
@@ -1231,17 +1267,18 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
-        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], n)?;
+        let s = convert::states(&[("q", q), ("qd", qd), ("qdd", qdd)], &self.model)?;
         let (q, qd, qdd) = (s.slice(0), s.slice(1), s.slice(2));
         let samples = s.samples();
         let mut out = vec![0.0; samples * 6];
         let model: &SpModel = &self.model;
         let one = |d: &mut Data, k: usize, row: &mut [f64]| {
             let r = k * n..(k + 1) * n;
+            let nq = model.nq();
             let w = spatial::algorithms::zmp::support_wrench(
                 model,
                 d,
-                &q[r.clone()],
+                &q[k * nq..(k + 1) * nq],
                 &qd[r.clone()],
                 &qdd[r],
             );
@@ -1329,6 +1366,7 @@ impl PyModel {
                 Step::Reroot(l) => ("reroot", l.into_pyobject(py)?.into_any()),
                 Step::Lock(v) => ("lock", v.clone().into_pyobject(py)?.into_any()),
                 Step::Gravity(g) => ("gravity", g.into_pyobject(py)?.into_any()),
+                Step::FloatingBase => ("floating_base", py.None().into_bound(py)),
             };
             steps.append(item)?;
         }

@@ -473,3 +473,31 @@ fn lock_keeps_and_reroot_refuses_the_floating_base() {
     let e = spatial::model::reroot::reroot(&m, m.bodies()[3].name.as_str()).unwrap_err();
     assert!(e.to_string().contains("floating base"), "{e}");
 }
+
+#[test]
+fn urdf_floating_root_joint_and_export_round_trip() {
+    let text = r#"<robot name="r">
+  <link name="world"/>
+  <joint name="base_free" type="floating"><parent link="world"/><child link="base"/></joint>
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.1" iyy="0.2" izz="0.3" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0.1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"#;
+    let m = spatial::model::urdf::from_str(text).unwrap();
+    assert!(m.is_floating());
+    assert_eq!(m.floating_joint_name(), Some("base_free"));
+    assert_eq!((m.nq(), m.nv(), m.root_name()), (8, 7, "base"));
+    let back = spatial::model::urdf::from_str(&spatial::model::export::to_urdf(&m, "r")).unwrap();
+    assert_eq!(back.floating_joint_name(), Some("base_free"));
+    let mut rng = Rng::new(1);
+    let (q, qd, qdd) = random_model_state(&m, &mut rng);
+    assert_eq!(inverse_dynamics(&m, &q, &qd, &qdd), inverse_dynamics(&back, &q, &qd, &qdd));
+    // A floating joint anywhere else is refused, naming it.
+    let nested = text.replace(r#"type="revolute""#, r#"type="floating""#);
+    let e = spatial::model::urdf::from_str(&nested).unwrap_err().to_string();
+    assert!(e.contains("joint \"j1\"") && e.contains("floating"), "{e}");
+    // As is a floating joint from a link with mass.
+    let heavy = text.replace(r#"<link name="world"/>"#, r#"<link name="world"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#);
+    let e = spatial::model::urdf::from_str(&heavy).unwrap_err().to_string();
+    assert!(e.contains("base_free") && e.contains("without <inertial>"), "{e}");
+}

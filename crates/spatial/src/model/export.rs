@@ -18,6 +18,9 @@
 //!   frame is written at the joint frame (the dynamics do not depend on it); the link frame is
 //!   kept here.
 //!
+//! A floating base is written as a massless `world` link and a `floating` joint to the root
+//! (named as the model's free-flyer), which rigidtree reads back as the same free-flyer.
+//!
 //! [`export`] returns, beside the text, one warning per thing other tools will see differently.
 //! Left out: `<mimic>` tags (mimic joints are imported as independent joints), visuals,
 //! collisions, transmissions and `<gazebo>` blocks (the model keeps no geometry).
@@ -139,7 +142,21 @@ pub fn export(model: &Model, robot_name: &str) -> Export {
     let g = model.gravity();
     let down = -Vector3::z() * g.norm();
     let mut world_link = None;
-    if g.norm() > 0.0 && (g - down).norm() > 1e-12 * g.norm() {
+    if let Some(joint) = model.floating_joint_name() {
+        // A floating base: a massless world link and the `floating` joint to the root, which
+        // rigidtree (and Pinocchio, RBDL…) read as the free-flyer. Gravity stays in world
+        // coordinates (the `<rigidtree gravity>` element when not the default).
+        let world = unused_name(model, "world");
+        link(&mut out, &world, None);
+        writeln!(
+            out,
+            r#"  <joint name="{}" type="floating"><parent link="{}"/><child link="{}"/></joint>"#,
+            xml(joint),
+            xml(&world),
+            xml(model.root_name())
+        )
+        .unwrap();
+    } else if g.norm() > 0.0 && (g - down).norm() > 1e-12 * g.norm() {
         // R maps root coordinates to world coordinates with R g = −|g| z.
         let from = g.normalize();
         let to = -Vector3::z();

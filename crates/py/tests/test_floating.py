@@ -1,0 +1,168 @@
+"""Floating base against Pinocchio's ``JointModelFreeFlyer``, to 1e-10.
+
+Both sides load the same URDF with a free-flyer at its root link. Pinocchio orders the base
+velocity ``[v; ω]`` (both in the base frame), rigidtree ``[ω; v]``: the first six entries of
+every velocity, acceleration and generalized force are permuted, and the joints are mapped by
+name (``idx_q``/``idx_v``). The URDFs: models/hoap3.urdf and, where the ``example-robot-data``
+package is installed (scripts/test-all installs it), Solo-12, ANYmal B, TALOS (reduced) and the
+Iris quadrotor (``iris_simple``: no moving joint, a single free body).
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rigidtree
+
+pin = pytest.importorskip("pinocchio")
+
+RTOL = 1e-10
+HOAP3 = Path(__file__).resolve().parents[3] / "models" / "hoap3.urdf"
+
+
+def robots_dir() -> Path | None:
+    try:
+        files = importlib.metadata.files("example-robot-data") or []
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    for f in files:
+        p = Path(str(f.locate()))
+        if p.name == "solo12.urdf":
+            return p.parents[2]
+    return None
+
+
+def urdfs() -> list[pytest.param]:
+    out = [pytest.param(HOAP3, id="hoap3")]
+    root = robots_dir()
+    for rel, name in [
+        ("solo_description/robots/solo12.urdf", "solo12"),
+        ("anymal_b_simple_description/robots/anymal.urdf", "anymal"),
+        ("talos_data/robots/talos_reduced.urdf", "talos"),
+        ("iris_description/robots/iris_simple.urdf", "iris"),
+    ]:
+        marks = () if root is not None else (pytest.mark.skip(reason="example-robot-data is not installed"),)
+        out.append(pytest.param(None if root is None else root / rel, id=name, marks=marks))
+    return out
+
+
+def close(a, b, rtol=RTOL):
+    a, b = np.asarray(a), np.asarray(b)
+    scale = max(1.0, float(np.abs(b).max()))
+    err = float(np.abs(a - b).max())
+    assert err <= rtol * scale, f"max error {err:.3e} > {rtol:.0e} × {scale:.3e}"
+
+
+class Pair:
+    """A rigidtree model and the Pinocchio model of one URDF, with the coordinate maps."""
+
+    def __init__(self, path: Path):
+        self.rt = rigidtree.Model.from_urdf(path, floating_base=True)
+        self.pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+        self.pm.gravity.linear = np.array([0.0, 0.0, -9.81])
+        self.pd = self.pm.createData()
+        rt, pm = self.rt, self.pm
+        assert (rt.nq, rt.nv) == (pm.nq, pm.nv)
+        names = list(pm.names)[2:]  # universe, root_joint
+        assert sorted(names) == sorted(rt.joint_names)
+        # pq[k]: Pinocchio's index of rigidtree's configuration coordinate k; pv likewise for v.
+        self.pq = np.array(list(range(7)) + [pm.joints[pm.getJointId(n)].idx_q for n in rt.joint_names])
+        self.pv = np.array([3, 4, 5, 0, 1, 2] + [pm.joints[pm.getJointId(n)].idx_v for n in rt.joint_names])
+
+    def q_to_pin(self, q):
+        y = np.empty_like(q)
+        y[self.pq] = q
+        return y
+
+    def v_to_pin(self, v):
+        y = np.empty_like(v)
+        y[self.pv] = v
+        return y
+
+    def v_from_pin(self, y):
+        return np.asarray(y)[self.pv]
+
+    def states(self, n, seed):
+        rng = np.random.default_rng(seed)
+        qs = []
+        for _ in range(n):
+            q = pin.randomConfiguration(self.pm, -np.ones(self.pm.nq), np.ones(self.pm.nq))
+            # Joints within their limits (Pinocchio's bounds), base in [-1, 1]³, random attitude.
+            qs.append(q[self.pq])
+        v = rng.uniform(-2.0, 2.0, size=(n, self.rt.nv))
+        a = rng.uniform(-2.0, 2.0, size=(n, self.rt.nv))
+        return np.array(qs), v, a
+
+
+@pytest.fixture(scope="module", params=urdfs())
+def pair(request):
+    np.random.seed(1)  # pin.randomConfiguration draws from numpy's global generator
+    return Pair(request.param)
+
+
+def test_dimensions_and_mass(pair):
+    rt, pm = pair.rt, pair.pm
+    assert rt.is_floating
+    assert rt.configuration_names[:7] == [f"root_joint:{c}" for c in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+    pd = pm.createData()
+    pin.crba(pm, pd, pin.neutral(pm))
+    assert rt.total_mass == pytest.approx(pd.M[0, 0], rel=1e-12)
+    np.testing.assert_array_equal(rt.neutral(), pin.neutral(pm)[pair.pq])
+
+
+def test_rnea_crba_aba(pair):
+    rt, pm, pd = pair.rt, pair.pm, pair.pd
+    q, v, a = pair.states(10, 3)
+    tau_batch = rt.rnea(q, v, a)
+    for k in range(len(q)):
+        pq, pv, pa = pair.q_to_pin(q[k]), pair.v_to_pin(v[k]), pair.v_to_pin(a[k])
+        tau = pair.v_from_pin(pin.rnea(pm, pd, pq, pv, pa))
+        close(rt.rnea(q[k], v[k], a[k]), tau)
+        close(tau_batch[k], tau)
+        h = pin.crba(pm, pd, pq).copy()
+        h = np.triu(h) + np.triu(h, 1).T
+        close(rt.mass_matrix(q[k]), h[np.ix_(pair.pv, pair.pv)])
+        ptau = pair.v_to_pin(tau)
+        want = pair.v_from_pin(pin.aba(pm, pd, pq, pv, ptau))
+        close(rt.aba(q[k], v[k], tau), want)
+        close(rt.forward_dynamics(q[k], v[k], tau, method="crba"), want)
+        close(want, a[k], rtol=1e-7)
+
+
+def test_integrate_and_difference(pair):
+    rt, pm = pair.rt, pair.pm
+    q, v, _ = pair.states(10, 4)
+    q1 = rt.integrate(q, v, 0.3)
+    for k in range(len(q)):
+        want = pin.integrate(pm, pair.q_to_pin(q[k]), 0.3 * pair.v_to_pin(v[k]))[pair.pq]
+        if np.dot(want[3:7], q1[k][3:7]) < 0:
+            want[3:7] *= -1
+        close(q1[k], want, rtol=1e-12)
+        d = rt.difference(q[k], q1[k])
+        close(d, pair.v_from_pin(pin.difference(pm, pair.q_to_pin(q[k]), pair.q_to_pin(q1[k]))), rtol=1e-12)
+        close(d, 0.3 * v[k], rtol=1e-12)
+
+
+def test_frames_with_the_base(pair):
+    """Forward kinematics: every link's world pose as Pinocchio's ``oMf``."""
+    rt, pm, pd = pair.rt, pair.pm, pair.pd
+    q, _, _ = pair.states(3, 5)
+    for k in range(len(q)):
+        pin.framesForwardKinematics(pm, pd, pair.q_to_pin(q[k]))
+        poses = rt.forward_kinematics(q[k])
+        for name in rt.link_names[:10]:
+            close(poses[name], pd.oMf[pm.getFrameId(name)].homogeneous, rtol=1e-12)
+
+
+def test_bad_quaternion_is_a_value_error(pair):
+    rt = pair.rt
+    q = rt.neutral()
+    q[6] = 2.0
+    with pytest.raises(ValueError, match="norm 2"):
+        rt.rnea(q, np.zeros(rt.nv), np.zeros(rt.nv))
+    with pytest.raises(ValueError, match=r"q\[1\]"):
+        rt.mass_matrix(np.stack([rt.neutral(), q]))
