@@ -14,7 +14,7 @@ use std::path::Path;
 pub struct ModelArgs {
     /// A URDF file, or a built-in model: hoap3-upper (8 DoF, chest-fixed arms), hoap3-right
     /// (23 DoF, right sole fixed), hoap3-left (23 DoF, left sole fixed), hoap3 (26 DoF, pelvis
-    /// fixed).
+    /// fixed), hoap3-floating (23 joints and a free-flyer at the pelvis).
     #[arg(long, short = 'm', value_name = "URDF|NAME", help_heading = MODEL)]
     pub model: String,
     /// Fix the tree to the world at this link or frame instead (re-rooting; joints keep their
@@ -28,6 +28,11 @@ pub struct ModelArgs {
     /// Gravity in root coordinates (m/s²), e.g. 0,0,-9.81 (default: the model's).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, help_heading = MODEL)]
     pub gravity: Option<String>,
+    /// Give the root link a free-flyer joint `root_joint` (applied last): q gains
+    /// root_joint:x,y,z,qx,qy,qz,qw (base pose in the world, quaternion base→world), qd/qdd
+    /// root_joint:wx,wy,wz,vx,vy,vz (base frame), tau root_joint:nx,ny,nz,fx,fy,fz.
+    #[arg(long, help_heading = MODEL)]
+    pub floating_base: bool,
     /// Refuse URDF inertias that are not positive semi-definite or break the triangle inequality
     /// (otherwise a warning).
     #[arg(long, help_heading = MODEL)]
@@ -95,6 +100,11 @@ impl ModelArgs {
         if let Some(g) = &self.gravity {
             let v = parse_vector3(g).map_err(|e| CliError::new(format!("--gravity: {e}")))?;
             model = model.with_gravity(Vector3::from(v));
+        }
+        if self.floating_base {
+            model = model
+                .with_floating_base()
+                .map_err(|e| CliError::new(format!("--floating-base: model \"{name}\": {e}")))?;
         }
         Ok(LoadedModel {
             model,

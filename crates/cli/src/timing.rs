@@ -46,8 +46,10 @@ impl Algo {
 pub struct States {
     /// Samples.
     pub samples: usize,
-    /// DoF.
+    /// DoF (nv: the length of q̇, q̈, τ).
     pub n: usize,
+    /// The length of q (nq).
+    pub nq: usize,
     /// Positions.
     pub q: Vec<f64>,
     /// Velocities.
@@ -61,12 +63,18 @@ pub struct States {
 impl States {
     /// Draws the states from `seed`.
     pub fn random(model: &Model, samples: usize, seed: u64) -> States {
-        let n = model.dof();
+        let (n, nq) = (model.nv(), model.nq());
         let mut rng = Rng::new(seed);
-        let mut q = Vec::with_capacity(samples * n);
+        let mut q = Vec::with_capacity(samples * nq);
         let mut qd = Vec::with_capacity(samples * n);
         let mut qdd = Vec::with_capacity(samples * n);
         for _ in 0..samples {
+            if model.is_floating() {
+                // The base: anywhere in ±1 m, any attitude, velocities and accelerations in ±1.
+                q.extend_from_slice(&spatial::random::random_base_pose(&mut rng));
+                qd.extend(rng.vec(6, 1.0));
+                qdd.extend(rng.vec(6, 1.0));
+            }
             for b in model.bodies() {
                 let (lo, hi) = match (b.limits.position, b.joint.kind()) {
                     (Some([lo, hi]), _) if lo.is_finite() && hi.is_finite() && lo <= hi => (lo, hi),
@@ -89,6 +97,7 @@ impl States {
         States {
             samples,
             n,
+            nq,
             q,
             qd,
             qdd,
@@ -98,6 +107,10 @@ impl States {
 
     fn row(&self, k: usize) -> std::ops::Range<usize> {
         k * self.n..(k + 1) * self.n
+    }
+
+    fn q_row(&self, k: usize) -> &[f64] {
+        &self.q[k * self.nq..(k + 1) * self.nq]
     }
 }
 
@@ -116,7 +129,7 @@ pub struct Plan {
 #[inline]
 fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Result<f64, CliError> {
     let r = s.row(k);
-    let (q, qd) = (&s.q[r.clone()], &s.qd[r.clone()]);
+    let (q, qd) = (s.q_row(k), &s.qd[r.clone()]);
     let out = match algo {
         Algo::Rnea => rnea(model, data, q, qd, &s.qdd[r], None)[0],
         Algo::Crba => crba(model, data, q)[(0, 0)],

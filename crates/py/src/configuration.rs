@@ -110,7 +110,9 @@ impl PyModel {
         dt: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
         if !dt.is_finite() {
-            return Err(PyValueError::new_err(format!("dt: must be finite, got {dt}")));
+            return Err(PyValueError::new_err(format!(
+                "dt: must be finite, got {dt}"
+            )));
         }
         let s = convert::states(&[("q", q), ("v", v)], &self.model)?;
         let (nq, nv) = (self.model.nq(), self.model.nv());
@@ -166,7 +168,11 @@ impl PyModel {
     ///
     /// Raises:
     ///     ValueError: a shape, NaN, or a zero quaternion.
-    fn normalize<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn normalize<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nq = self.model.nq();
         let x = to_f64(q, "q")?;
         let batch = batch_of("q", &x, &[nq])?;

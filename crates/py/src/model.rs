@@ -340,23 +340,23 @@ fn to_forces(model: &SpModel, x: &[f64]) -> Vec<Force> {
         )
     });
     let rows = &x[6 * usize::from(base.is_some())..];
-    base.into_iter().chain(to_body_forces(model, rows)).collect()
+    base.into_iter()
+        .chain(to_body_forces(model, rows))
+        .collect()
 }
 
 fn to_body_forces<'a>(model: &'a SpModel, x: &'a [f64]) -> impl Iterator<Item = Force> + 'a {
-    x.chunks_exact(6)
-        .zip(model.bodies())
-        .map(|(c, b)| {
-            let f = Force::new(
-                Vector3::new(c[0], c[1], c[2]),
-                Vector3::new(c[3], c[4], c[5]),
-            );
-            if b.link_offset == Transform::IDENTITY {
-                f
-            } else {
-                b.link_offset.transpose_apply_force(&f)
-            }
-        })
+    x.chunks_exact(6).zip(model.bodies()).map(|(c, b)| {
+        let f = Force::new(
+            Vector3::new(c[0], c[1], c[2]),
+            Vector3::new(c[3], c[4], c[5]),
+        );
+        if b.link_offset == Transform::IDENTITY {
+            f
+        } else {
+            b.link_offset.transpose_apply_force(&f)
+        }
+    })
 }
 
 /// A pose as a row-major 4 × 4 homogeneous matrix.
@@ -1123,7 +1123,11 @@ impl PyModel {
                 let model: &SpModel = &self.model;
                 py.detach(|| {
                     for_each_sample(model, samples, 3, &mut c, |d, i, out| {
-                        let com = spatial::center_of_mass(model, d, &q[i * model.nq()..(i + 1) * model.nq()]);
+                        let com = spatial::center_of_mass(
+                            model,
+                            d,
+                            &q[i * model.nq()..(i + 1) * model.nq()],
+                        );
                         out.copy_from_slice(com.as_slice());
                         Ok(())
                     })

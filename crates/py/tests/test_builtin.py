@@ -10,7 +10,13 @@ import pytest
 import rigidtree
 from rigidtree import hoap3
 
-EXPECTED = {"hoap3": (26, "WAIST"), "hoap3-upper": (8, "CHEST"), "hoap3-right": (23, "R_FOOT"), "hoap3-left": (23, "L_FOOT")}
+EXPECTED = {
+    "hoap3": (26, "WAIST"),
+    "hoap3-upper": (8, "CHEST"),
+    "hoap3-right": (23, "R_FOOT"),
+    "hoap3-left": (23, "L_FOOT"),
+    "hoap3-floating": (29, "WAIST"),
+}
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -23,8 +29,10 @@ def test_builtin_models(name, model):
     assert np.linalg.norm(m.gravity) == pytest.approx(9.81, abs=1e-12)
     assert hoap3.model(name).joint_names == m.joint_names
     m2 = pickle.loads(pickle.dumps(m))
-    q = np.linspace(-0.3, 0.3, dof)
-    np.testing.assert_array_equal(m2.rnea(q, q, q), m.rnea(q, q, q))
+    v = np.linspace(-0.3, 0.3, dof)
+    q = m.neutral()
+    q[m.nq - len(m.joint_names) :] = v[dof - len(m.joint_names) :]
+    np.testing.assert_array_equal(m2.rnea(q, v, v), m.rnea(q, v, v))
 
 
 def test_builtin_names():

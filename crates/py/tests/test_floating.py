@@ -19,6 +19,8 @@ import pytest
 import rigidtree
 
 pin = pytest.importorskip("pinocchio")
+# TALOS's grippers have <mimic> joints: both libraries load them as independent joints.
+pytestmark = pytest.mark.filterwarnings("ignore:.*<mimic> is not supported")
 
 RTOL = 1e-10
 HOAP3 = Path(__file__).resolve().parents[3] / "models" / "hoap3.urdf"

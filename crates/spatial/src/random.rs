@@ -228,14 +228,7 @@ pub fn random_state(rng: &mut Rng, dof: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>)
 pub fn random_configuration(model: &Model, rng: &mut Rng) -> Vec<f64> {
     let mut q = Vec::with_capacity(model.nq());
     if model.is_floating() {
-        let p = rng.vector3(1.0);
-        q.extend_from_slice(p.as_slice());
-        let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
-        let tau = 2.0 * core::f64::consts::PI;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        let (s2, c2) = (tau * u2).sin_cos();
-        let (s3, c3) = (tau * u3).sin_cos();
-        q.extend_from_slice(&[a * s2, a * c2, b * s3, b * c3]);
+        q.extend_from_slice(&random_base_pose(rng));
     }
     for b in model.bodies() {
         q.push(match b.limits.position {
@@ -244,6 +237,18 @@ pub fn random_configuration(model: &Model, rng: &mut Rng) -> Vec<f64> {
         });
     }
     q
+}
+
+/// A random floating-base pose `[x, y, z, qx, qy, qz, qw]`: a position uniform in [−1, 1)³ and
+/// a uniformly distributed unit quaternion (Shoemake's method).
+pub fn random_base_pose(rng: &mut Rng) -> [f64; 7] {
+    let p = rng.vector3(1.0);
+    let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
+    let tau = 2.0 * core::f64::consts::PI;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let (s2, c2) = (tau * u2).sin_cos();
+    let (s3, c3) = (tau * u3).sin_cos();
+    [p.x, p.y, p.z, a * s2, a * c2, b * s3, b * c3]
 }
 
 /// A random state `(q, q̇, q̈)` of `model`: [`random_configuration`], and q̇, q̈ with nv

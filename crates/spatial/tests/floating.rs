@@ -491,13 +491,23 @@ fn urdf_floating_root_joint_and_export_round_trip() {
     assert_eq!(back.floating_joint_name(), Some("base_free"));
     let mut rng = Rng::new(1);
     let (q, qd, qdd) = random_model_state(&m, &mut rng);
-    assert_eq!(inverse_dynamics(&m, &q, &qd, &qdd), inverse_dynamics(&back, &q, &qd, &qdd));
+    assert_eq!(
+        inverse_dynamics(&m, &q, &qd, &qdd),
+        inverse_dynamics(&back, &q, &qd, &qdd)
+    );
     // A floating joint anywhere else is refused, naming it.
     let nested = text.replace(r#"type="revolute""#, r#"type="floating""#);
-    let e = spatial::model::urdf::from_str(&nested).unwrap_err().to_string();
+    let e = spatial::model::urdf::from_str(&nested)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("joint \"j1\"") && e.contains("floating"), "{e}");
     // As is a floating joint from a link with mass.
     let heavy = text.replace(r#"<link name="world"/>"#, r#"<link name="world"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#);
-    let e = spatial::model::urdf::from_str(&heavy).unwrap_err().to_string();
-    assert!(e.contains("base_free") && e.contains("without <inertial>"), "{e}");
+    let e = spatial::model::urdf::from_str(&heavy)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("base_free") && e.contains("without <inertial>"),
+        "{e}"
+    );
 }

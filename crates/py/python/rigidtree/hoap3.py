@@ -29,7 +29,7 @@ from . import Trajectory  # bound in __init__ before this submodule is imported
 __all__ = ["MODELS", "model", "Motion", "walk", "dance", "walk_defaults", "dance_defaults"]
 
 #: The names accepted by :func:`model` and ``Model.builtin``.
-MODELS: tuple[str, ...] = ("hoap3", "hoap3-upper", "hoap3-right", "hoap3-left")
+MODELS: tuple[str, ...] = ("hoap3", "hoap3-upper", "hoap3-right", "hoap3-left", "hoap3-floating")
 
 
 def model(name: str = "hoap3") -> Model:
