@@ -672,3 +672,54 @@ fn committed_walk_csv_matches_generator() {
     assert_eq!(header.split(',').count(), 1 + 3 * 23 + 1);
     common::compare_or_regenerate(&path, &bytes);
 }
+
+/// The largest sample-to-sample change of each joint's q̈ in the committed 200 Hz file, relative
+/// to that joint's q̈ range: `max_k |q̈(k+1) − q̈(k)| / (max q̈ − min q̈)`, and the worst joint.
+fn worst_qdd_step(tr: &hoap3::trajectory::JointTrajectory) -> (f64, f64, String, f64) {
+    let mut worst = (0.0, 0.0, String::new(), 0.0);
+    for (c, name) in tr.joint_names.iter().enumerate() {
+        let col: Vec<f64> = tr.qdd.iter().map(|r| r[c]).collect();
+        let (lo, hi) = col
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        if hi - lo < 1e-9 {
+            continue; // a joint at rest (hip yaw, chest, head, arms)
+        }
+        for k in 0..col.len() - 1 {
+            let step = (col[k + 1] - col[k]).abs();
+            if step / (hi - lo) > worst.0 {
+                worst = (step / (hi - lo), step, name.clone(), tr.time[k + 1]);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn joint_accelerations_have_no_jumps() {
+    let w = default_walk();
+    let tr = w.trajectory.decimate(w.params.csv_stride);
+    let (rel, step, joint, t) = worst_qdd_step(&tr);
+    println!(
+        "largest q̈ change between 5 ms samples: {step:.3} rad/s² = {:.2} % of the q̈ range \
+         ({joint}, t = {t:.3} s)",
+        rel * 1e2
+    );
+    // With the piecewise-constant ZMP reference this was 27.9 % (5.25 rad/s², the hip and ankle
+    // rolls at t = 2.9 s) and 6.9 rad/s² on the hip pitch at touch-down.
+    assert!(rel < QDD_STEP_BOUND, "{rel} for {joint} at t = {t}");
+    // A jump would show the same change at 1 ms as at 5 ms; a continuous q̈ changes about five
+    // times less per 1 ms sample than per 5 ms one.
+    let (rel_1k, step_1k, joint_1k, t_1k) = worst_qdd_step(&w.trajectory);
+    println!(
+        "largest q̈ change between 1 ms samples: {step_1k:.4} rad/s² = {:.3} % ({joint_1k}, t = {t_1k:.3} s)",
+        rel_1k * 1e2
+    );
+    assert!(rel_1k < rel / 4.0, "1 ms: {rel_1k}, 5 ms: {rel}");
+}
+
+/// Bound on the largest sample-to-sample change of every `qdd:` column of `data/walk.csv`
+/// (200 Hz) relative to the column's range.
+const QDD_STEP_BOUND: f64 = 0.07;

@@ -26,16 +26,26 @@
 //! Swing `i` lifts the foot at sample `sᵢ = N_init + i (N_ss + N_ds)` and puts it down at
 //! `eᵢ = sᵢ + N_ss`. The last sample is `eₙ + N_final`.
 //!
-//! # ZMP reference (piecewise constant, Kajita 2003)
+//! # ZMP reference (C³ transitions through each double support)
 //!
-//! `p_ref(k)` is the support sole's centre during each single-support phase, and it jumps to the
-//! next support sole at the **middle** of each double-support phase, `jᵢ = sᵢ − ⌊N_ds/2⌋`:
+//! `p_ref(k)` rests at the support sole's centre during each single-support phase and moves to
+//! the next support sole **during** each double-support phase `[eᵢ₋₁, sᵢ]`, along the degree-7
+//! smoothstep of [`swing`](super::swing) (zero velocity, acceleration and jerk at both ends):
 //!
 //! ```text
-//! p_ref(k) = midpoint of the initial soles        k < j₀
-//!          = support sole of swing i              jᵢ ≤ k < jᵢ₊₁
-//!          = midpoint of the final soles          k ≥ j_end = eₙ + ⌊N_ds/2⌋
+//! p_ref(k) = A + (B − A) s((k − a) / (b − a))    on a transition window [a, b] from A to B
+//! windows:  [s₀ − N_ds, s₀]    midpoint of the initial soles → support sole of swing 0
+//!           [eᵢ₋₁, sᵢ]         support sole of swing i − 1   → support sole of swing i
+//!           [eₙ, eₙ + N_ds]    support sole of swing n       → midpoint of the final soles
 //! ```
+//!
+//! Between windows `p_ref` is constant. A piecewise-constant reference (Kajita 2003, this
+//! generator before) makes the preview controller answer each step with a burst of CoM jerk,
+//! which reaches the joints as a near-jump of q̈ (up to 6.9 rad/s² between 5 ms samples); with
+//! the smooth transition the whole chain (ZMP reference → cart → pelvis → joints) is C² and the
+//! largest sample-to-sample change of any `qdd:` column of `data/walk.csv` is small (test
+//! `joint_accelerations_have_no_jumps` in `tests/walk.rs`). The middle of each window,
+//! `jᵢ = sᵢ − ⌊N_ds/2⌋` ([`Swing::zmp_switch`]), is where the reference is half-way.
 //!
 //! # Root (support-foot) rule
 //!
@@ -114,7 +124,8 @@ pub struct Swing {
     pub lift_off: usize,
     /// Touch-down sample `eᵢ = sᵢ + N_ss`.
     pub touch_down: usize,
-    /// Sample `jᵢ` at which the ZMP reference (and the root) moves to this swing's support foot.
+    /// Sample `jᵢ` at which the ZMP reference is half-way to this swing's support foot, and the
+    /// root switches to it.
     pub zmp_switch: usize,
 }
 
@@ -140,8 +151,12 @@ pub struct FootstepPlan {
     pub last: [Vector3<f64>; 2],
     /// The swings in order (`n` steps + the closing step).
     pub swings: Vec<Swing>,
-    /// Sample at which the reference returns to the midpoint of the final soles.
+    /// Middle of the final transition window (the reference half-way back to the midpoint of the
+    /// final soles).
     pub final_switch: usize,
+    /// Double-support duration `N_ds` (samples): the length of each transition window of the
+    /// ZMP reference.
+    pub double: usize,
     /// Swing height (m).
     pub swing_height: f64,
 }
@@ -211,6 +226,7 @@ impl FootstepPlan {
             last: current,
             swings,
             final_switch: end + half_ds,
+            double: timeline.double,
             swing_height,
         }
     }
@@ -231,18 +247,45 @@ impl FootstepPlan {
         Some(i - 1)
     }
 
-    /// The reference ZMP at sample `k` (world, m, on the ground).
-    pub fn zmp_reference(&self, k: usize) -> Vector3<f64> {
-        match self.reference_swing(k) {
-            Some(i) => self.swings[i].support_at,
-            None if self.swings.is_empty() || k < self.swings[0].zmp_switch => {
-                (self.initial[0] + self.initial[1]) / 2.0
-            }
-            None => (self.last[0] + self.last[1]) / 2.0,
+    /// The transition windows of the ZMP reference, in order: `(a, b, from, to)` (samples,
+    /// world positions); see the module documentation.
+    pub fn zmp_transitions(&self) -> Vec<(usize, usize, Vector3<f64>, Vector3<f64>)> {
+        let mut w = Vec::with_capacity(self.swings.len() + 1);
+        let (Some(first), Some(last)) = (self.swings.first(), self.swings.last()) else {
+            return w;
+        };
+        let mid = |f: &[Vector3<f64>; 2]| (f[0] + f[1]) / 2.0;
+        let a0 = first.lift_off - self.double.min(first.lift_off);
+        w.push((a0, first.lift_off, mid(&self.initial), first.support_at));
+        for pair in self.swings.windows(2) {
+            let (s0, s1) = (&pair[0], &pair[1]);
+            w.push((s0.touch_down, s1.lift_off, s0.support_at, s1.support_at));
         }
+        let end = last.touch_down;
+        w.push((end, end + self.double, last.support_at, mid(&self.last)));
+        w
     }
 
-    /// The samples at which the reference ZMP jumps.
+    /// The reference ZMP at sample `k` (world, m, on the ground): constant between the
+    /// transition windows, the smoothstep `A + (B − A) s(τ)` inside them.
+    pub fn zmp_reference(&self, k: usize) -> Vector3<f64> {
+        let mut p = (self.initial[0] + self.initial[1]) / 2.0;
+        for (a, b, from, to) in self.zmp_transitions() {
+            if k >= b {
+                p = to;
+            } else {
+                if k > a {
+                    let s = super::swing::smoothstep7((k - a) as f64 / (b - a) as f64)[0];
+                    p = from + (to - from) * s;
+                }
+                break;
+            }
+        }
+        p
+    }
+
+    /// The middles of the ZMP reference's transition windows (where a piecewise-constant
+    /// reference would jump; where the root switches).
     pub fn zmp_jumps(&self) -> Vec<usize> {
         let mut j: Vec<usize> = self.swings.iter().map(|s| s.zmp_switch).collect();
         if !self.swings.is_empty() {
@@ -345,11 +388,16 @@ mod tests {
         let p = plan();
         assert_eq!(p.zmp_reference(0), Vector3::zeros());
         assert_eq!(p.root(0), Side::Right);
-        assert_eq!(p.zmp_reference(91), Vector3::zeros());
-        assert_eq!(p.zmp_reference(92), Vector3::new(0.0, -0.044, 0.0));
+        // The first transition window is [84, 100]: half-way at its middle, 92.
+        assert_eq!(p.zmp_reference(84), Vector3::zeros());
+        assert!((p.zmp_reference(92) - Vector3::new(0.0, -0.022, 0.0)).norm() < 1e-16);
+        assert_eq!(p.zmp_reference(100), Vector3::new(0.0, -0.044, 0.0));
+        // Between swings: from the old support sole (touch-down 160) to the new (lift-off 176).
+        assert_eq!(p.zmp_reference(160), Vector3::new(0.0, -0.044, 0.0));
+        assert!((p.zmp_reference(168) - Vector3::new(0.04, 0.0, 0.0)).norm() < 1e-16);
         assert_eq!(p.root(92), Side::Right);
         assert_eq!(p.root(168), Side::Left);
-        assert_eq!(p.zmp_reference(168), Vector3::new(0.08, 0.044, 0.0));
+        assert_eq!(p.zmp_reference(176), Vector3::new(0.08, 0.044, 0.0));
         let end = p.len - 1;
         assert_eq!(p.zmp_reference(end), Vector3::new(0.24, 0.0, 0.0));
         assert_eq!(p.root(end), Side::Left);

@@ -58,8 +58,8 @@ pub struct GaitParams {
     pub single_support: f64,
     /// Double-support duration between two swings (s): 0.15 (20 % of a 0.75 s step).
     pub double_support: f64,
-    /// Standing time before the first lift-off (s): 1.0. The first ZMP shift (half a double
-    /// support before lift-off) must be at least `preview_time` after t = 0, so that the walk
+    /// Standing time before the first lift-off (s): 1.0. The first ZMP transition (one double
+    /// support before lift-off) must start at least `preview_time` after t = 0, so that the walk
     /// starts exactly at rest.
     pub initial_stand: f64,
     /// Standing time after the last touch-down (s): 2.0 (the CoM settles over the feet).
@@ -308,10 +308,10 @@ fn validate(p: &GaitParams) -> Result<Timeline, WalkError> {
         return bad("preview_time", "must be finite and >= 0");
     }
     let n_preview = (p.preview_time / p.dt).round() as usize;
-    if t.initial < t.double / 2 + n_preview {
+    if t.initial < t.double + n_preview {
         return bad(
             "initial_stand",
-            "the first ZMP shift (half a double support before lift-off) must be at least \
+            "the first ZMP transition (one double support before lift-off) must start at least \
              `preview_time` after t = 0, so that the walk starts at rest",
         );
     }

@@ -7,8 +7,8 @@
 //! the support sole) and per-sample diagnostics ([`WalkDiagnostics`]). The pipeline:
 //!
 //! 1. **Footsteps** ([`footsteps`]): footholds at the sole frames, a timeline on the sample grid,
-//!    a piecewise-constant ZMP reference `p_ref(k)` at the support sole's centre, jumping to the
-//!    next sole in the middle of each double support, and the root rule.
+//!    a ZMP reference `p_ref(k)` at the support sole's centre in single support, moving to the
+//!    next sole during each double support along a C³ smoothstep, and the root rule.
 //! 2. **CoM** ([`preview`]): each horizontal axis is a cart on a table of height `z_c`,
 //!    `p = x − (z_c/g) ẍ`, driven by its jerk; Katayama's integral-action preview law
 //!    `u(k) = −G_i Σ e(i) − G_x x(k) − Σ_{j=1..N} G_d(j) p_ref(k+j)` (`N = 0.75 s / T`,
@@ -24,7 +24,7 @@
 //!    q̈ are its analytic derivatives at the knots. q(t) is C² (the cart path is piecewise cubic
 //!    with continuous acceleration; the swing paths are C³), so the spline derivatives are the
 //!    true ones to O(T²): the CoM velocity and acceleration recomputed from (q, q̇, q̈) match the
-//!    cart's to 5e-7 m/s and 2e-4 m/s² (test `joint_rates_reproduce_cart_com_motion_and_swing_velocity`).
+//!    cart's to 3.3e-7 m/s and 1.9e-5 m/s² (test `joint_rates_reproduce_cart_com_motion_and_swing_velocity`).
 //! 6. **Multibody ZMP** (diagnostic): the model rooted at the sample's support sole
 //!    (`hoap3_right()` / `hoap3_left()`, q mapped by joint name), `spatial::algorithms::zmp::zmp`
 //!    on the sole plane z = 0 with normal z: `p = o + (n × N_o) / (n · F)` from the RNEA support
@@ -40,7 +40,7 @@
 //! | `preview_time`, `preview_r` | 0.75 s, 1e-6 | the paper; Kajita's weights |
 //! | `dt` | 1 ms | generation period: the rate of the authors' recorded HOAP-3 walk (`m03.csv`, 1 kHz); the paper quotes 3 ms as HOAP-3's "usual sampling time" |
 //! | `single_support`, `double_support` | 0.8 s, 0.2 s | 1.0 s per step, 20 % double support; see below |
-//! | `initial_stand`, `final_stand` | 1.0 s, 2.0 s | the first ZMP shift at 0.9 s is beyond the 0.75 s horizon, so the walk starts exactly at rest; 2 s lets the CoM settle over the feet (|q̇| < 1e-4 rad/s at the end) |
+//! | `initial_stand`, `final_stand` | 1.0 s, 2.0 s | the first ZMP transition starts at 0.8 s, beyond the 0.75 s horizon, so the walk starts exactly at rest; 2 s lets the CoM settle over the feet (|q̇| < 1e-4 rad/s at the end) |
 //! | `swing_height` | 0.02 m | the authors' recorded walk lifts the foot up to 21 mm |
 //! | `first_swing` | left | the paper's Fig. 10: a left step with the right leg supporting |
 //! | `arm_posture` | SFE 50°, SAA ∓30°, SHR ∓30°, EB −60° | the `zeros.yaml` rest posture, held (no arm swing); chest, head pan/tilt and hip yaw stay 0 |
@@ -51,16 +51,18 @@
 //! and the arms forward (q = 0), and 0.3091 m with the arms at the rest posture; a CoM held
 //! above the straight-leg height is impossible, and near it the knees straighten into the
 //! singularity whenever the pelvis moves away from a foot. For the default gait the highest CoM
-//! that keeps both knees ≥ 15° at every sample is 0.2925 m (≥ 5°, the URDF limit: 0.2939 m); the
+//! that kept both knees ≥ 15° at every sample was 0.2925 m (≥ 5°, the URDF limit: 0.2939 m; measured
+//! with the former piecewise-constant ZMP reference, not re-measured; 0.30 m still fails); the
 //! tightest sample is the closing step, when the rear leg reaches back 8 cm. The default
-//! 0.29 m keeps the knees between 24.0° and 70.7°. A requested height that cannot be held
+//! 0.29 m keeps the knees between 24.4° and 70.8°. A requested height that cannot be held
 //! returns [`WalkError::ComHeightInfeasible`] with the reason (above the straight-leg height; a
 //! knee below `min_knee` at a given time; a sole out of reach), never a panic.
 //!
 //! **Step timing.** The authors' recorded HOAP-3 walk (`data/seed_walk_m03.csv`) lifts a foot
 //! every 1.1–1.3 s. With 1.0 s steps (0.8 s single + 0.2 s double support) the swing knee peaks
-//! at 4.13 rad/s, below the 5 rad/s velocity limit of the model; 0.8 s steps (0.64 + 0.16 s)
-//! would need 4.75 rad/s and 0.75 s steps 4.97 rad/s, at the limit.
+//! at 4.11 rad/s, below the 5 rad/s velocity limit of the model; 0.8 s steps (0.64 + 0.16 s)
+//! needed 4.75 rad/s and 0.75 s steps 4.97 rad/s, at the limit (with the former
+//! piecewise-constant ZMP reference).
 //!
 //! # Root rule
 //!
@@ -77,18 +79,23 @@
 //!
 //! # Measured (default gait; `cargo test -p hoap3 --release --test walk -- --nocapture`)
 //!
-//! - cart-table ZMP tracking: max |p − p_ref| = 2.25 mm per axis outside ±0.1 s of the 14
-//!   reference jumps;
-//! - multibody ZMP in single support: at least 31.5 mm inside the support sole's edges;
-//!   max |cart-table ZMP − multibody ZMP| 8.4 mm in single support, 11.2 mm overall (double
-//!   support). The IK puts the whole-body CoM exactly on the cart path at constant height, so
+//! - cart-table ZMP tracking: max |p − p_ref| = 1.62 mm per axis, anywhere (the reference moves
+//!   along a C³ smoothstep through each double support; with the former piecewise-constant
+//!   reference: 2.25 mm outside ±0.1 s of its 14 jumps);
+//! - multibody ZMP in single support: at least 31.4 mm inside the support sole's edges;
+//!   max |cart-table ZMP − multibody ZMP| 8.3 mm in single support and overall. The IK puts the whole-body CoM exactly on the cart path at constant height, so
 //!   this gap is exactly the rate of change of the centroidal angular momentum over `m g`
 //!   (`p_mb = c_xy − (z_c/g) c̈_xy + (n × L̇_c)/(m g)`), which the cart-table model neglects:
 //!   the pendulum is close to the full model, to about a centimetre;
 //! - footholds and swing paths reached to 3e-16 m (forward kinematics), soles and pelvis level to
 //!   1e-15; CoM on the preview path to 1e-12 m;
 //! - smallest joint-limit margin of a moving joint: 4.8° (right hip roll, −16.2…15.2° in
-//!   −30…20°); knees 24.0…70.7°; peak |q̇| 4.13 rad/s (knee);
+//!   −30…20°); knees 24.4…70.8°; peak |q̇| 4.11 rad/s (knee);
+//! - q̈ without jumps: the largest change of any `qdd:` column between two 5 ms samples of
+//!   `data/walk.csv` is 6.4 % of that column's range (0.84 rad/s², hip roll at the middle of a
+//!   double support; 1.3 % between 1 ms samples, i.e. a continuous q̈), against 27.9 % (5.25
+//!   rad/s²) with the piecewise-constant reference (test `joint_accelerations_have_no_jumps`,
+//!   bound 7 %);
 //! - generation: ≈ 0.5–1.3 s in release for the 15.8 s walk (15 801 samples).
 //!
 //! # Determinism
