@@ -1,4 +1,5 @@
 //! HOAP-3 humanoid: models, trajectory generators, the authors' recorded data.
+pub mod contacts;
 pub mod dance;
 pub mod models;
 pub mod seed_data;

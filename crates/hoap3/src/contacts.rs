@@ -1,0 +1,661 @@
+//! Ground contact wrenches of the two soles and the joint torques with both feet loaded.
+//!
+//! # The model
+//!
+//! The robot is computed on a model **welded at one sole** (`hoap3-right`, root `R_FOOT`, or
+//! `hoap3-left`); the other sole is a frame welded to its foot. A fixed-base model is right
+//! only while its root sole is really at rest on the ground: in single support the model welded
+//! at the support sole (the paper's method), in double support either (both soles are at
+//! rest). [`distribute`] refuses a row whose root sole is off the ground;
+//! [`distribute_trajectory`] picks the model per row. Let `W` be the support wrench the
+//! root must transmit for the motion `(q, q̇, q̈)` with no other external force
+//! ([`support_wrench`]: root coordinates, moment about the root origin, `[n; f]`). It is the
+//! **total** ground wrench the motion needs: exact, from the motion alone (Newton–Euler of the
+//! whole robot: `f = m (c̈ − g)`, `n = L̇_o + c × m(c̈ − g)… `; nothing here is a choice).
+//!
+//! Each sole `s` carries a wrench `w_s = [n_s; f_s]` in its own sole frame, about the sole-frame
+//! origin (the centre of the sole's contact rectangle, on the sole surface). With `X_o` the pose
+//! of the other sole in root coordinates, the two balance the total exactly:
+//!
+//! ```text
+//! w_root + X_oᵀ w_other = W          (6 equations; X_oᵀ maps a wrench in the other sole's frame
+//!                                      to root coordinates about the root origin)
+//! ```
+//!
+//! - **Single support** (one sole on the ground, the root): it carries `W`, the other nothing.
+//!   Nothing is chosen; the row is still checked against the constraints below.
+//! - **Double support**: twelve unknowns, six equations. The split is a **choice**, made as a
+//!   balance controller would: the quadratic program
+//!
+//! ```text
+//! minimise   Σ_s  w_sᵀ M w_s,   M = diag(1/ℓ², 1/ℓ², 1/ℓ², 1, 1, 1)   (N⁻², moments over ℓ)
+//! subject to w_root = W − X_oᵀ w_other                  (balance: eliminated, so exact)
+//!            f_z ≥ 0                                     (unilateral, each sole frame)
+//!            |f_x| ≤ μ' f_z,  |f_y| ≤ μ' f_z             (4-sided friction pyramid)
+//!            |c_x| ≤ a, |c_y| ≤ b,  c = (−n_y, n_x)/f_z   (centre of pressure in the sole)
+//! ```
+//!
+//!   with `a × b` = 45.5 × 35.5 mm ([`SOLE_HALF_EXTENTS`]). The CoP rows are linear:
+//!   `|n_y| ≤ a f_z`, `|n_x| ≤ b f_z`. The variables are the other sole's six components only
+//!   (the root sole's follow from the balance), so the sum equals `W` to rounding whatever the
+//!   solver's tolerance. The weights ([`ContactParams::moment_length`] `ℓ` = 0.02 m): one N·m of
+//!   sole moment costs as much as 50 N of force, so the solution keeps each sole's moments small
+//!   and each CoP near its sole's centre, and splits the normal force between the feet by the
+//!   lever rule of the global CoP (the ZMP) between the two sole centres, as long as that is
+//!   admissible. The solver is [`clarabel`] (interior point, pure Rust).
+//! - The **inner** pyramid `μ' = μ/√2` lies inside the Coulomb cone `‖f_t‖ ≤ μ f_z` (a solution
+//!   satisfies the real cone); the **outer** one `μ' = μ` contains it (admits up to √2 μ along a
+//!   diagonal). Default: inner, μ = 0.7.
+//!
+//! The **joint torques with both feet loaded** are the root model's RNEA with the other sole's
+//! wrench applied as an external force on the other foot's body ([`contact_torques`]):
+//! `τ = ID(q, q̇, q̈, f_ext)`, `f_ext,b = X_bᵀ w_other` (`X_b` = the sole frame's placement on
+//! its body `b`). The root sole's wrench is then what the root transmits. In single support this
+//! is the paper's method (the re-rooted model alone). In double support the torques are the
+//! same on either model (each with the other sole's wrench as external force): the test
+//! `tests/contacts.rs` checks this to 1e-9.
+//!
+//! # Why in `hoap3`, not in the engine
+//!
+//! The distribution needs a QP solver that allocates (`clarabel`), a contact model of two flat
+//! rectangular soles with their dimensions, and a gait phase per row: none of that fits the
+//! engine's no-std, allocation-free, model-agnostic algorithms. The engine provides what is exact
+//! (`rnea` with `f_ext`, the support wrench, the ZMP); this module adds the choice.
+use crate::walk::SOLE_HALF_EXTENTS;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use nalgebra::{Matrix6, Vector3, Vector6};
+use spatial::algorithms::zmp::support_wrench;
+use spatial::{forward_kinematics, pose_of, rnea, Data, Force, Location, Model, Transform};
+use std::fmt;
+
+/// Which soles are on the ground.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contacts {
+    /// Only the right sole (`R_FOOT`).
+    Right,
+    /// Only the left sole (`L_FOOT`).
+    Left,
+    /// Both soles (double support): the split is the QP's.
+    Both,
+}
+
+/// The linearisation of the Coulomb cone `‖f_t‖ ≤ μ f_z` by a 4-sided pyramid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pyramid {
+    /// `|f_x|, |f_y| ≤ μ/√2 f_z`: inscribed in the cone (conservative).
+    Inner,
+    /// `|f_x|, |f_y| ≤ μ f_z`: circumscribing the cone.
+    Outer,
+}
+
+/// The contact constraints, in the order they are checked and reported.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Constraint {
+    /// `f_z ≥ 0` in a sole frame.
+    Unilateral,
+    /// The friction pyramid.
+    Friction,
+    /// The centre of pressure inside the sole rectangle.
+    CentreOfPressure,
+}
+
+impl Constraint {
+    /// A short name (`unilateral`, `friction`, `cop`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Constraint::Unilateral => "unilateral",
+            Constraint::Friction => "friction",
+            Constraint::CentreOfPressure => "cop",
+        }
+    }
+}
+
+/// What to do with a row that has no admissible distribution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnInfeasible {
+    /// Return [`ContactError::Infeasible`].
+    Error,
+    /// Drop the violated constraint family, solve, and flag it in [`Distribution::relaxed`].
+    Relax,
+}
+
+/// Parameters of the distribution (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactParams {
+    /// Friction coefficient μ: 0.7.
+    pub friction: f64,
+    /// Pyramid: [`Pyramid::Inner`].
+    pub pyramid: Pyramid,
+    /// Half-extents `[a, b]` of each sole's contact rectangle (m): [`SOLE_HALF_EXTENTS`].
+    pub sole_half_extents: [f64; 2],
+    /// `ℓ` (m) of the weight `M = diag(1/ℓ² ×3, 1 ×3)`: 0.02.
+    pub moment_length: f64,
+    /// [`OnInfeasible::Error`].
+    pub on_infeasible: OnInfeasible,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        ContactParams {
+            friction: 0.7,
+            pyramid: Pyramid::Inner,
+            sole_half_extents: SOLE_HALF_EXTENTS,
+            moment_length: 0.02,
+            on_infeasible: OnInfeasible::Error,
+        }
+    }
+}
+
+/// Why a distribution failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContactError {
+    /// The model is not welded at a sole with the other sole as a frame.
+    Model(String),
+    /// A parameter is out of range.
+    InvalidParameter(String),
+    /// No wrenches satisfy the constraints (the first family whose removal makes the row
+    /// feasible, in the order of [`Constraint`]).
+    Infeasible {
+        /// The violated constraint.
+        constraint: Constraint,
+    },
+    /// The QP solver stopped without a solution (its status).
+    Solver(String),
+}
+
+impl fmt::Display for ContactError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ContactError::Model(s) => write!(f, "contact model: {s}"),
+            ContactError::InvalidParameter(s) => write!(f, "contact parameter: {s}"),
+            ContactError::Infeasible { constraint } => write!(
+                f,
+                "no admissible contact wrenches: the {} constraint cannot be met",
+                constraint.name()
+            ),
+            ContactError::Solver(s) => write!(f, "contact QP solver: {s}"),
+        }
+    }
+}
+
+impl std::error::Error for ContactError {}
+
+/// The two soles' wrenches of one row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Distribution {
+    /// `[right, left]` sole wrenches `[n; f]`, each in its own sole frame about its origin
+    /// (N·m, N).
+    pub wrenches: [Force; 2],
+    /// The total support wrench `W` of the root model (root coordinates, about the root origin).
+    pub total: Force,
+    /// The constraint family dropped to solve this row ([`OnInfeasible::Relax`]), if any.
+    pub relaxed: Option<Constraint>,
+}
+
+impl Distribution {
+    /// The normal force `f_z` of sole `s` (0 right, 1 left) (N).
+    pub fn normal_force(&self, s: usize) -> f64 {
+        self.wrenches[s].linear.z
+    }
+
+    /// The centre of pressure of sole `s` in its sole frame, `(−n_y, n_x) / f_z` (m); `None`
+    /// when the sole carries no normal force.
+    pub fn centre_of_pressure(&self, s: usize) -> Option<[f64; 2]> {
+        let w = &self.wrenches[s];
+        (w.linear.z > 0.0).then(|| [-w.angular.y / w.linear.z, w.angular.x / w.linear.z])
+    }
+}
+
+/// The soles of a model welded at one of them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Soles {
+    /// 0 if the root is `R_FOOT`, 1 if it is `L_FOOT`.
+    pub root: usize,
+    /// The other sole's frame index.
+    pub other_frame: usize,
+    /// The body the other sole is welded to.
+    pub other_body: usize,
+}
+
+impl Soles {
+    /// Finds the soles of `model` (`hoap3-right` or `hoap3-left`).
+    pub fn of(model: &Model) -> Result<Soles, ContactError> {
+        let root = match model.root_name() {
+            "R_FOOT" => 0,
+            "L_FOOT" => 1,
+            r => {
+                return Err(ContactError::Model(format!(
+                    "the model's root is `{r}`, not a sole (R_FOOT or L_FOOT): use hoap3-right \
+                     or hoap3-left"
+                )))
+            }
+        };
+        let other = ["L_FOOT", "R_FOOT"][root];
+        let other_frame = model
+            .frame_index(other)
+            .ok_or_else(|| ContactError::Model(format!("no frame `{other}`")))?;
+        let other_body = model.frames()[other_frame]
+            .body
+            .ok_or_else(|| ContactError::Model(format!("`{other}` is welded to the root")))?;
+        Ok(Soles {
+            root,
+            other_frame,
+            other_body,
+        })
+    }
+}
+
+/// `[n; f]` as a 6-vector.
+fn vec6(w: &Force) -> Vector6<f64> {
+    Vector6::new(
+        w.angular.x,
+        w.angular.y,
+        w.angular.z,
+        w.linear.x,
+        w.linear.y,
+        w.linear.z,
+    )
+}
+
+fn force6(v: &Vector6<f64>) -> Force {
+    Force::new(
+        Vector3::new(v[0], v[1], v[2]),
+        Vector3::new(v[3], v[4], v[5]),
+    )
+}
+
+/// The 6×6 matrix of `Xᵀ` on force vectors: a wrench in the frame of `x` to the reference.
+fn transpose_force_matrix(x: &Transform) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    for j in 0..6 {
+        let mut e = Vector6::zeros();
+        e[j] = 1.0;
+        m.set_column(j, &vec6(&x.transpose_apply_force(&force6(&e))));
+    }
+    m
+}
+
+/// The rows `G` of the constraints `G w ≤ 0` on one sole wrench `w = [n; f]` (sole frame), with
+/// the family of each row: 1 unilateral, 4 friction, 4 CoP.
+fn constraint_rows(p: &ContactParams) -> [([f64; 6], Constraint); 9] {
+    let mu = match p.pyramid {
+        Pyramid::Inner => p.friction / std::f64::consts::SQRT_2,
+        Pyramid::Outer => p.friction,
+    };
+    let [a, b] = p.sole_half_extents;
+    use Constraint::*;
+    [
+        ([0.0, 0.0, 0.0, 0.0, 0.0, -1.0], Unilateral),
+        ([0.0, 0.0, 0.0, 1.0, 0.0, -mu], Friction),
+        ([0.0, 0.0, 0.0, -1.0, 0.0, -mu], Friction),
+        ([0.0, 0.0, 0.0, 0.0, 1.0, -mu], Friction),
+        ([0.0, 0.0, 0.0, 0.0, -1.0, -mu], Friction),
+        // c_x = −n_y / f_z ∈ [−a, a]
+        ([0.0, 1.0, 0.0, 0.0, 0.0, -a], CentreOfPressure),
+        ([0.0, -1.0, 0.0, 0.0, 0.0, -a], CentreOfPressure),
+        // c_y = n_x / f_z ∈ [−b, b]
+        ([1.0, 0.0, 0.0, 0.0, 0.0, -b], CentreOfPressure),
+        ([-1.0, 0.0, 0.0, 0.0, 0.0, -b], CentreOfPressure),
+    ]
+}
+
+/// The first constraint family that the single-sole wrench `w` violates by more than `tol`
+/// times its scale `|W|`.
+fn violated(w: &Force, p: &ContactParams, tol: f64) -> Option<Constraint> {
+    let v = vec6(w);
+    let scale = tol * (1.0 + v.norm());
+    constraint_rows(p)
+        .iter()
+        .find(|(g, _)| Vector6::from_row_slice(g).dot(&v) > scale)
+        .map(|&(_, c)| c)
+}
+
+fn check_params(p: &ContactParams) -> Result<(), ContactError> {
+    let pos = |v: f64| v.is_finite() && v > 0.0;
+    if !(p.friction.is_finite() && p.friction >= 0.0) {
+        return Err(ContactError::InvalidParameter(format!(
+            "friction must be finite and >= 0 (got {})",
+            p.friction
+        )));
+    }
+    if !(pos(p.sole_half_extents[0]) && pos(p.sole_half_extents[1])) {
+        return Err(ContactError::InvalidParameter(
+            "sole half-extents must be finite and > 0".into(),
+        ));
+    }
+    if !pos(p.moment_length) {
+        return Err(ContactError::InvalidParameter(
+            "moment_length must be finite and > 0".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Relative tolerance of the single-support admissibility check and of the QP's solution.
+const TOLERANCE: f64 = 1e-9;
+
+/// The contact wrenches of one row: the total support wrench of `model` (welded at a sole, see
+/// [`Soles::of`]) for `(q, q̇, q̈)`, given to the sole(s) in `contacts`; in double support split
+/// by the QP of the module overview. `data` is `model`'s workspace (its kinematics are left at
+/// `q`). Allocates (the QP); not for the engine's allocation-free paths.
+#[allow(clippy::too_many_arguments)]
+pub fn distribute(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    contacts: Contacts,
+    params: &ContactParams,
+) -> Result<Distribution, ContactError> {
+    check_params(params)?;
+    let soles = Soles::of(model)?;
+    let total = support_wrench(model, data, q, qd, qdd);
+    forward_kinematics(model, data, q);
+    // Root ← other sole, on wrenches.
+    let x_other = pose_of(model, data, Location::Frame(soles.other_frame)).to_transform();
+    let a = transpose_force_matrix(&x_other);
+    let b = vec6(&total);
+    let (r, o) = (soles.root, 1 - soles.root);
+    let mut wrenches = [Force::ZERO; 2];
+    let loaded = match contacts {
+        Contacts::Right => Some(0),
+        Contacts::Left => Some(1),
+        Contacts::Both => None,
+    };
+    if loaded == Some(o) {
+        return Err(ContactError::Model(format!(
+            "the model is welded at {}, which is off the ground in this row: a fixed sole must be \
+             a sole in contact (use the model welded at the support sole)",
+            ["R_FOOT", "L_FOOT"][r]
+        )));
+    }
+    let mut relaxed = None;
+    match loaded {
+        Some(s) => {
+            wrenches[r] = total;
+            if let Some(c) = violated(&wrenches[s], params, TOLERANCE) {
+                match params.on_infeasible {
+                    OnInfeasible::Error => return Err(ContactError::Infeasible { constraint: c }),
+                    OnInfeasible::Relax => relaxed = Some(c),
+                }
+            }
+        }
+        None => {
+            let x = match solve_qp(&a, &b, params, None) {
+                Ok(x) => x,
+                Err(QpFailure::Infeasible) => {
+                    // Which family: the first whose removal makes the row feasible.
+                    let c = [
+                        Constraint::Unilateral,
+                        Constraint::Friction,
+                        Constraint::CentreOfPressure,
+                    ]
+                    .into_iter()
+                    .find(|&c| solve_qp(&a, &b, params, Some(c)).is_ok())
+                    .unwrap_or(Constraint::Unilateral);
+                    match params.on_infeasible {
+                        OnInfeasible::Error => {
+                            return Err(ContactError::Infeasible { constraint: c })
+                        }
+                        OnInfeasible::Relax => {
+                            relaxed = Some(c);
+                            solve_qp(&a, &b, params, Some(c))
+                                .map_err(|e| ContactError::Solver(e.to_string()))?
+                        }
+                    }
+                }
+                Err(e) => return Err(ContactError::Solver(e.to_string())),
+            };
+            wrenches[o] = force6(&x);
+            wrenches[r] = force6(&(b - a * x));
+        }
+    }
+    Ok(Distribution {
+        wrenches,
+        total,
+        relaxed,
+    })
+}
+
+enum QpFailure {
+    Infeasible,
+    Other(String),
+}
+
+impl fmt::Display for QpFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            QpFailure::Infeasible => write!(f, "infeasible"),
+            QpFailure::Other(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+/// The QP in the other sole's wrench `x` (6), with `w_root = b − A x`, dropping the constraint
+/// family `drop` if given.
+fn solve_qp(
+    a: &Matrix6<f64>,
+    b: &Vector6<f64>,
+    params: &ContactParams,
+    drop: Option<Constraint>,
+) -> Result<Vector6<f64>, QpFailure> {
+    let l2 = 1.0 / (params.moment_length * params.moment_length);
+    let m = Matrix6::from_diagonal(&Vector6::new(l2, l2, l2, 1.0, 1.0, 1.0));
+    // Cost (b − A x)ᵀ M (b − A x) + xᵀ M x = xᵀ (AᵀMA + M) x − 2 bᵀMA x + const; clarabel
+    // minimises ½ xᵀ P x + cᵀ x: P = 2 (AᵀMA + M), c = −2 AᵀM b. Scaled by 1/(1 + |b|²) so the
+    // objective is of order one.
+    let s = 1.0 / (1.0 + b.norm_squared());
+    let p_dense = (a.transpose() * m * a + m) * (2.0 * s);
+    let c = -(a.transpose() * m * b) * (2.0 * s);
+    let rows: Vec<([f64; 6], Constraint)> = constraint_rows(params)
+        .into_iter()
+        .filter(|&(_, k)| Some(k) != drop)
+        .collect();
+    // Other sole: G x ≤ 0. Root sole: G (b − A x) ≤ 0 ⇔ −G A x ≤ −G b.
+    let mut g = Vec::with_capacity(2 * rows.len());
+    let mut h = Vec::with_capacity(2 * rows.len());
+    for (row, _) in &rows {
+        g.push(Vector6::from_row_slice(row).transpose());
+        h.push(0.0);
+    }
+    for (row, _) in &rows {
+        let gr = Vector6::from_row_slice(row).transpose();
+        g.push(-(gr * a));
+        h.push(-(gr * b)[0]);
+    }
+    let p_upper: Vec<Vec<f64>> = (0..6)
+        .map(|i| {
+            (0..6)
+                .map(|j| if j >= i { p_dense[(i, j)] } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    let p_csc = CscMatrix::from(&p_upper);
+    let a_rows: Vec<Vec<f64>> = g.iter().map(|r| r.iter().copied().collect()).collect();
+    let a_csc = CscMatrix::from(&a_rows);
+    let cones = [NonnegativeConeT(h.len())];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-12)
+        .tol_gap_rel(1e-12)
+        .tol_feas(1e-12)
+        .build()
+        .map_err(|e| QpFailure::Other(format!("{e:?}")))?;
+    let c_vec: Vec<f64> = c.iter().copied().collect();
+    let mut solver = DefaultSolver::new(&p_csc, &c_vec, &a_csc, &h, &cones, settings)
+        .map_err(|e| QpFailure::Other(format!("{e:?}")))?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            Ok(Vector6::from_column_slice(&solver.solution.x))
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            Err(QpFailure::Infeasible)
+        }
+        other => Err(QpFailure::Other(format!("{other:?}"))),
+    }
+}
+
+/// The joint torques with the soles loaded as in `dist`: the RNEA of `model` (welded at a sole)
+/// with the other sole's wrench `w_o` applied to the other foot's body, `f_ext,b = X_bᵀ w_o`
+/// (body coordinates; `X_b` the sole frame's placement on its body). `f_ext` is a buffer of one
+/// force per body (overwritten). Returns `data.tau` (N·m, model joint order).
+pub fn contact_torques<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    dist: &Distribution,
+    f_ext: &mut [Force],
+) -> Result<&'d [f64], ContactError> {
+    let soles = Soles::of(model)?;
+    let placement = model.frames()[soles.other_frame].placement;
+    f_ext.fill(Force::ZERO);
+    f_ext[soles.other_body] = placement.transpose_apply_force(&dist.wrenches[1 - soles.root]);
+    Ok(rnea(model, data, q, qd, qdd, Some(f_ext)))
+}
+
+impl From<crate::walk::Phase> for Contacts {
+    /// The soles on the ground in a gait phase (the initial and final stances are double
+    /// support).
+    fn from(phase: crate::walk::Phase) -> Contacts {
+        use crate::walk::{Phase, Side};
+        match phase {
+            Phase::DoubleSupport => Contacts::Both,
+            Phase::SingleSupport(Side::Right) => Contacts::Right,
+            Phase::SingleSupport(Side::Left) => Contacts::Left,
+        }
+    }
+}
+
+/// A row of a trajectory with no admissible distribution, or another failure at a row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowError {
+    /// Row index (0-based, data rows).
+    pub row: usize,
+    /// Its time (s).
+    pub time: f64,
+    /// What failed.
+    pub error: ContactError,
+}
+
+impl fmt::Display for RowError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "row {} (t = {} s): {}", self.row, self.time, self.error)
+    }
+}
+
+impl std::error::Error for RowError {}
+
+/// One row of [`distribute_trajectory`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactRow {
+    /// The sole wrenches.
+    pub distribution: Distribution,
+    /// The model used: 0 `hoap3-right`, 1 `hoap3-left` (its root sole is on the ground).
+    pub root: usize,
+    /// The joint torques with both soles loaded ([`contact_torques`]), in the trajectory's
+    /// joint order (N·m).
+    pub torques: Vec<f64>,
+}
+
+/// [`distribute`] and [`contact_torques`] for every row of `trajectory` (columns matched to
+/// the models' joints by name), with the soles on the ground `contacts[row]`. `models` are the
+/// robot welded at `R_FOOT` and at `L_FOOT` (`hoap3-right`, `hoap3-left`); each row uses the one
+/// welded at a sole on the ground: the support sole in single support; in double support the
+/// trajectory's `root` column if it has one, else the right. The first row that fails is
+/// reported with its index and time (with [`OnInfeasible::Relax`], infeasible rows are solved
+/// and flagged instead). Allocates per row (the QP).
+pub fn distribute_trajectory(
+    models: [&Model; 2],
+    trajectory: &crate::trajectory::JointTrajectory,
+    contacts: &[Contacts],
+    params: &ContactParams,
+) -> Result<Vec<ContactRow>, RowError> {
+    let at = |row: usize, error: ContactError| RowError {
+        row,
+        time: trajectory.time.get(row).copied().unwrap_or(f64::NAN),
+        error,
+    };
+    if contacts.len() != trajectory.len() {
+        return Err(at(
+            0,
+            ContactError::InvalidParameter(format!(
+                "{} contact states for {} rows",
+                contacts.len(),
+                trajectory.len()
+            )),
+        ));
+    }
+    for (s, m) in models.iter().enumerate() {
+        let soles = Soles::of(m).map_err(|e| at(0, e))?;
+        if soles.root != s {
+            return Err(at(
+                0,
+                ContactError::Model(format!(
+                    "models[{s}] must be welded at {}",
+                    ["R_FOOT", "L_FOOT"][s]
+                )),
+            ));
+        }
+    }
+    // cols[s][i]: the trajectory column of model s's joint i.
+    let mut cols: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+    for (s, m) in models.iter().enumerate() {
+        cols[s] = m
+            .joint_names()
+            .map(|n| {
+                trajectory.joint_index(n).ok_or_else(|| {
+                    at(
+                        0,
+                        ContactError::Model(format!("the trajectory has no joint `{n}`")),
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+    }
+    let mut data = [Data::new(models[0]), Data::new(models[1])];
+    let mut f_ext = [
+        vec![Force::ZERO; models[0].dof()],
+        vec![Force::ZERO; models[1].dof()],
+    ];
+    let (mut q, mut qd, mut qdd) = (Vec::new(), Vec::new(), Vec::new());
+    let mut out = Vec::with_capacity(trajectory.len());
+    for (row, &c) in contacts.iter().enumerate() {
+        let s = match c {
+            Contacts::Right => 0,
+            Contacts::Left => 1,
+            Contacts::Both => match trajectory.root.as_ref().map(|r| r[row].as_str()) {
+                Some("L_FOOT") => 1,
+                _ => 0,
+            },
+        };
+        let (m, cs) = (models[s], &cols[s]);
+        q.clear();
+        qd.clear();
+        qdd.clear();
+        for &j in cs {
+            q.push(trajectory.q[row][j]);
+            qd.push(trajectory.qd[row][j]);
+            qdd.push(trajectory.qdd[row][j]);
+        }
+        let d = distribute(m, &mut data[s], &q, &qd, &qdd, c, params).map_err(|e| at(row, e))?;
+        let tau = contact_torques(m, &mut data[s], &q, &qd, &qdd, &d, &mut f_ext[s])
+            .map_err(|e| at(row, e))?;
+        let mut torques = vec![0.0; trajectory.joint_names.len()];
+        for (i, &j) in cs.iter().enumerate() {
+            torques[j] = tau[i];
+        }
+        out.push(ContactRow {
+            distribution: d,
+            root: s,
+            torques,
+        });
+    }
+    Ok(out)
+}
