@@ -28,7 +28,7 @@
 //!   balance controller would: the quadratic program
 //!
 //! ```text
-//! minimise   Σ_s  w_sᵀ M w_s,   M = diag(1/ℓ², 1/ℓ², 1/ℓ², 1, 1, 1)   (N⁻², moments over ℓ)
+//! minimise   Σ_s γ_s w_sᵀ M w_s,   M = diag(1/ℓ², 1/ℓ², 1/ℓ², 1, 1, 1)  (N⁻², moments over ℓ)
 //! subject to w_root = W − X_oᵀ w_other                  (balance: eliminated, so exact)
 //!            f_z ≥ 0                                     (unilateral, each sole frame)
 //!            |f_x| ≤ μ' f_z,  |f_y| ≤ μ' f_z             (4-sided friction pyramid)
@@ -42,7 +42,11 @@
 //!   sole moment costs as much as 50 N of force, so the solution keeps each sole's moments small
 //!   and each CoP near its sole's centre, and splits the normal force between the feet by the
 //!   lever rule of the global CoP (the ZMP) between the two sole centres, as long as that is
-//!   admissible. The solver is [`clarabel`] (interior point, pure Rust).
+//!   admissible. The sole weights `γ_s` are 1 in [`distribute`]; [`distribute_trajectory`]
+//!   uses [`load_transfer_weights`], which grow as `1/share` for the sole about to lift off
+//!   (share falling to 0 along a smoothstep through the double support) and for the sole that
+//!   has just touched down (share rising from 0), so the load moves continuously from one foot
+//!   to the other. The solver is [`clarabel`] (interior point, pure Rust).
 //! - The **inner** pyramid `μ' = μ/√2` lies inside the Coulomb cone `‖f_t‖ ≤ μ f_z` (a solution
 //!   satisfies the real cone); the **outer** one `μ' = μ` contains it (admits up to √2 μ along a
 //!   diagonal). Default: inner, μ = 0.7.
@@ -339,9 +343,8 @@ const TOLERANCE: f64 = 1e-9;
 
 /// The contact wrenches of one row: the total support wrench of `model` (welded at a sole, see
 /// [`Soles::of`]) for `(q, q̇, q̈)`, given to the sole(s) in `contacts`; in double support split
-/// by the QP of the module overview. `data` is `model`'s workspace (its kinematics are left at
-/// `q`). Allocates (the QP); not for the engine's allocation-free paths.
-#[allow(clippy::too_many_arguments)]
+/// by the QP of the module overview with equal sole weights. `data` is `model`'s workspace (its
+/// kinematics are left at `q`). Allocates (the QP); not for the engine's allocation-free paths.
 pub fn distribute(
     model: &Model,
     data: &mut Data,
@@ -351,6 +354,29 @@ pub fn distribute(
     contacts: Contacts,
     params: &ContactParams,
 ) -> Result<Distribution, ContactError> {
+    distribute_weighted(model, data, q, qd, qdd, contacts, [1.0, 1.0], params)
+}
+
+/// [`distribute`] with the sole weights `γ = [right, left]` of the QP's cost
+/// `Σ_s γ_s w_sᵀ M w_s` (> 0; only their ratio matters): a large `γ_s` unloads sole `s`.
+/// [`load_transfer_weights`] gives the weights that unload a sole smoothly before it lifts off
+/// and load it smoothly after it touches down.
+#[allow(clippy::too_many_arguments)]
+pub fn distribute_weighted(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    contacts: Contacts,
+    weights: [f64; 2],
+    params: &ContactParams,
+) -> Result<Distribution, ContactError> {
+    if !weights.iter().all(|w| w.is_finite() && *w > 0.0) {
+        return Err(ContactError::InvalidParameter(format!(
+            "sole weights must be finite and > 0 (got {weights:?})"
+        )));
+    }
     check_params(params)?;
     let soles = Soles::of(model)?;
     let total = support_wrench(model, data, q, qd, qdd);
@@ -360,6 +386,7 @@ pub fn distribute(
     let a = transpose_force_matrix(&x_other);
     let b = vec6(&total);
     let (r, o) = (soles.root, 1 - soles.root);
+    let gamma = [weights[r], weights[o]];
     let mut wrenches = [Force::ZERO; 2];
     let loaded = match contacts {
         Contacts::Right => Some(0),
@@ -385,7 +412,7 @@ pub fn distribute(
             }
         }
         None => {
-            let x = match solve_qp(&a, &b, params, None) {
+            let x = match solve_qp(&a, &b, gamma, params, None) {
                 Ok(x) => x,
                 Err(QpFailure::Infeasible) => {
                     // Which family: the first whose removal makes the row feasible.
@@ -395,7 +422,7 @@ pub fn distribute(
                         Constraint::CentreOfPressure,
                     ]
                     .into_iter()
-                    .find(|&c| solve_qp(&a, &b, params, Some(c)).is_ok())
+                    .find(|&c| solve_qp(&a, &b, gamma, params, Some(c)).is_ok())
                     .unwrap_or(Constraint::Unilateral);
                     match params.on_infeasible {
                         OnInfeasible::Error => {
@@ -403,7 +430,7 @@ pub fn distribute(
                         }
                         OnInfeasible::Relax => {
                             relaxed = Some(c);
-                            solve_qp(&a, &b, params, Some(c))
+                            solve_qp(&a, &b, gamma, params, Some(c))
                                 .map_err(|e| ContactError::Solver(e.to_string()))?
                         }
                     }
@@ -440,17 +467,18 @@ impl fmt::Display for QpFailure {
 fn solve_qp(
     a: &Matrix6<f64>,
     b: &Vector6<f64>,
+    [g_root, g_other]: [f64; 2],
     params: &ContactParams,
     drop: Option<Constraint>,
 ) -> Result<Vector6<f64>, QpFailure> {
     let l2 = 1.0 / (params.moment_length * params.moment_length);
     let m = Matrix6::from_diagonal(&Vector6::new(l2, l2, l2, 1.0, 1.0, 1.0));
-    // Cost (b − A x)ᵀ M (b − A x) + xᵀ M x = xᵀ (AᵀMA + M) x − 2 bᵀMA x + const; clarabel
-    // minimises ½ xᵀ P x + cᵀ x: P = 2 (AᵀMA + M), c = −2 AᵀM b. Scaled by 1/(1 + |b|²) so the
-    // objective is of order one.
-    let s = 1.0 / (1.0 + b.norm_squared());
-    let p_dense = (a.transpose() * m * a + m) * (2.0 * s);
-    let c = -(a.transpose() * m * b) * (2.0 * s);
+    // Cost γ_r (b − A x)ᵀ M (b − A x) + γ_o xᵀ M x = xᵀ (γ_r AᵀMA + γ_o M) x − 2 γ_r bᵀMA x +
+    // const; clarabel minimises ½ xᵀ P x + cᵀ x: P = 2 (γ_r AᵀMA + γ_o M), c = −2 γ_r AᵀM b.
+    // Scaled by 1/((γ_r + γ_o)(1 + |b|²)) so the objective is of order one.
+    let s = 1.0 / ((g_root + g_other) * (1.0 + b.norm_squared()));
+    let p_dense = (a.transpose() * m * a * g_root + m * g_other) * (2.0 * s);
+    let c = -(a.transpose() * m * b) * (2.0 * g_root * s);
     let rows: Vec<([f64; 6], Constraint)> = constraint_rows(params)
         .into_iter()
         .filter(|&(_, k)| Some(k) != drop)
@@ -552,6 +580,69 @@ impl fmt::Display for RowError {
 
 impl std::error::Error for RowError {}
 
+/// The smallest load share of [`load_transfer_weights`] (its largest weight is the inverse).
+const MIN_SHARE: f64 = 1e-6;
+
+/// Sole weights `[right, left]` for each row of a contact sequence that make the load move
+/// smoothly between the feet through each double support (the time-varying weights of the QP's
+/// cost). For a run of double-support rows between the last single-support row `a` before it
+/// and the first one `b` after it, with `τ = (row − a)/(b − a)` and the degree-7 smoothstep
+/// `s(τ)` ([`smoothstep7`](crate::walk::swing::smoothstep7)):
+///
+/// ```text
+/// share of the sole that was lifted at a:   s(τ)        (0 at touch-down, rising)
+/// share of the sole that is lifted at b:    1 − s(τ)    (falling to 0 at lift-off)
+/// weight γ = 1 / max(share, 1e-6)                        (other soles: share 1)
+/// ```
+///
+/// A run without a single-support row before (the initial stance) or after (the final stance)
+/// has no rising (falling) factor. So the lifting sole's wrench goes to zero as it leaves the
+/// ground and the landing sole's grows from zero, and the joint torques have no step at lift-off
+/// or touch-down; in the middle of the double support the weights are equal (the lever rule of
+/// the module overview). Single-support rows get `[1, 1]` (unused).
+pub fn load_transfer_weights(contacts: &[Contacts]) -> Vec<[f64; 2]> {
+    let n = contacts.len();
+    let mut w = vec![[1.0, 1.0]; n];
+    let lifted = |c: Contacts| match c {
+        Contacts::Right => Some(1),
+        Contacts::Left => Some(0),
+        Contacts::Both => None,
+    };
+    let mut i = 0;
+    while i < n {
+        if contacts[i] != Contacts::Both {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < n && contacts[i] == Contacts::Both {
+            i += 1;
+        }
+        // Double support on rows start..i; single support at start − 1 and at i (if any).
+        let before = start
+            .checked_sub(1)
+            .and_then(|a| lifted(contacts[a]).map(|s| (a, s)));
+        let after = (i < n)
+            .then(|| lifted(contacts[i]).map(|s| (i, s)))
+            .flatten();
+        let a = before.map_or(start as f64 - 1.0, |(a, _)| a as f64);
+        let b = after.map_or(i as f64, |(b, _)| b as f64);
+        for (row, wr) in w.iter_mut().enumerate().take(i).skip(start) {
+            let tau = (row as f64 - a) / (b - a);
+            let s = crate::walk::swing::smoothstep7(tau)[0];
+            let mut share = [1.0, 1.0];
+            if let Some((_, foot)) = before {
+                share[foot] *= s;
+            }
+            if let Some((_, foot)) = after {
+                share[foot] *= 1.0 - s;
+            }
+            *wr = share.map(|x: f64| 1.0 / x.max(MIN_SHARE));
+        }
+    }
+    w
+}
+
 /// One row of [`distribute_trajectory`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactRow {
@@ -570,7 +661,8 @@ pub struct ContactRow {
 /// welded at a sole on the ground: the support sole in single support; in double support the
 /// trajectory's `root` column if it has one, else the right. The first row that fails is
 /// reported with its index and time (with [`OnInfeasible::Relax`], infeasible rows are solved
-/// and flagged instead). Allocates per row (the QP).
+/// and flagged instead). In double support the sole weights are [`load_transfer_weights`], so
+/// the load moves smoothly from one foot to the other. Allocates per row (the QP).
 pub fn distribute_trajectory(
     models: [&Model; 2],
     trajectory: &crate::trajectory::JointTrajectory,
@@ -624,6 +716,7 @@ pub fn distribute_trajectory(
         vec![Force::ZERO; models[0].dof()],
         vec![Force::ZERO; models[1].dof()],
     ];
+    let weights = load_transfer_weights(contacts);
     let (mut q, mut qd, mut qdd) = (Vec::new(), Vec::new(), Vec::new());
     let mut out = Vec::with_capacity(trajectory.len());
     for (row, &c) in contacts.iter().enumerate() {
@@ -644,7 +737,8 @@ pub fn distribute_trajectory(
             qd.push(trajectory.qd[row][j]);
             qdd.push(trajectory.qdd[row][j]);
         }
-        let d = distribute(m, &mut data[s], &q, &qd, &qdd, c, params).map_err(|e| at(row, e))?;
+        let d = distribute_weighted(m, &mut data[s], &q, &qd, &qdd, c, weights[row], params)
+            .map_err(|e| at(row, e))?;
         let tau = contact_torques(m, &mut data[s], &q, &qd, &qdd, &d, &mut f_ext[s])
             .map_err(|e| at(row, e))?;
         let mut torques = vec![0.0; trajectory.joint_names.len()];

@@ -402,3 +402,72 @@ fn infeasible_rows_are_reported_or_relaxed() {
         Err(ContactError::Model(_))
     ));
 }
+
+#[test]
+fn torques_through_lift_off_and_touch_down() {
+    // The largest change of any joint torque between two 5 ms rows: the contact model against
+    // the paper's method (the `root` column's model alone, which switches the loaded sole in the
+    // middle of each double support).
+    let w = the_walk();
+    let rows = distributions();
+    let mut m = Models::new();
+    let paper: Vec<Vec<f64>> = (0..rows.len())
+        .map(|r| {
+            let s = if w.rows.root.as_ref().unwrap()[r] == "L_FOOT" {
+                1
+            } else {
+                0
+            };
+            let [q, qd, qdd] = m.row(s, r);
+            let t = rnea(&m.model[s], &mut m.data[s], &q, &qd, &qdd, None).to_vec();
+            m.to_rows(s, &t)
+        })
+        .collect();
+    let step = |tau: &dyn Fn(usize) -> Vec<f64>| {
+        let mut worst = (0.0f64, 0usize, 0usize);
+        for r in 1..rows.len() {
+            let (a, b) = (tau(r - 1), tau(r));
+            for j in 0..a.len() {
+                if (b[j] - a[j]).abs() > worst.0 {
+                    worst = ((b[j] - a[j]).abs(), r, j);
+                }
+            }
+        }
+        worst
+    };
+    let contact = step(&|r| rows[r].torques.clone());
+    let paper_step = step(&|r| paper[r].clone());
+    let name = |j: usize| w.rows.joint_names[j].clone();
+    println!(
+        "largest torque change between 5 ms rows: contact model {:.3} N·m ({}, t = {:.3} s); \
+         paper's method {:.3} N·m ({}, t = {:.3} s)",
+        contact.0,
+        name(contact.2),
+        w.rows.time[contact.1],
+        paper_step.0,
+        name(paper_step.2),
+        w.rows.time[paper_step.1]
+    );
+    // Normal force on the sole about to lift off / just touched down.
+    let mut edge = 0.0f64;
+    for r in 1..rows.len() {
+        if (w.contacts[r] == Contacts::Both) != (w.contacts[r - 1] == Contacts::Both) {
+            let d = if w.contacts[r] == Contacts::Both {
+                &rows[r]
+            } else {
+                &rows[r - 1]
+            };
+            let unloaded = d
+                .distribution
+                .normal_force(0)
+                .min(d.distribution.normal_force(1));
+            edge = edge.max(unloaded);
+        }
+    }
+    println!("largest normal force on a sole at the double-support row next to a lift-off or touch-down: {edge:.3} N");
+    // With the load-transfer weights the lifting sole is unloaded before lift-off and the
+    // landing one loaded from zero: measured 0.273 N·m (hip roll, 13.935 s, the final stance)
+    // against 4.545 N·m for the paper's method (knee, at the root switch in mid double support).
+    assert!(edge < 1e-3);
+    assert!(contact.0 < 0.3 && paper_step.0 > 4.0);
+}
