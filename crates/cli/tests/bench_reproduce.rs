@@ -108,6 +108,7 @@ fn reproduce_writes_the_paper_outputs() {
         "fig9_dance_right_arm_accelerations.svg",
         "fig10_walk_step_leg_torques.svg",
         "walk_zmp.svg",
+        "walk_ground_reaction_forces.svg",
         "summary.json",
         "report.md",
     ] {

@@ -596,18 +596,21 @@ const MIN_SHARE: f64 = 1e-6;
 /// ```
 ///
 /// A run without a single-support row before (the initial stance) or after (the final stance)
-/// has no rising (falling) factor. So the lifting sole's wrench goes to zero as it leaves the
-/// ground and the landing sole's grows from zero, and the joint torques have no step at lift-off
-/// or touch-down; in the middle of the double support the weights are equal (the lever rule of
+/// has no rising (falling) factor, and its window is as long as that of the first run between
+/// two single supports (τ clamped to [0, 1]: the initial stance's shares are equal until one
+/// double support before the first lift-off, the final stance's after one double support).
+/// So the lifting sole's wrench goes to zero as it leaves the ground and the landing sole's
+/// grows from zero, and the joint torques have no step at lift-off or touch-down; in the middle of the double support the weights are equal (the lever rule of
 /// the module overview). Single-support rows get `[1, 1]` (unused).
 pub fn load_transfer_weights(contacts: &[Contacts]) -> Vec<[f64; 2]> {
     let n = contacts.len();
-    let mut w = vec![[1.0, 1.0]; n];
     let lifted = |c: Contacts| match c {
         Contacts::Right => Some(1),
         Contacts::Left => Some(0),
         Contacts::Both => None,
     };
+    // Runs of double support: (start, end (exclusive), foot lifted before, foot lifted after).
+    let mut runs = Vec::new();
     let mut i = 0;
     while i < n {
         if contacts[i] != Contacts::Both {
@@ -618,23 +621,30 @@ pub fn load_transfer_weights(contacts: &[Contacts]) -> Vec<[f64; 2]> {
         while i < n && contacts[i] == Contacts::Both {
             i += 1;
         }
-        // Double support on rows start..i; single support at start − 1 and at i (if any).
-        let before = start
-            .checked_sub(1)
-            .and_then(|a| lifted(contacts[a]).map(|s| (a, s)));
-        let after = (i < n)
-            .then(|| lifted(contacts[i]).map(|s| (i, s)))
-            .flatten();
-        let a = before.map_or(start as f64 - 1.0, |(a, _)| a as f64);
-        let b = after.map_or(i as f64, |(b, _)| b as f64);
-        for (row, wr) in w.iter_mut().enumerate().take(i).skip(start) {
-            let tau = (row as f64 - a) / (b - a);
-            let s = crate::walk::swing::smoothstep7(tau)[0];
+        let before = start.checked_sub(1).and_then(|a| lifted(contacts[a]));
+        let after = if i < n { lifted(contacts[i]) } else { None };
+        runs.push((start, i, before, after));
+    }
+    // The window length b − a of the first run between two single supports.
+    let typical = runs
+        .iter()
+        .find(|r| r.2.is_some() && r.3.is_some())
+        .map(|&(s, e, _, _)| (e - s + 1) as f64);
+    let mut w = vec![[1.0, 1.0]; n];
+    for &(start, end, before, after) in &runs {
+        let (mut a, mut b) = (start as f64 - 1.0, end as f64);
+        match (before.is_some(), after.is_some(), typical) {
+            (false, true, Some(t)) => a = a.max(b - t),
+            (true, false, Some(t)) => b = b.min(a + t),
+            _ => {}
+        }
+        for (row, wr) in w.iter_mut().enumerate().take(end).skip(start) {
+            let s = crate::walk::swing::smoothstep7((row as f64 - a) / (b - a))[0];
             let mut share = [1.0, 1.0];
-            if let Some((_, foot)) = before {
+            if let Some(foot) = before {
                 share[foot] *= s;
             }
-            if let Some((_, foot)) = after {
+            if let Some(foot) = after {
                 share[foot] *= 1.0 - s;
             }
             *wr = share.map(|x: f64| 1.0 / x.max(MIN_SHARE));

@@ -366,6 +366,55 @@ fn figures(
     Ok(())
 }
 
+/// Beyond the paper: the vertical ground reaction force of each sole over the walk, from
+/// `hoap3::contacts` (single support: the stance sole carries the total support wrench; double
+/// support: the QP split, default parameters), at the rows of `walk.csv`. Returns the largest
+/// |f_z,right + f_z,left − m g| (N) for the report.
+fn ground_reaction_figure(
+    walk: &WalkRun,
+    dir: &Path,
+    png: bool,
+    files: &mut Vec<String>,
+) -> Result<f64, CliError> {
+    use hoap3::contacts::{distribute_trajectory, ContactParams, Contacts};
+    let stride = walk.params.csv_stride;
+    let rows = walk.result.trajectory.decimate(stride);
+    let contacts: Vec<Contacts> = (0..rows.len())
+        .map(|r| Contacts::from(walk.result.diagnostics.phase[r * stride]))
+        .collect();
+    let (right, left) = (load("hoap3-right")?, load("hoap3-left")?);
+    let dist = distribute_trajectory([&right, &left], &rows, &contacts, &ContactParams::default())
+        .map_err(|e| CliError::new(format!("walk contact wrenches: {e}")))?;
+    let fz = |s: usize| -> Vec<f64> {
+        dist.iter()
+            .map(|d| d.distribution.normal_force(s))
+            .collect()
+    };
+    let (fr, fl) = (fz(0), fz(1));
+    let mg = right.total_mass() * 9.81;
+    let total: Vec<f64> = fr.iter().zip(&fl).map(|(a, b)| a + b).collect();
+    let gap = total.iter().fold(0.0f64, |m, v| m.max((v - mg).abs()));
+    let t = rows.time.clone();
+    let panel = Panel {
+        title: "vertical ground reaction force (sole frames)".into(),
+        x_label: "time (s)".into(),
+        y_label: "f_z (N)".into(),
+        series: vec![
+            Series::new("right sole", t.clone(), fr).color(0),
+            Series::new("left sole", t.clone(), fl).color(1),
+            Series::new("sum", t.clone(), total)
+                .color(7)
+                .stroke(Stroke::Dashed),
+        ],
+    };
+    let fig = Figure::new(
+        "Beyond the paper — walk: vertical ground reaction force of each foot (QP split in double support)",
+        vec![panel],
+    );
+    save_figure(&fig, dir, "walk_ground_reaction_forces", png, files)?;
+    Ok(gap)
+}
+
 /// Timing results: (model, dof, algorithm, µs per call, ns per sample in batch).
 type Timings = Vec<(&'static str, usize, Algo, f64, f64)>;
 
@@ -565,6 +614,8 @@ struct Outcome {
     times: Timings,
     step: (f64, f64),
     zmp_gap: (f64, f64),
+    /// Largest |f_z,right + f_z,left − m g| over the walk (N).
+    grf_gap: f64,
     files: Vec<String>,
     tolerance: f64,
     pass: bool,
@@ -772,6 +823,15 @@ fn report_md(o: &Outcome) -> String {
         o.zmp_gap.0 * 1e3,
         o.zmp_gap.1 * 1e3
     );
+    let _ = writeln!(
+        md,
+        "## Beyond the paper: ground reaction forces\n\nThe soles' wrenches of every walk row \
+         (`hoap3::contacts`: the stance sole carries the total support wrench in single support; in \
+         double support a QP splits it, μ = 0.7, inner pyramid, CoP inside the 91 × 71 mm soles; \
+         docs/CONTACTS.md). Largest |f_z,right + f_z,left − m g|: {:.2e} N (the CoM height is \
+         constant).\n",
+        o.grf_gap
+    );
     let _ = writeln!(md, "## Figures\n");
     for (f, what) in [
         (
@@ -791,6 +851,10 @@ fn report_md(o: &Outcome) -> String {
             "Fig. 10: supporting vs floating leg torques during one step",
         ),
         ("walk_zmp.svg", "Walk ZMP: reference, cart-table, multibody"),
+        (
+            "walk_ground_reaction_forces.svg",
+            "Beyond the paper: vertical ground reaction force of each foot (hoap3::contacts)",
+        ),
     ] {
         let _ = writeln!(md, "- {what}: [{f}]({f})");
     }
@@ -835,6 +899,7 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         !args.svg_only,
         &mut files,
     )?;
+    let grf_gap = ground_reaction_figure(&walk, dir, !args.svg_only, &mut files)?;
     // The 3D pages of the walk and the dance (`rigidtree animate`).
     super::animate::reproduce_pages(dir, &mut files, global.quiet)?;
     say(global, "timing");
@@ -851,6 +916,7 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         times,
         step,
         zmp_gap,
+        grf_gap,
         files,
         tolerance: args.tolerance,
         pass,
