@@ -10,6 +10,7 @@
 //! | [`crba`] | H(q) | Table 6.2 |
 //! | [`ltdl`], [`ltdl_solve`], [`forward_dynamics_crba`] | H = LᵀDL, q̈ = H⁻¹(τ − C) | §6.5 |
 //! | [`aba`] | q̈ = FD(q, q̇, τ) | Table 7.1 |
+//! | [`rnea_derivatives`], [`aba_derivatives`] | ∂τ/∂(q, q̇, q̈), ∂q̈/∂(q, q̇, τ) | Carpentier & Mansard 2018 |
 //!
 //! Many states at once go through [`batch`] (rayon blocks, SIMD lanes where the CPU has AVX2 and
 //! FMA). The module map and how to add an algorithm: docs/ARCHITECTURE.md.
@@ -38,6 +39,7 @@ mod simd;
 
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
 pub use algorithms::aba::{aba, forward_dynamics_aba};
+pub use algorithms::aba_derivatives::{aba_derivatives, forward_dynamics_derivatives};
 pub use algorithms::center_of_mass::center_of_mass;
 pub use algorithms::crba::{crba, mass_matrix};
 pub use algorithms::energy::{kinetic_energy, potential_energy};
@@ -47,6 +49,7 @@ pub use algorithms::ltdl::{
     forward_dynamics, forward_dynamics_crba, ltdl, ltdl_factors, ltdl_solve,
 };
 pub use algorithms::rnea::{gravity_torques, inverse_dynamics, nonlinear_effects, rnea};
+pub use algorithms::rnea_derivatives::{inverse_dynamics_derivatives, rnea_derivatives};
 pub use data::Data;
 pub use error::DynamicsError;
 pub use model::{

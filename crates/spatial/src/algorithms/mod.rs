@@ -7,6 +7,7 @@
 //! act on the body. A [`Data`] must be one made for the model (checked: another model's
 //! panics, naming the algorithm).
 pub mod aba;
+pub mod aba_derivatives;
 pub mod center_of_mass;
 pub mod crba;
 pub mod energy;
@@ -14,6 +15,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod ltdl;
 pub mod rnea;
+pub mod rnea_derivatives;
 pub mod zmp;
 
 /// Defines a function compiled twice: for the baseline target and, on x86-64 with `std`, with

@@ -1,0 +1,258 @@
+//! The analytical derivatives of inverse and forward dynamics (`rnea_derivatives`,
+//! `aba_derivatives`) against central finite differences with Richardson extrapolation, and
+//! the exact identities they satisfy, on seeded random trees of 1–40 bodies (revolute —
+//! URDF's continuous is the same joint without limits — and prismatic, aligned and general
+//! axes) and on HOAP-3 (models/hoap3.urdf, fixed at the waist and re-rooted at the right foot).
+mod common;
+use common::rel_err_mat;
+use nalgebra::{DMatrix, DVector, Vector3};
+use spatial::model::reroot::reroot;
+use spatial::model::urdf;
+use spatial::random::{humanoid_tree, random_state, random_tree, Rng, TreeOptions};
+use spatial::*;
+
+/// Richardson-extrapolated central difference of `f` at `x` along every coordinate:
+/// `D(h) = (f(x + h e_c) − f(x − h e_c)) / 2h`, `(4 D(h/2) − D(h)) / 3` (error O(h⁴)).
+fn jacobian_fd(x: &[f64], m: usize, mut f: impl FnMut(&[f64]) -> Vec<f64>) -> DMatrix<f64> {
+    let h = 1e-3;
+    let n = x.len();
+    let mut out = DMatrix::zeros(m, n);
+    let mut xp = x.to_vec();
+    let mut central = |c: usize, h: f64| -> DVector<f64> {
+        xp[c] = x[c] + h;
+        let fp = DVector::from_vec(f(&xp));
+        xp[c] = x[c] - h;
+        let fm = DVector::from_vec(f(&xp));
+        xp[c] = x[c];
+        (fp - fm) / (2.0 * h)
+    };
+    for c in 0..n {
+        let d1 = central(c, h);
+        let d2 = central(c, h / 2.0);
+        out.set_column(c, &((d2 * 4.0 - d1) / 3.0));
+    }
+    out
+}
+
+fn random_forces(rng: &mut Rng, n: usize) -> Vec<Force> {
+    (0..n)
+        .map(|_| Force::new(rng.vector3(2.0), rng.vector3(5.0)))
+        .collect()
+}
+
+fn models() -> Vec<(String, Model)> {
+    let mut out = Vec::new();
+    let sizes = [1, 2, 3, 5, 8, 13, 21, 40];
+    for (k, &n) in sizes.iter().enumerate() {
+        let options = TreeOptions {
+            prismatic_probability: 0.25,
+            ..TreeOptions::default()
+        };
+        out.push((
+            format!("random_tree({k}, {n})"),
+            random_tree(100 + k as u64, n, &options),
+        ));
+    }
+    out.push(("humanoid_tree(3)".into(), humanoid_tree(3)));
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
+    let hoap3 = urdf::from_file(path).unwrap();
+    let upright = hoap3.with_gravity(Vector3::new(0.0, -9.81, 0.0));
+    out.push(("hoap3 (waist)".into(), hoap3));
+    out.push((
+        "hoap3 rerooted at R_FOOT".into(),
+        reroot(&upright, "R_FOOT").unwrap(),
+    ));
+    out
+}
+
+/// One state per model, with and without external forces.
+fn cases() -> Vec<(String, Model, [Vec<f64>; 3], Option<Vec<Force>>)> {
+    let mut out = Vec::new();
+    for (k, (name, model)) in models().into_iter().enumerate() {
+        let mut rng = Rng::new(7 + k as u64);
+        let (q, qd, qdd) = random_state(&mut rng, model.dof());
+        let fe = random_forces(&mut rng, model.bodies().len());
+        out.push((
+            name.clone(),
+            model.clone(),
+            [q.clone(), qd.clone(), qdd.clone()],
+            None,
+        ));
+        out.push((format!("{name} + f_ext"), model, [q, qd, qdd], Some(fe)));
+    }
+    out
+}
+
+#[test]
+fn rnea_derivatives_match_finite_differences() {
+    let mut worst = (0.0f64, String::new());
+    for (name, model, [q, qd, qdd], fe) in cases() {
+        let n = model.dof();
+        let fe = fe.as_deref();
+        let mut data = Data::new(&model);
+        let (dq, dqd, h) = rnea_derivatives(&model, &mut data, &q, &qd, &qdd, fe);
+        let (dq, dqd, h) = (dq.clone(), dqd.clone(), h.clone());
+        let tau = data.tau().to_vec();
+        let mut fd = Data::new(&model);
+        let reference = rnea(&model, &mut fd, &q, &qd, &qdd, fe).to_vec();
+        assert!(common::rel_err(&tau, &reference) < 1e-12, "{name}: τ");
+        let num_q = jacobian_fd(&q, n, |x| rnea(&model, &mut fd, x, &qd, &qdd, fe).to_vec());
+        let num_qd = jacobian_fd(&qd, n, |x| rnea(&model, &mut fd, &q, x, &qdd, fe).to_vec());
+        let num_qdd = jacobian_fd(&qdd, n, |x| rnea(&model, &mut fd, &q, &qd, x, fe).to_vec());
+        for (what, a, b) in [
+            ("∂τ/∂q", &dq, &num_q),
+            ("∂τ/∂q̇", &dqd, &num_qd),
+            ("∂τ/∂q̈", &h, &num_qdd),
+        ] {
+            let e = rel_err_mat(a, b);
+            assert!(e <= 1e-7, "{name}: {what} relative error {e:e}");
+            if e > worst.0 {
+                worst = (e, format!("{name} {what}"));
+            }
+        }
+    }
+    eprintln!(
+        "worst relative error against finite differences: {:e} ({})",
+        worst.0, worst.1
+    );
+}
+
+#[test]
+fn rnea_derivative_identities_hold() {
+    for (name, model, [q, qd, qdd], fe) in cases() {
+        let fe = fe.as_deref();
+        let mut data = Data::new(&model);
+        let (_, dqd, h) = rnea_derivatives(&model, &mut data, &q, &qd, &qdd, fe);
+        let (dqd, h) = (dqd.clone(), h.clone());
+        let mut other = Data::new(&model);
+        let crba_h = crba(&model, &mut other, &q).clone();
+        let e = rel_err_mat(&h, &crba_h);
+        assert!(e <= 1e-11, "{name}: ∂τ/∂q̈ = H off by {e:e}");
+        // τ is quadratic in q̇: (∂τ/∂q̇) q̇ = 2 (ID(q, q̇, q̈) − ID(q, 0, q̈)).
+        let with = rnea(&model, &mut other, &q, &qd, &qdd, fe).to_vec();
+        let zero = vec![0.0; model.dof()];
+        let without = rnea(&model, &mut other, &q, &zero, &qdd, fe).to_vec();
+        let lhs = &dqd * DVector::from_column_slice(&qd);
+        let rhs: Vec<f64> = with
+            .iter()
+            .zip(&without)
+            .map(|(a, b)| 2.0 * (a - b))
+            .collect();
+        let e = common::rel_err(lhs.as_slice(), &rhs);
+        assert!(e <= 1e-11, "{name}: (∂τ/∂q̇) q̇ off by {e:e}");
+    }
+}
+
+#[test]
+fn aba_derivatives_match_finite_differences_and_identities() {
+    let mut worst = 0.0f64;
+    for (name, model, [q, qd, qdd], fe) in cases() {
+        let n = model.dof();
+        let fe = fe.as_deref();
+        let mut other = Data::new(&model);
+        let tau = rnea(&model, &mut other, &q, &qd, &qdd, fe).to_vec();
+        let mut data = Data::new(&model);
+        let (dq, dqd, minv) = aba_derivatives(&model, &mut data, &q, &qd, &tau, fe).unwrap();
+        let (dq, dqd, minv) = (dq.clone(), dqd.clone(), minv.clone());
+        let acc = data.qdd().to_vec();
+        let mut fd = Data::new(&model);
+        let num_q = jacobian_fd(&q, n, |x| {
+            aba(&model, &mut fd, x, &qd, &tau, fe).unwrap().to_vec()
+        });
+        let num_qd = jacobian_fd(&qd, n, |x| {
+            aba(&model, &mut fd, &q, x, &tau, fe).unwrap().to_vec()
+        });
+        let num_tau = jacobian_fd(&tau, n, |x| {
+            aba(&model, &mut fd, &q, &qd, x, fe).unwrap().to_vec()
+        });
+        for (what, a, b) in [
+            ("∂q̈/∂q", &dq, &num_q),
+            ("∂q̈/∂q̇", &dqd, &num_qd),
+            ("∂q̈/∂τ", &minv, &num_tau),
+        ] {
+            let e = rel_err_mat(a, b);
+            assert!(e <= 1e-7, "{name}: {what} relative error {e:e}");
+            worst = worst.max(e);
+        }
+        // Identities at the ABA acceleration, against dense nalgebra solves.
+        let h = crba(&model, &mut other, &q).clone();
+        let lu = h.clone().lu();
+        let e = rel_err_mat(&minv, &lu.try_inverse().unwrap());
+        assert!(e <= 1e-11, "{name}: ∂q̈/∂τ = H⁻¹ off by {e:e}");
+        let (tq, tqd, _) = rnea_derivatives(&model, &mut other, &q, &qd, &acc, fe);
+        let (tq, tqd) = (tq.clone(), tqd.clone());
+        let e = rel_err_mat(&dq, &-h.clone().lu().solve(&tq).unwrap());
+        assert!(e <= 1e-11, "{name}: ∂q̈/∂q = −H⁻¹ ∂τ/∂q off by {e:e}");
+        let e = rel_err_mat(&dqd, &-h.lu().solve(&tqd).unwrap());
+        assert!(e <= 1e-11, "{name}: ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ off by {e:e}");
+        assert!(data.dtau_dq() == &tq && data.dtau_dqd() == &tqd, "{name}");
+    }
+    eprintln!("worst relative error against finite differences: {worst:e}");
+}
+
+#[test]
+fn allocating_forms_equal_the_in_place_ones() {
+    let model = humanoid_tree(5);
+    let mut rng = Rng::new(9);
+    let (q, qd, qdd) = random_state(&mut rng, model.dof());
+    let mut data = Data::new(&model);
+    let (a, b, c) = inverse_dynamics_derivatives(&model, &q, &qd, &qdd);
+    let r = rnea_derivatives(&model, &mut data, &q, &qd, &qdd, None);
+    assert!(&a == r.0 && &b == r.1 && &c == r.2);
+    let (a, b, c) = forward_dynamics_derivatives(&model, &q, &qd, &qdd).unwrap();
+    let r = aba_derivatives(&model, &mut data, &q, &qd, &qdd, None).unwrap();
+    assert!(&a == r.0 && &b == r.1 && &c == r.2);
+}
+
+#[test]
+fn branches_do_not_couple() {
+    // Two one-joint branches on the root: every cross entry is exactly zero.
+    let mut rng = Rng::new(2);
+    let model = ModelBuilder::new("base")
+        .revolute(
+            "a",
+            "ja",
+            "base",
+            Transform::IDENTITY,
+            Vector3::x(),
+            spatial::random::random_inertia(&mut rng),
+        )
+        .unwrap()
+        .revolute(
+            "b",
+            "jb",
+            "base",
+            Transform::IDENTITY,
+            Vector3::y(),
+            spatial::random::random_inertia(&mut rng),
+        )
+        .unwrap()
+        .build()
+        .unwrap();
+    let (q, qd, qdd) = random_state(&mut rng, 2);
+    let mut data = Data::new(&model);
+    let (dq, dqd, h) = rnea_derivatives(&model, &mut data, &q, &qd, &qdd, None);
+    assert!(h[(0, 0)] > 0.0 && h[(1, 1)] > 0.0);
+    for m in [dq, dqd, h] {
+        assert_eq!((m[(0, 1)], m[(1, 0)]), (0.0, 0.0));
+    }
+}
+
+#[test]
+fn a_singular_model_fails_with_the_joint_named() {
+    let model = ModelBuilder::new("base")
+        .revolute(
+            "link",
+            "the_joint",
+            "base",
+            Transform::IDENTITY,
+            Vector3::z(),
+            Inertia::ZERO,
+        )
+        .unwrap()
+        .build()
+        .unwrap();
+    let mut data = Data::new(&model);
+    let e = aba_derivatives(&model, &mut data, &[0.0], &[0.0], &[0.0], None).unwrap_err();
+    assert!(e.to_string().contains("the_joint"), "{e}");
+}
