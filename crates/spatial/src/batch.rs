@@ -25,6 +25,7 @@ use crate::model::Model;
 pub use crate::simd::Backend;
 use crate::simd::{Kernel, Workspace};
 use crate::{aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea};
+use crate::{aba_derivatives, rnea_derivatives};
 
 /// Samples per parallel task: large enough to amortise a `Data`, small enough to balance; a
 /// multiple of both lane widths (4 and 8).
@@ -314,6 +315,78 @@ pub fn forward_dynamics_batch(
                 ForwardMethod::Crba => forward_dynamics_crba(model, data, x[0], x[1], x[2], None)?,
             };
             out.copy_from_slice(r);
+            Ok(())
+        },
+    )
+}
+
+/// Copies three n × n (column-major) matrices into `out` one after the other, each row-major.
+fn write_row_major(ms: [&nalgebra::DMatrix<f64>; 3], out: &mut [f64]) {
+    let n = ms[0].nrows();
+    for (m, block) in ms.iter().zip(out.chunks_exact_mut(n * n)) {
+        for (r, row) in block.chunks_exact_mut(n).enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = m[(r, c)];
+            }
+        }
+    }
+}
+
+/// Batched [`rnea_derivatives`]: for every sample k, `out[k]` holds `∂τ/∂q`, `∂τ/∂q̇` and
+/// `∂τ/∂q̈ = H` at `(q[k], qd[k], qdd[k])`, three n × n row-major blocks one after the other
+/// (`3·n²` values per sample: a C-contiguous `(N, 3, n, n)` array). The derivatives have no
+/// lane kernel: every backend evaluates them by single calls, so the results equal those of a
+/// loop of [`rnea_derivatives`] bit for bit. Panics if a length is wrong.
+pub fn rnea_derivatives_batch(
+    model: &Model,
+    backend: Backend,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut [f64],
+) {
+    let _ = backend;
+    let n = model.nv();
+    run(
+        model,
+        Backend::Scalar,
+        Kernel::Derivatives,
+        &[q, qd, qdd],
+        out,
+        3 * n * n,
+        |data, x, out| {
+            let (a, b, c) = rnea_derivatives(model, data, x[0], x[1], x[2], None);
+            write_row_major([a, b, c], out);
+            Ok(())
+        },
+    )
+    .expect("the RNEA derivatives cannot fail");
+}
+
+/// Batched [`aba_derivatives`]: for every sample k, `out[k]` holds `∂q̈/∂q`, `∂q̈/∂q̇` and
+/// `∂q̈/∂τ = H⁻¹` at `(q[k], qd[k], tau[k])`, three n × n row-major blocks (`3·n²` values per
+/// sample), bit for bit those of a loop of [`aba_derivatives`] (scalar path on every backend).
+/// Fails at the first sample (by index) whose joint-space inertia is singular.
+pub fn aba_derivatives_batch(
+    model: &Model,
+    backend: Backend,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    let _ = backend;
+    let n = model.nv();
+    run(
+        model,
+        Backend::Scalar,
+        Kernel::Derivatives,
+        &[q, qd, tau],
+        out,
+        3 * n * n,
+        |data, x, out| {
+            let (a, b, c) = aba_derivatives(model, data, x[0], x[1], x[2], None)?;
+            write_row_major([a, b, c], out);
             Ok(())
         },
     )

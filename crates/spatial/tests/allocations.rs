@@ -126,6 +126,24 @@ fn algorithms_do_not_allocate() {
             }),
         ),
         (
+            "rnea_derivatives",
+            count(|| {
+                std::hint::black_box(rnea_derivatives(&model, &mut data, &q, &qd, &qdd, None));
+            }),
+        ),
+        (
+            "rnea_derivatives f_ext",
+            count(|| {
+                rnea_derivatives(&model, &mut data, &q, &qd, &qdd, Some(&f_ext));
+            }),
+        ),
+        (
+            "aba_derivatives f_ext",
+            count(|| {
+                aba_derivatives(&model, &mut data, &q, &qd, &tau, Some(&f_ext)).unwrap();
+            }),
+        ),
+        (
             "forward_kinematics",
             count(|| forward_kinematics(&model, &mut data, &q)),
         ),

@@ -256,3 +256,58 @@ fn a_singular_model_fails_with_the_joint_named() {
     let e = aba_derivatives(&model, &mut data, &[0.0], &[0.0], &[0.0], None).unwrap_err();
     assert!(e.to_string().contains("the_joint"), "{e}");
 }
+
+#[test]
+fn batches_equal_single_calls_bit_for_bit() {
+    let model = humanoid_tree(4);
+    let n = model.dof();
+    let mut rng = Rng::new(11);
+    // 300 samples: several blocks, and (300 × 23 bodies) enough work for the thread pool.
+    let samples = 300;
+    let (q, qd, qdd) = (
+        rng.vec(samples * n, 1.0),
+        rng.vec(samples * n, 1.0),
+        rng.vec(samples * n, 1.0),
+    );
+    for backend in [batch::Backend::Auto, batch::Backend::Scalar] {
+        let mut out = vec![f64::NAN; samples * 3 * n * n];
+        batch::rnea_derivatives_batch(&model, backend, &q, &qd, &qdd, &mut out);
+        let mut fd = vec![f64::NAN; samples * 3 * n * n];
+        batch::aba_derivatives_batch(&model, backend, &q, &qd, &qdd, &mut fd).unwrap();
+        let mut data = Data::new(&model);
+        for k in [0, 1, 63, 64, 150, samples - 1] {
+            let row = |x: &[f64]| x[k * n..(k + 1) * n].to_vec();
+            let (a, b, c) =
+                rnea_derivatives(&model, &mut data, &row(&q), &row(&qd), &row(&qdd), None);
+            let at = |m: &DMatrix<f64>, block: usize, r: usize, c: usize| {
+                (m[(r, c)], out[k * 3 * n * n + block * n * n + r * n + c])
+            };
+            for (block, m) in [a, b, c].into_iter().enumerate() {
+                for r in 0..n {
+                    for c in 0..n {
+                        let (x, y) = at(m, block, r, c);
+                        assert_eq!(
+                            x.to_bits(),
+                            y.to_bits(),
+                            "sample {k} block {block} ({r}, {c})"
+                        );
+                    }
+                }
+            }
+            let (a, b, c) =
+                aba_derivatives(&model, &mut data, &row(&q), &row(&qd), &row(&qdd), None).unwrap();
+            for (block, m) in [a, b, c].into_iter().enumerate() {
+                for r in 0..n {
+                    for c in 0..n {
+                        let y = fd[k * 3 * n * n + block * n * n + r * n + c];
+                        assert_eq!(
+                            m[(r, c)].to_bits(),
+                            y.to_bits(),
+                            "ABA sample {k} block {block}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -94,6 +94,9 @@ pub(super) fn group<L: Lane>(
     s0: usize,
     out: &mut [f64],
 ) -> bool {
+    if kernel == Kernel::Derivatives {
+        return false;
+    }
     let n = ws.k.dof();
     gather(&mut ws.q, inputs[0], s0, n);
     if inputs.len() > 1 {
@@ -130,6 +133,7 @@ pub(super) fn group<L: Lane>(
                 return false;
             }
         }
+        Kernel::Derivatives => return false,
     }
     scatter(&ws.tau, out, n);
     true

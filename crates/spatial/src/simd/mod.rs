@@ -136,6 +136,8 @@ pub(crate) enum Kernel {
     ForwardAba,
     /// q̈ by CRBA + LᵀDL; inputs q, q̇, τ.
     ForwardCrba,
+    /// The RNEA or ABA derivatives: no lane kernel yet (`group` declines, the scalar path runs).
+    Derivatives,
 }
 
 /// The scalar path for one sample: `(sample index, its output row)`.
