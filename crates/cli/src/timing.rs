@@ -4,6 +4,7 @@ use crate::error::CliError;
 use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::random::Rng;
 use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, JointKind, Model};
+use spatial::{aba_derivatives, rnea_derivatives};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -18,11 +19,17 @@ pub enum Algo {
     FdCrba,
     /// Forward dynamics by the ABA.
     Aba,
+    /// ∂τ/∂q, ∂τ/∂q̇ and H (`spatial::rnea_derivatives`).
+    RneaDerivatives,
+    /// ∂q̈/∂q, ∂q̈/∂q̇ and H⁻¹ (`spatial::aba_derivatives`).
+    AbaDerivatives,
 }
 
 impl Algo {
     /// Every algorithm, in report order.
     pub const ALL: [Algo; 4] = [Algo::Rnea, Algo::Crba, Algo::FdCrba, Algo::Aba];
+    /// The derivatives of the dynamics (`bench --algo` only).
+    pub const DERIVATIVES: [Algo; 2] = [Algo::RneaDerivatives, Algo::AbaDerivatives];
 
     /// The name used on the command line and in JSON.
     pub fn name(self) -> &'static str {
@@ -31,12 +38,17 @@ impl Algo {
             Algo::Crba => "crba",
             Algo::FdCrba => "fd-crba",
             Algo::Aba => "aba",
+            Algo::RneaDerivatives => "rnea-derivatives",
+            Algo::AbaDerivatives => "aba-derivatives",
         }
     }
 
     /// Parses a name.
     pub fn parse(name: &str) -> Option<Algo> {
-        Algo::ALL.into_iter().find(|a| a.name() == name.trim())
+        Algo::ALL
+            .into_iter()
+            .chain(Algo::DERIVATIVES)
+            .find(|a| a.name() == name.trim())
     }
 }
 
@@ -101,6 +113,9 @@ impl States {
     }
 }
 
+/// Most samples of a derivative batch run (each sample writes three n × n matrices).
+pub const DERIVATIVE_BATCH: usize = 2_000;
+
 /// How long to time.
 #[derive(Clone, Copy, Debug)]
 pub struct Plan {
@@ -124,6 +139,12 @@ fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Res
             .map_err(|e| CliError::new(e.to_string()))?[0],
         Algo::Aba => {
             aba(model, data, q, qd, &s.tau[r], None).map_err(|e| CliError::new(e.to_string()))?[0]
+        }
+        Algo::RneaDerivatives => rnea_derivatives(model, data, q, qd, &s.qdd[r], None).0[(0, 0)],
+        Algo::AbaDerivatives => {
+            aba_derivatives(model, data, q, qd, &s.tau[r], None)
+                .map_err(|e| CliError::new(e.to_string()))?
+                .0[(0, 0)]
         }
     };
     Ok(out)
@@ -154,10 +175,21 @@ pub fn single_call_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Res
     Ok(median(times))
 }
 
-/// Median nanoseconds per sample of the batch path (`spatial::batch`, rayon pool) on all states.
+/// Median nanoseconds per sample of the batch path (`spatial::batch`, rayon pool) on all states
+/// (the derivatives, 3·n² outputs per sample, on the first [`DERIVATIVE_BATCH`] at most).
 pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f64, CliError> {
     let n = s.n;
-    let mut out = vec![0.0; s.samples * if algo == Algo::Crba { n * n } else { n }];
+    let samples = match algo {
+        Algo::RneaDerivatives | Algo::AbaDerivatives => s.samples.min(DERIVATIVE_BATCH),
+        _ => s.samples,
+    };
+    let width = match algo {
+        Algo::Crba => n * n,
+        Algo::RneaDerivatives | Algo::AbaDerivatives => 3 * n * n,
+        _ => n,
+    };
+    let rows = ..samples * n;
+    let mut out = vec![0.0; samples * width];
     let run = |out: &mut [f64]| -> Result<(), CliError> {
         match algo {
             Algo::Rnea => {
@@ -184,6 +216,23 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
                 out,
             )
             .map_err(|e| CliError::new(e.to_string()))?,
+            Algo::RneaDerivatives => batch::rnea_derivatives_batch(
+                model,
+                Backend::Auto,
+                &s.q[rows],
+                &s.qd[rows],
+                &s.qdd[rows],
+                out,
+            ),
+            Algo::AbaDerivatives => batch::aba_derivatives_batch(
+                model,
+                Backend::Auto,
+                &s.q[rows],
+                &s.qd[rows],
+                &s.tau[rows],
+                out,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?,
         }
         Ok(())
     };
@@ -193,7 +242,7 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
         crate::signal::check()?;
         let t = Instant::now();
         run(&mut out)?;
-        times.push(t.elapsed().as_secs_f64() * 1e9 / s.samples.max(1) as f64);
+        times.push(t.elapsed().as_secs_f64() * 1e9 / samples.max(1) as f64);
         black_box(&out);
     }
     Ok(median(times))

@@ -20,7 +20,8 @@ pub struct BenchArgs {
     #[command(flatten)]
     pub threads: ThreadArgs,
     /// Algorithms, comma-separated: rnea, crba (mass matrix), fd-crba (CRBA + LᵀDL forward
-    /// dynamics), aba.
+    /// dynamics), aba, rnea-derivatives (∂τ/∂q, ∂τ/∂q̇, H), aba-derivatives (∂q̈/∂q, ∂q̈/∂q̇,
+    /// H⁻¹; their batch runs on at most 2,000 samples).
     #[arg(long, default_value = "rnea,crba,fd-crba,aba")]
     pub algo: String,
     /// Samples of the batch run (0: no batch timing).
@@ -55,7 +56,8 @@ pub struct BenchJson<'a> {
     pub rounds: usize,
     /// Seed of the random states.
     pub seed: u64,
-    /// Per algorithm name (`rnea`, `crba`, `fd-crba`, `aba`).
+    /// Per algorithm name (`rnea`, `crba`, `fd-crba`, `aba`, `rnea-derivatives`,
+    /// `aba-derivatives`).
     pub algorithms: BTreeMap<&'static str, AlgoTimes>,
 }
 
@@ -77,7 +79,7 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
     for name in args.algo.split(',').filter(|s| !s.trim().is_empty()) {
         let a = Algo::parse(name).ok_or_else(|| {
             CliError::new(format!(
-                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba)",
+                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba, rnea-derivatives, aba-derivatives)",
                 name.trim()
             ))
         })?;
@@ -117,12 +119,12 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
                 threads
             );
             s.push_str(&format!(
-                "{:<9} {:>14} {:>20}\n",
+                "{:<16} {:>14} {:>20}\n",
                 "algorithm", "ns per call", "ns per sample (batch)"
             ));
             for (a, single, batch) in &results {
                 let b = batch.map_or("-".to_string(), |b| format!("{b:.1}"));
-                s.push_str(&format!("{:<9} {:>14.1} {:>20}\n", a.name(), single, b));
+                s.push_str(&format!("{:<16} {:>14.1} {:>20}\n", a.name(), single, b));
             }
             s
         }

@@ -410,7 +410,7 @@ fn timing_table(t: &Timings) -> String {
                 Algo::Rnea => "3.31 ms",
                 Algo::FdCrba => "3.76 ms",
                 Algo::Aba => "5.13 ms",
-                Algo::Crba => "",
+                _ => "",
             }
         } else {
             ""
