@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 
 mod animate;
 mod convert;
+mod derivatives;
 mod errors;
 mod generators;
 mod model;

@@ -144,6 +144,26 @@ class Model:
         *,
         out: Optional[_Array] = None,
     ) -> _Array: ...
+    # Derivatives of the dynamics (crates/py/src/derivatives.rs).
+    def rnea_derivatives(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        *,
+        out: Optional[_Array] = None,
+    ) -> tuple[_Array, _Array, _Array]: ...
+    def aba_derivatives(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        *,
+        out: Optional[_Array] = None,
+    ) -> tuple[_Array, _Array, _Array]: ...
+    def linearize(
+        self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike, dt: float
+    ) -> tuple[_Array, _Array]: ...
     @overload
     def forward_kinematics(self, q: _ArrayLike, frame: None = None) -> dict[str, _Array]: ...
     @overload
