@@ -24,13 +24,12 @@ pin = pytest.importorskip("pinocchio")
 
 RTOL = 1e-10
 
-#: Real URDFs of the repository besides models/hoap3.urdf (exporter outputs of the corpus and
-#: the upstream HOAP-3 description).
+#: Real URDFs of the repository besides models/hoap3.urdf: exporter outputs of the corpus
+#: (the upstream HOAP-3 description has a massless wrist, a singular M, and Pinocchio's URDF
+#: parser refuses xacro_output.urdf's limits without velocity).
 OTHER_URDFS = [
-    REPO / "models/sources/jrl-umi3218_hoap3_description_1d45fb2/hoap3.urdf",
     REPO / "crates/spatial/tests/urdf_corpus/onshape_to_robot.urdf",
     REPO / "crates/spatial/tests/urdf_corpus/solidworks_exporter.urdf",
-    REPO / "crates/spatial/tests/urdf_corpus/xacro_output.urdf",
     REPO / "crates/spatial/tests/urdf_corpus/urdfdom_materials.urdf",
 ]
 
@@ -52,8 +51,9 @@ class Pin:
     """A Pinocchio model of the same URDF, with rigidtree's joint order mapped by name."""
 
     def __init__(self, model: rigidtree.Model, urdf: str):
+        # Pinocchio's default gravity (0, 0, -9.81) in the root frame, as rigidtree's URDF
+        # import and export (checked by the RNEA agreement in the test).
         pm = pin.buildModelFromXML(urdf)
-        pm.gravity.linear = np.asarray(model.gravity, dtype=float)
         self.pm, self.pd = pm, pm.createData()
         names = list(pm.names)[1:]
         assert sorted(names) == sorted(model.joint_names)
@@ -79,6 +79,9 @@ class Pin:
 
     def mat(self, m):
         return np.array(m)[np.ix_(self.iv, self.iv)]
+
+    def rnea(self, q, qd, qdd):
+        return np.array(pin.rnea(self.pm, self.pd, self.q(q), self.v(qd), self.v(qdd)))[self.iv]
 
     def rnea_derivatives(self, q, qd, qdd):
         r = pin.computeRNEADerivatives(self.pm, self.pd, self.q(q), self.v(qd), self.v(qdd))
@@ -127,6 +130,7 @@ def test_against_pinocchio(name, spec):
     batch_r = model.rnea_derivatives(q, qd, qdd)
     batch_a = model.aba_derivatives(q, qd, tau)
     for k in range(len(q)):
+        close(tau[k], p.rnea(q[k], qd[k], qdd[k]), what=f"{name} rnea")
         got = model.rnea_derivatives(q[k], qd[k], qdd[k])
         want = p.rnea_derivatives(q[k], qd[k], qdd[k])
         for what, a, b, c in zip(("dtau_dq", "dtau_dqd", "M"), got, want, batch_r):
