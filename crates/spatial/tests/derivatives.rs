@@ -65,8 +65,11 @@ fn models() -> Vec<(String, Model)> {
     out
 }
 
+/// A named model, a state `[q, q̇, q̈]` and optional external forces.
+type Case = (String, Model, [Vec<f64>; 3], Option<Vec<Force>>);
+
 /// One state per model, with and without external forces.
-fn cases() -> Vec<(String, Model, [Vec<f64>; 3], Option<Vec<Force>>)> {
+fn cases() -> Vec<Case> {
     let mut out = Vec::new();
     for (k, (name, model)) in models().into_iter().enumerate() {
         let mut rng = Rng::new(7 + k as u64);

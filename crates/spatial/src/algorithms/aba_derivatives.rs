@@ -21,14 +21,16 @@
 //! (`J_k` the body-k Jacobian in body-k coordinates): `Data::dqdd_dtau` times a Jacobian
 //! transpose.
 use super::{
-    check_len, ltdl::ltdl, ltdl::ltdl_solve, rnea_derivatives::rnea_derivatives_dispatch,
+    check_len,
+    ltdl::ltdl,
+    ltdl::ltdl_solve,
+    rnea_derivatives::{rnea_derivatives_dispatch, DerivativeMatrices, OwnedDerivativeMatrices},
     DynamicsError,
 };
 use crate::aba;
 use crate::algebra::Force;
 use crate::data::Data;
 use crate::model::Model;
-use nalgebra::DMatrix;
 
 /// The derivatives of forward dynamics at `(q, q̇, τ)` with optional external forces (one per
 /// body, body coordinates): returns `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = H⁻¹)`, each nv × nv, kept in
@@ -44,7 +46,7 @@ pub fn aba_derivatives<'d>(
     qd: &[f64],
     tau: &[f64],
     f_ext: Option<&[Force]>,
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>), DynamicsError> {
+) -> Result<DerivativeMatrices<'d>, DynamicsError> {
     data.check(model, "aba_derivatives");
     check_len(model, "q", q.len());
     check_len(model, "qd", qd.len());
@@ -93,7 +95,7 @@ pub fn forward_dynamics_derivatives(
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
-) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>), DynamicsError> {
+) -> Result<OwnedDerivativeMatrices, DynamicsError> {
     let mut data = Data::new(model);
     let (a, b, c) = aba_derivatives(model, &mut data, q, qd, tau, None)?;
     Ok((a.clone(), b.clone(), c.clone()))

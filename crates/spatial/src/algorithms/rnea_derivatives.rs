@@ -52,6 +52,13 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 
+/// Three nv × nv results borrowed from a [`Data`]: `(∂τ/∂q, ∂τ/∂q̇, H)` or
+/// `(∂q̈/∂q, ∂q̈/∂q̇, H⁻¹)`.
+pub type DerivativeMatrices<'d> = (&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>);
+
+/// The owned form of [`DerivativeMatrices`] (the allocating functions).
+pub type OwnedDerivativeMatrices = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
+
 /// The buffers of [`rnea_derivatives`] and [`aba_derivatives`](crate::aba_derivatives), one
 /// per model, inside [`Data`].
 #[derive(Clone, Debug)]
@@ -189,7 +196,7 @@ pub fn rnea_derivatives<'d>(
     qd: &[f64],
     qdd: &[f64],
     f_ext: Option<&[Force]>,
-) -> (&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>) {
+) -> DerivativeMatrices<'d> {
     data.check(model, "rnea_derivatives");
     check_len(model, "q", q.len());
     check_len(model, "qd", qd.len());
@@ -221,7 +228,7 @@ pub fn inverse_dynamics_derivatives(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+) -> OwnedDerivativeMatrices {
     let mut data = Data::new(model);
     let (a, b, c) = rnea_derivatives(model, &mut data, q, qd, qdd, None);
     (a.clone(), b.clone(), c.clone())
