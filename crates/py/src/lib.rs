@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 mod animate;
 mod configuration;
 mod convert;
+mod derivatives;
 mod errors;
 mod generators;
 mod model;

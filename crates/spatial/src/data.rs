@@ -74,6 +74,7 @@ pub struct Data {
     pub(crate) base_articulated: ArticulatedInertia,
     pub(crate) base_bias: Force,
     pub(crate) base_composite: Inertia,
+    pub(crate) derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace,
 }
 
 impl Data {
@@ -111,6 +112,7 @@ impl Data {
             base_articulated: ArticulatedInertia::default(),
             base_bias: Force::ZERO,
             base_composite: Inertia::ZERO,
+            derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace::new(model),
         }
     }
 

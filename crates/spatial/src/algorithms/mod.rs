@@ -9,6 +9,7 @@
 //! **expressed in that body's frame** (moment about the body frame origin), and act on it. A [`Data`] must be one made for the model (checked: another model's
 //! panics, naming the algorithm).
 pub mod aba;
+pub mod aba_derivatives;
 pub mod center_of_mass;
 pub mod crba;
 pub mod energy;
@@ -16,6 +17,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod ltdl;
 pub mod rnea;
+pub mod rnea_derivatives;
 pub mod zmp;
 
 /// Defines a function compiled twice: for the baseline target and, on x86-64 with `std`, with
