@@ -42,6 +42,16 @@ pub use algorithms::center_of_mass::center_of_mass;
 pub use algorithms::crba::{crba, mass_matrix};
 pub use algorithms::energy::{kinetic_energy, potential_energy};
 pub use algorithms::jacobian::{frame_jacobian, point_jacobian};
+// Frames and contacts.
+pub use algorithms::contact_dynamics::{
+    constrained_forward_dynamics, contact_dynamics, Contact, ContactKind, ContactSet,
+};
+pub use algorithms::contact_inverse_dynamics::{contact_inverse, contact_inverse_dynamics};
+pub use algorithms::frames::{
+    frame_acceleration, frame_classical_acceleration, frame_kinematics, frame_velocity, jacobian,
+    jacobian_matrix, ReferenceFrame,
+};
+pub use algorithms::impulse_dynamics::{impulse, impulse_dynamics};
 pub use algorithms::kinematics::{forward_kinematics, pose_of};
 pub use algorithms::ltdl::{
     forward_dynamics, forward_dynamics_crba, ltdl, ltdl_factors, ltdl_solve,

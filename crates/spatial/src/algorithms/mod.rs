@@ -8,8 +8,12 @@
 //! panics, naming the algorithm).
 pub mod aba;
 pub mod center_of_mass;
+pub mod contact_dynamics;
+pub mod contact_inverse_dynamics;
 pub mod crba;
 pub mod energy;
+pub mod frames;
+pub mod impulse_dynamics;
 pub mod jacobian;
 pub mod kinematics;
 pub mod ltdl;
