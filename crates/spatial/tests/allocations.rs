@@ -61,6 +61,20 @@ fn algorithms_do_not_allocate() {
     // A second model (as the CLI's walk alternates the two support feet): both are kept.
     let other = model.with_gravity(nalgebra::Vector3::new(0.0, 0.0, 9.81));
     batch::inverse_dynamics_batch(&other, batch::Backend::Auto, &bq, &bqd, &bqdd, &mut bout);
+    // Contacts: a 6D sole and a 3D hand; the workspace sized once beforehand.
+    let contacts = ContactSet::from_contacts(
+        &model,
+        vec![
+            Contact::new(&model, "f_ankle_roll", ContactKind::SixD).unwrap(),
+            Contact::new(&model, "r_elbow", ContactKind::ThreeD).unwrap(),
+        ],
+    );
+    data.reserve_contacts(&contacts);
+    let mut jac = nalgebra::DMatrix::zeros(6, n);
+    let qdd_contact = contact_dynamics(&model, &mut data, &q, &qd, &tau, &contacts)
+        .unwrap()
+        .0
+        .to_vec();
     // Sanity: the counter counts.
     assert!(count(|| drop(std::hint::black_box(vec![1.0; 3]))) >= 1000);
     let checks: Vec<(&str, usize)> = vec![
@@ -145,6 +159,40 @@ fn algorithms_do_not_allocate() {
             "potential_energy",
             count(|| {
                 potential_energy(&model, &mut data, &q);
+            }),
+        ),
+        (
+            "frame_kinematics + frame quantities",
+            count(|| {
+                frame_kinematics(&model, &mut data, &q, &qd, Some(&qdd));
+                let loc = Location::Body(11);
+                std::hint::black_box(frame_velocity(&model, &data, loc, ReferenceFrame::World));
+                std::hint::black_box(frame_classical_acceleration(
+                    &model,
+                    &data,
+                    loc,
+                    ReferenceFrame::LocalWorldAligned,
+                ));
+                jacobian(&model, &data, loc, ReferenceFrame::Local, &mut jac);
+            }),
+        ),
+        (
+            "contact_dynamics",
+            count(|| {
+                contact_dynamics(&model, &mut data, &q, &qd, &tau, &contacts).unwrap();
+            }),
+        ),
+        (
+            "impulse_dynamics",
+            count(|| {
+                impulse_dynamics(&model, &mut data, &q, &qd, &contacts, 0.5).unwrap();
+            }),
+        ),
+        (
+            "contact_inverse_dynamics",
+            count(|| {
+                contact_inverse_dynamics(&model, &mut data, &q, &qd, &qdd_contact, &contacts)
+                    .unwrap();
             }),
         ),
         (

@@ -376,8 +376,7 @@ pub(crate) fn baumgarte(data: &Data, c: &Contact) -> Motion {
             let e_rot = if c.kp == 0.0 {
                 Vector3::zeros()
             } else {
-                Rotation3::from_matrix_unchecked(c.reference.rotation.tr_mul(&pose.rotation))
-                    .scaled_axis()
+                log3(&c.reference.rotation.tr_mul(&pose.rotation))
             };
             Motion::new(
                 -(e_rot * c.kp + v.angular * c.kd),
@@ -386,6 +385,27 @@ pub(crate) fn baumgarte(data: &Data, c: &Contact) -> Motion {
         }
         ContactKind::ThreeD => Motion::new(Vector3::zeros(), -(e_lin * c.kp + v.linear * c.kd)),
     }
+}
+
+/// The rotation vector θ u of a rotation matrix (`R = exp([θ u]×)`, θ ∈ [0, π]), accurate for
+/// small angles: from the skew part `vee(R − Rᵀ)/2 = sin θ u` and `cos θ = (tr R − 1)/2`.
+pub fn log3(r: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
+    let s = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let c = 0.5 * (r.trace() - 1.0);
+    if c < -0.9 {
+        // Near π the skew part vanishes: the axis from the symmetric part.
+        return Rotation3::from_matrix_unchecked(*r).scaled_axis();
+    }
+    let sn = s.norm();
+    let theta = sn.atan2(c);
+    if sn < 1e-300 {
+        return s;
+    }
+    s * (theta / sn)
 }
 
 /// Solves with the current LᵀDL of H: `Y_r = H⁻¹ J_rᵀ` for the m rows, then
