@@ -43,7 +43,6 @@ pub fn dynamics_error(py: Python<'_>, e: &spatial::DynamicsError, sample: Option
     let err = DynamicsError::new_err(message);
     let joint = match e {
         spatial::DynamicsError::SingularInertia { joint } => Some(joint.clone()),
-        _ => None,
         #[allow(unreachable_patterns)]
         _ => None,
     };
