@@ -168,7 +168,10 @@ fn split_out<'py>(
         forces.extend_from_slice(&row[nv..]);
     }
     let gen = convert::rows_out(py, batch, nv, gen)?;
-    let uniform = set.contacts().iter().all(|c| c.kind == set.contacts()[0].kind);
+    let uniform = set
+        .contacts()
+        .iter()
+        .all(|c| c.kind == set.contacts()[0].kind);
     let forces: Bound<'py, PyAny> = if uniform {
         let dim = set.contacts()[0].kind.dim();
         convert::matrices_out(py, batch, k, dim, forces)?

@@ -120,9 +120,13 @@ fn contact_dynamics_matches_a_dense_kkt_solve() {
             let (qdd, lambda) = (qdd.to_vec(), lambda.to_vec());
             assert_eq!(d.contact_forces(), &lambda[..]);
             let h = mass_matrix(&m, &q);
-            let c = DVector::from_column_slice(
-                nonlinear_effects(&m, &mut Data::new(&m), &q, &qd, None),
-            );
+            let c = DVector::from_column_slice(nonlinear_effects(
+                &m,
+                &mut Data::new(&m),
+                &q,
+                &qd,
+                None,
+            ));
             let (jac, gamma) = jacobian_and_drift(&m, &set, &q, &qd);
             let (qdd_ref, lambda_ref) =
                 kkt(&h, &jac, &(DVector::from_column_slice(&tau) - c), &(-gamma));

@@ -7,7 +7,7 @@ module.
 """
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal, Optional, Union, final, overload
 
 import numpy as np
@@ -36,6 +36,8 @@ _Array = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike
 _Path = Union[str, os.PathLike[str]]
 _Backend = Literal["auto", "scalar", "lanes4", "lanes8"]
+_Reference = Literal["local", "world", "local_world_aligned"]
+_ContactKind = Literal["6d", "3d"]
 
 class ModelError(ValueError):
     """A model description or transformation is invalid (bad URDF, unknown name)."""
@@ -158,6 +160,48 @@ class Model:
         normal: Optional[_ArrayLike] = None,
     ) -> _Array: ...
     def support_wrench(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _Array: ...
+    # Frames and contacts (crates/py/src/contacts.rs).
+    def frame_jacobian(
+        self, q: _ArrayLike, frame: str, reference: Optional[_Reference] = "local"
+    ) -> _Array: ...
+    def frame_velocity(
+        self, q: _ArrayLike, qd: _ArrayLike, frame: str, reference: Optional[_Reference] = "local"
+    ) -> _Array: ...
+    def frame_acceleration(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        frame: str,
+        reference: Optional[_Reference] = "local",
+        classical: bool = False,
+    ) -> _Array: ...
+    def contact_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        contacts: str | Sequence[str],
+        kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
+        damping: float = 0.0,
+    ) -> tuple[_Array, _Array]: ...
+    def impulse_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        contacts: str | Sequence[str],
+        restitution: float = 0.0,
+        kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
+        damping: float = 0.0,
+    ) -> tuple[_Array, _Array]: ...
+    def contact_inverse_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        contacts: str | Sequence[str],
+        kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
+    ) -> tuple[_Array, _Array]: ...
     def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __copy__(self) -> Model: ...

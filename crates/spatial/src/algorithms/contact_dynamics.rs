@@ -438,7 +438,10 @@ pub(crate) fn schur_complement(
     }
     data.contact.y = y;
     let k = &mut data.contact.k[..m * m];
-    if let Err(r) = dense_ldlt(k, m, false) {
+    // Undamped, a pivot below 1e-12 of the largest diagonal entry is a dependent row; damped
+    // (K + μ I, positive definite), only a pivot that is not positive fails.
+    let tol = if contacts.damping > 0.0 { 0.0 } else { 1e-12 };
+    if let Err(r) = dense_ldlt(k, m, false, tol) {
         return Err(DynamicsError::SingularContacts {
             contacts: contacts.names(),
             contact: contacts.contacts[contacts.contact_of_row(r)].name.clone(),
@@ -448,15 +451,20 @@ pub(crate) fn schur_complement(
 }
 
 /// In-place LDLᵀ of a symmetric m × m row-major matrix (lower triangle: L below the diagonal,
-/// D on it). A pivot `≤ 1e-12 · max diagonal` (or NaN) fails with its row, or, when
+/// D on it). A pivot `≤ relative_tol · max diagonal` (or NaN) fails with its row, or, when
 /// `semidefinite`, is set to zero and its column of L skipped (then [`dense_ldlt_solve`] gives
 /// the zero component there).
-pub(crate) fn dense_ldlt(k: &mut [f64], m: usize, semidefinite: bool) -> Result<(), usize> {
+pub(crate) fn dense_ldlt(
+    k: &mut [f64],
+    m: usize,
+    semidefinite: bool,
+    relative_tol: f64,
+) -> Result<(), usize> {
     let mut scale = 0.0f64;
     for r in 0..m {
         scale = scale.max(k[r * m + r].abs());
     }
-    let tol = 1e-12 * scale;
+    let tol = relative_tol * scale;
     for j in 0..m {
         let mut d = k[j * m + j];
         for t in 0..j {

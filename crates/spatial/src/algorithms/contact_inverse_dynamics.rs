@@ -81,7 +81,7 @@ pub fn contact_inverse_dynamics<'d>(
         }
         let mut y = [0.0; 6];
         y.copy_from_slice(&ws.out[..6]);
-        let _ = dense_ldlt(&mut g, 6, true);
+        let _ = dense_ldlt(&mut g, 6, true, 1e-12);
         dense_ldlt_solve(&g, 6, &mut y);
         for r in 0..m {
             ws.lambda[r] = (0..6).map(|a| jac[r * nv + a] * y[a]).sum();

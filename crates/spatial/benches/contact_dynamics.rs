@@ -1,0 +1,53 @@
+//! Contact dynamics (6D contacts at both soles) and impulse dynamics, single calls on
+//! models/hoap3.urdf fixed at WAIST (26 DoF, 12 constraint rows) and on the 23-DoF humanoid tree
+//! fixed at one sole with a 6D contact at the other (6 rows).
+mod common;
+use criterion::{criterion_group, criterion_main, Criterion};
+use spatial::random::{humanoid_tree, Rng};
+use spatial::{contact_dynamics, impulse_dynamics, ContactKind, ContactSet, Data, Model};
+
+fn cases() -> Vec<(&'static str, Model, ContactSet)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
+    let hoap3 = spatial::model::urdf::from_file(path).expect("models/hoap3.urdf");
+    let soles = ContactSet::new(&hoap3, &["R_FOOT", "L_FOOT"], ContactKind::SixD).unwrap();
+    let tree = humanoid_tree(1);
+    let foot = ContactSet::new(&tree, &["f_ankle_roll"], ContactKind::SixD).unwrap();
+    vec![
+        ("hoap3-two-soles", hoap3, soles),
+        ("humanoid23-one-sole", tree, foot),
+    ]
+}
+
+fn bench(c: &mut Criterion) {
+    for (name, model, set) in cases() {
+        let n = model.nv();
+        let mut rng = Rng::new(7);
+        let states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = (0..common::SINGLE_STATES)
+            .map(|_| (rng.vec(n, 1.0), rng.vec(n, 1.0), rng.vec(n, 1.0)))
+            .collect();
+        let mut data = Data::new(&model);
+        data.reserve_contacts(&set);
+        let mut k = 0;
+        c.bench_function(&format!("contact_dynamics/{name}"), |b| {
+            b.iter(|| {
+                let (q, qd, tau) = &states[k % states.len()];
+                k += 1;
+                contact_dynamics(&model, &mut data, q, qd, tau, &set)
+                    .expect("regular")
+                    .0[0]
+            })
+        });
+        c.bench_function(&format!("impulse_dynamics/{name}"), |b| {
+            b.iter(|| {
+                let (q, qd, _) = &states[k % states.len()];
+                k += 1;
+                impulse_dynamics(&model, &mut data, q, qd, &set, 0.0)
+                    .expect("regular")
+                    .0[0]
+            })
+        });
+    }
+}
+
+criterion_group! { name = benches; config = common::config(); targets = bench }
+criterion_main!(benches);
