@@ -63,7 +63,7 @@ pub struct Data {
     pub(crate) body_pose: Vec<Pose>,
     /// World (root-frame) pose of every named frame (forward kinematics).
     pub(crate) frame_pose: Vec<Pose>,
-    pub(crate) contact: crate::algorithms::contact_dynamics::ContactWorkspace,
+    pub(crate) contact: crate::contact_buffers::ContactWorkspace,
 }
 
 impl Data {
@@ -93,7 +93,7 @@ impl Data {
             sin_cos: vec![(0.0, 1.0); n],
             body_pose: vec![Pose::IDENTITY; n],
             frame_pose: vec![Pose::IDENTITY; model.frames().len()],
-            contact: crate::algorithms::contact_dynamics::ContactWorkspace::new(model),
+            contact: crate::contact_buffers::ContactWorkspace::new(model),
         }
     }
 

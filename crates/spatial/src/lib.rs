@@ -27,6 +27,7 @@ pub mod algebra;
 pub mod algorithms;
 #[cfg(feature = "std")]
 pub mod batch;
+mod contact_buffers;
 mod data;
 mod error;
 pub mod model;

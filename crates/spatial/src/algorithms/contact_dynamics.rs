@@ -25,16 +25,15 @@
 //! the ones before it, unless a damping `μ > 0` is set ([`ContactSet::with_damping`]): then it
 //! solves `(K + μ I) λ = …`, the constraints hold only approximately (a least-squares compromise,
 //! λ of minimum norm among the near-solutions) and the error is not raised.
-use super::frames::{
-    attachment, body_world_pose, jacobian_columns, local_drift, FrameKinematics, ReferenceFrame,
-};
+use super::frames::{attachment, body_world_pose, jacobian_columns, local_drift, ReferenceFrame};
 use super::DynamicsError;
 use crate::algebra::{Motion, Pose, Transform};
 use crate::data::Data;
 use crate::model::{Location, Model, ModelError};
 use alloc::string::{String, ToString};
-use alloc::vec;
 use alloc::vec::Vec;
+#[allow(unused_imports)] // atan2 without std
+use nalgebra::RealField;
 use nalgebra::{Rotation3, Vector3};
 
 /// What a contact holds fixed.
@@ -222,60 +221,6 @@ impl ContactSet {
 
     pub(crate) fn names(&self) -> Vec<String> {
         self.contacts.iter().map(|c| c.name.clone()).collect()
-    }
-}
-
-/// The buffers of the frame and contact algorithms (one field of [`Data`]). The m-sized ones
-/// grow on the first call with a contact set larger than any before (or by
-/// [`Data::reserve_contacts`]); later calls allocate nothing.
-#[derive(Clone, Debug)]
-pub(crate) struct ContactWorkspace {
-    pub(crate) frames: FrameKinematics,
-    /// Rows capacity of the m-sized buffers.
-    cap: usize,
-    /// J, m × nv row-major.
-    pub(crate) jac: Vec<f64>,
-    /// `Y = H⁻¹ Jᵀ` as m rows of nv.
-    pub(crate) y: Vec<f64>,
-    /// K = J H⁻¹ Jᵀ (m × m, row-major), then its LDLᵀ factors.
-    pub(crate) k: Vec<f64>,
-    /// Right-hand side, then λ (m).
-    pub(crate) lambda: Vec<f64>,
-    /// Desired acceleration minus drift per row (m).
-    pub(crate) rhs: Vec<f64>,
-    /// nv-sized results (q̈, v⁺ or τ) and a scratch vector.
-    pub(crate) out: Vec<f64>,
-    pub(crate) x: Vec<f64>,
-    /// m of the last contact call.
-    pub(crate) last_m: usize,
-}
-
-impl ContactWorkspace {
-    pub(crate) fn new(model: &Model) -> ContactWorkspace {
-        let nv = model.nv();
-        ContactWorkspace {
-            frames: FrameKinematics::new(model),
-            cap: 0,
-            jac: Vec::new(),
-            y: Vec::new(),
-            k: Vec::new(),
-            lambda: Vec::new(),
-            rhs: Vec::new(),
-            out: vec![0.0; nv],
-            x: vec![0.0; nv],
-            last_m: 0,
-        }
-    }
-
-    pub(crate) fn reserve(&mut self, m: usize, nv: usize) {
-        if m > self.cap {
-            self.cap = m;
-            self.jac = vec![0.0; m * nv];
-            self.y = vec![0.0; m * nv];
-            self.k = vec![0.0; m * m];
-            self.lambda = vec![0.0; m];
-            self.rhs = vec![0.0; m];
-        }
     }
 }
 

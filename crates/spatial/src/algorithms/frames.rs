@@ -30,8 +30,6 @@
 use crate::algebra::{Motion, Pose, Transform};
 use crate::data::Data;
 use crate::model::{Location, Model};
-use alloc::vec;
-use alloc::vec::Vec;
 use nalgebra::{DMatrix, Vector3};
 
 /// The frame in which a frame quantity (velocity, acceleration, Jacobian) is expressed.
@@ -43,28 +41,6 @@ pub enum ReferenceFrame {
     World,
     /// World-aligned axes at the location's origin (Pinocchio's `LOCAL_WORLD_ALIGNED`).
     LocalWorldAligned,
-}
-
-/// Per-body velocities and accelerations of the last [`frame_kinematics`] (body frames).
-#[derive(Clone, Debug)]
-pub(crate) struct FrameKinematics {
-    pub(crate) v: Vec<Motion>,
-    pub(crate) a: Vec<Motion>,
-    /// The base's `[ω; v]` and its acceleration (base frame; zero for a fixed base).
-    pub(crate) base_v: Motion,
-    pub(crate) base_a: Motion,
-}
-
-impl FrameKinematics {
-    pub(crate) fn new(model: &Model) -> FrameKinematics {
-        let n = model.bodies().len();
-        FrameKinematics {
-            v: vec![Motion::ZERO; n],
-            a: vec![Motion::ZERO; n],
-            base_v: Motion::ZERO,
-            base_a: Motion::ZERO,
-        }
-    }
 }
 
 #[track_caller]
