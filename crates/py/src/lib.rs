@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 
 mod animate;
 mod configuration;
+mod contacts;
 mod convert;
 mod derivatives;
 mod errors;

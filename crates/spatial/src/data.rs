@@ -75,6 +75,7 @@ pub struct Data {
     pub(crate) base_bias: Force,
     pub(crate) base_composite: Inertia,
     pub(crate) derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace,
+    pub(crate) contact: crate::contact_buffers::ContactWorkspace,
 }
 
 impl Data {
@@ -113,6 +114,7 @@ impl Data {
             base_bias: Force::ZERO,
             base_composite: Inertia::ZERO,
             derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace::new(model),
+            contact: crate::contact_buffers::ContactWorkspace::new(model),
         }
     }
 
