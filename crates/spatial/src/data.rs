@@ -63,6 +63,7 @@ pub struct Data {
     pub(crate) body_pose: Vec<Pose>,
     /// World (root-frame) pose of every named frame (forward kinematics).
     pub(crate) frame_pose: Vec<Pose>,
+    pub(crate) centroidal: crate::algorithms::centroidal::CentroidalWorkspace,
 }
 
 impl Data {
@@ -92,6 +93,7 @@ impl Data {
             sin_cos: vec![(0.0, 1.0); n],
             body_pose: vec![Pose::IDENTITY; n],
             frame_pose: vec![Pose::IDENTITY; model.frames().len()],
+            centroidal: crate::algorithms::centroidal::CentroidalWorkspace::new(model),
         }
     }
 

@@ -39,6 +39,9 @@ mod simd;
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
 pub use algorithms::aba::{aba, forward_dynamics_aba};
 pub use algorithms::center_of_mass::center_of_mass;
+pub use algorithms::centroidal::{
+    ccrba, centroidal_momentum, centroidal_momentum_matrix, centroidal_momentum_rate,
+};
 pub use algorithms::crba::{crba, mass_matrix};
 pub use algorithms::energy::{kinetic_energy, potential_energy};
 pub use algorithms::jacobian::{frame_jacobian, point_jacobian};

@@ -136,6 +136,24 @@ fn algorithms_do_not_allocate() {
             }),
         ),
         (
+            "ccrba",
+            count(|| {
+                std::hint::black_box(ccrba(&model, &mut data, &q));
+            }),
+        ),
+        (
+            "centroidal_momentum",
+            count(|| {
+                std::hint::black_box(centroidal_momentum(&model, &mut data, &q, &qd));
+            }),
+        ),
+        (
+            "centroidal_momentum_rate",
+            count(|| {
+                std::hint::black_box(centroidal_momentum_rate(&model, &mut data, &q, &qd, &qdd));
+            }),
+        ),
+        (
             "kinetic_energy",
             count(|| {
                 kinetic_energy(&model, &mut data, &q, &qd);

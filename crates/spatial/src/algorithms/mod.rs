@@ -8,6 +8,7 @@
 //! panics, naming the algorithm).
 pub mod aba;
 pub mod center_of_mass;
+pub mod centroidal;
 pub mod crba;
 pub mod energy;
 pub mod jacobian;
