@@ -9,6 +9,7 @@
 use pyo3::prelude::*;
 
 mod animate;
+mod centroidal;
 mod convert;
 mod errors;
 mod generators;

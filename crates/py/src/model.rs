@@ -77,7 +77,7 @@ impl PyModel {
     }
 
     /// Runs `f` with a workspace from the pool (one state at a time per caller).
-    fn with_data<R>(&self, f: impl FnOnce(&SpModel, &mut Data) -> R) -> R {
+    pub(crate) fn with_data<R>(&self, f: impl FnOnce(&SpModel, &mut Data) -> R) -> R {
         let taken = self.pool.lock().unwrap_or_else(|e| e.into_inner()).pop();
         let mut data = taken.unwrap_or_else(|| Data::new(&self.model));
         let r = f(&self.model, &mut data);
