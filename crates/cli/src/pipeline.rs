@@ -697,11 +697,18 @@ pub fn run(job: &Job) -> CliResult<Report> {
     let model = job.model;
     let n = model.dof();
     let joints: Vec<String> = model.joint_names().map(String::from).collect();
-    let request = Request::new(&joints, &job.op.inputs()).strict(job.strict);
+    let inputs = job.op.inputs();
+    let input_names = inputs.map(|quantity| coordinate_names(model, quantity));
+    let groups: Vec<(&str, &[String])> = inputs
+        .iter()
+        .zip(&input_names)
+        .map(|(q, names)| (*q, &names[..]))
+        .collect();
+    let request = Request::with_names(&groups).strict(job.strict);
     let count = Arc::new(AtomicU64::new(0));
     let (reader, total) = open_input(job, &request, &count)?;
     let layout = reader.layout().clone();
-    let (out_layout, mut output) = create_output(job, &joints, &layout)?;
+    let (out_layout, mut output) = create_output(job, &layout)?;
 
     let fields = layout.field_count().max(1);
     let rows_per_chunk = if job.chunk_rows > 0 {
@@ -725,7 +732,7 @@ pub fn run(job: &Job) -> CliResult<Report> {
         file: layout.file().to_string(),
         layout,
         with_state: job.with_state,
-        columns: joints
+        columns: coordinate_names(model, job.op.output())
             .iter()
             .map(|j| tc::column_name(job.op.output(), j))
             .collect(),
@@ -822,7 +829,6 @@ fn open_input(
 #[allow(clippy::type_complexity)]
 fn create_output(
     job: &Job,
-    joints: &[String],
     layout: &Layout,
 ) -> CliResult<(Option<OutputLayout>, Option<(Output, String)>)> {
     let Some(path) = job.output else {
@@ -832,13 +838,34 @@ fn create_output(
     if job.with_state {
         quantities.extend(job.op.inputs());
     }
-    let out_layout = OutputLayout::new(joints, &quantities)
+    let names: Vec<Vec<String>> = quantities
+        .iter()
+        .map(|q| coordinate_names(job.model, q))
+        .collect();
+    let groups: Vec<(&str, &[String])> = quantities
+        .iter()
+        .zip(&names)
+        .map(|(q, n)| (*q, &n[..]))
+        .collect();
+    let out_layout = OutputLayout::with_names(&groups)
         .with_time(layout.has_time())
         .with_root(job.with_state && layout.has_root());
     let out = Output::create(path)?;
     let out_name = out.name();
     let writer = TrajectoryWriter::new(out, &out_name, out_layout.clone())?;
     Ok((Some(out_layout), Some((writer.finish()?, out_name))))
+}
+
+/// The coordinate names of a quantity's columns (`<quantity>:<name>`): the model's
+/// configuration names for `q`, its velocity names for `qd` and `qdd`, its effort names for
+/// `tau` (all the joint names for a fixed base).
+fn coordinate_names(model: &Model, quantity: &str) -> Vec<String> {
+    match quantity {
+        Q => model.configuration_names(),
+        QD | QDD => model.velocity_names(),
+        TAU => model.effort_names(),
+        other => unreachable!("no coordinates for quantity {other:?}"),
+    }
 }
 
 fn spawn_error(e: std::io::Error) -> CliError {

@@ -93,6 +93,7 @@ pub fn write_trajectory(
     let trajectory = Trajectory {
         time,
         root,
+        contacts: None,
         columns,
         data: x.slice().to_vec(),
     };

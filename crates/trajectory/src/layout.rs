@@ -1,43 +1,64 @@
 //! What the caller asks for ([`Request`]) and how a header answers it ([`Layout`]).
 use crate::error::{excerpt, Error, Result};
-use crate::{column_name, ROOT, TIME};
+use crate::{column_name, CONTACTS, ROOT, TIME};
 use std::collections::HashMap;
 
-/// What the caller needs from an input file: the model's joints (in model order) and the
-/// quantities (`q`, `qd`, `qdd`, `tau`, ...), each of which must be present for every joint.
+/// What the caller needs from an input file: the quantities (`q`, `qd`, `qdd`, `tau`, ...) and,
+/// per quantity, the coordinate names (model order), each of which must be present.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Request {
-    joints: Vec<String>,
     quantities: Vec<String>,
+    /// The coordinate names of every quantity, `names[k]` for `quantities[k]`.
+    names: Vec<Vec<String>>,
     strict: bool,
 }
 
 impl Request {
-    /// Request columns `<quantity>:<joint>` for every quantity and joint.
+    /// Request columns `<quantity>:<joint>` for every quantity and joint: the same names for
+    /// every quantity, as for a fixed-base model (see [`Request::with_names`] otherwise).
     ///
     /// # Panics
     /// If a joint or a quantity is listed twice (a caller bug).
     pub fn new<J: AsRef<str>, Q: AsRef<str>>(joints: &[J], quantities: &[Q]) -> Request {
-        let joints: Vec<String> = joints.iter().map(|j| j.as_ref().to_owned()).collect();
-        let quantities: Vec<String> = quantities.iter().map(|q| q.as_ref().to_owned()).collect();
-        assert_unique(&joints, "joint");
+        let groups: Vec<(&str, &[J])> = quantities.iter().map(|q| (q.as_ref(), joints)).collect();
+        Request::with_names(&groups)
+    }
+
+    /// Request columns `<quantity>:<name>` for every `(quantity, names)` pair: each quantity
+    /// with its own coordinate names, e.g. `q` with the model's configuration names and `qd`
+    /// with its velocity names (a floating base: `q:<base>:x … q:<base>:qw` but
+    /// `qd:<base>:wx … qd:<base>:vz`).
+    ///
+    /// # Panics
+    /// If a quantity, or a name within one quantity, is listed twice (a caller bug).
+    pub fn with_names<Q: AsRef<str>, N: AsRef<str>>(groups: &[(Q, &[N])]) -> Request {
+        let quantities: Vec<String> = groups.iter().map(|(q, _)| q.as_ref().to_owned()).collect();
         assert_unique(&quantities, "quantity");
+        let names: Vec<Vec<String>> = groups
+            .iter()
+            .map(|(_, names)| names.iter().map(|n| n.as_ref().to_owned()).collect())
+            .collect();
+        for n in &names {
+            assert_unique(n, "joint");
+        }
         Request {
-            joints,
             quantities,
+            names,
             strict: false,
         }
     }
 
-    /// In strict mode, columns other than `time`, `root` and the requested ones are an error.
+    /// In strict mode, columns other than `time`, `root`, `contacts` and the requested ones are
+    /// an error.
     pub fn strict(mut self, strict: bool) -> Request {
         self.strict = strict;
         self
     }
 
-    /// The joints, in model order.
-    pub fn joints(&self) -> &[String] {
-        &self.joints
+    /// The coordinate names of quantity `quantity` (index into [`Request::quantities`]), in
+    /// model order.
+    pub fn names(&self, quantity: usize) -> &[String] {
+        &self.names[quantity]
     }
 
     /// The requested quantities, in the order of [`Chunk::values`].
@@ -49,6 +70,19 @@ impl Request {
     pub fn is_strict(&self) -> bool {
         self.strict
     }
+}
+
+/// The width shared by every group (0 without groups).
+///
+/// # Panics
+/// If the widths differ.
+pub(crate) fn common_width(widths: &[usize]) -> usize {
+    let w = widths.first().copied().unwrap_or(0);
+    assert!(
+        widths.iter().all(|&x| x == w),
+        "the quantities have different widths {widths:?}: use width(quantity)"
+    );
+    w
 }
 
 fn assert_unique(names: &[String], what: &str) {
@@ -64,13 +98,14 @@ pub(crate) enum Target {
     Skip,
     Time,
     Root,
+    Contacts,
     Value { group: usize, offset: usize },
 }
 
 /// What to pick from the header.
 pub(crate) enum Wanted<'a> {
     Request(&'a Request),
-    /// Every column other than `time` and `root`, as one group, in file order.
+    /// Every column other than `time`, `root` and `contacts`, as one group, in file order.
     AllNumeric,
 }
 
@@ -85,9 +120,13 @@ pub struct Layout {
     pub(crate) plan: Vec<(usize, Target)>,
     pub(crate) has_time: bool,
     pub(crate) has_root: bool,
+    pub(crate) has_contacts: bool,
     pub(crate) quantities: Vec<String>,
-    pub(crate) width: usize,
-    /// Column names of every group, `columns[group * width + offset]`.
+    /// Values per row of every group.
+    pub(crate) widths: Vec<usize>,
+    /// Where every group's names start in `columns`.
+    pub(crate) starts: Vec<usize>,
+    /// Column names of every group, `columns[starts[group] + offset]`.
     pub(crate) columns: Vec<String>,
     pub(crate) ignored: Vec<String>,
 }
@@ -123,6 +162,11 @@ impl Layout {
         self.has_root
     }
 
+    /// Whether the file has a `contacts` column.
+    pub fn has_contacts(&self) -> bool {
+        self.has_contacts
+    }
+
     /// The quantities, in the order of [`Chunk::values`].
     pub fn quantities(&self) -> &[String] {
         &self.quantities
@@ -133,15 +177,27 @@ impl Layout {
         self.quantities.iter().position(|q| q == quantity)
     }
 
-    /// Values per row and quantity (the number of joints).
+    /// Values per row of every quantity, when they all have the same number (a fixed-base
+    /// model: the number of joints); see [`Layout::width`] otherwise.
+    ///
+    /// # Panics
+    /// If the quantities have different widths.
     pub fn dof(&self) -> usize {
-        self.width
+        common_width(&self.widths)
     }
 
-    /// The column name of joint `joint` of quantity `quantity`.
+    /// Values per row of quantity `quantity` (its number of coordinates).
+    pub fn width(&self, quantity: usize) -> usize {
+        self.widths[quantity]
+    }
+
+    /// The column name of coordinate `joint` of quantity `quantity`.
     pub fn column(&self, quantity: usize, joint: usize) -> &str {
-        assert!(joint < self.width, "joint index {joint} out of range");
-        &self.columns[quantity * self.width + joint]
+        assert!(
+            joint < self.widths[quantity],
+            "joint index {joint} out of range"
+        );
+        &self.columns[self.starts[quantity] + joint]
     }
 
     /// Columns present in the file that nobody asked for (empty in strict mode).
@@ -181,6 +237,7 @@ impl Layout {
         let mut targets = vec![Target::Skip; header.len()];
         let mut has_time = false;
         let mut has_root = false;
+        let mut has_contacts = false;
         for (i, name) in header.iter().enumerate() {
             if name == TIME {
                 targets[i] = Target::Time;
@@ -188,16 +245,19 @@ impl Layout {
             } else if name == ROOT {
                 targets[i] = Target::Root;
                 has_root = true;
+            } else if name == CONTACTS {
+                targets[i] = Target::Contacts;
+                has_contacts = true;
             }
         }
 
-        let (quantities, width, columns) = match wanted {
+        let (quantities, widths, columns) = match wanted {
             Wanted::Request(request) => {
-                let width = request.joints.len();
-                let mut columns = Vec::with_capacity(width * request.quantities.len());
+                let widths: Vec<usize> = request.names.iter().map(Vec::len).collect();
+                let mut columns = Vec::with_capacity(widths.iter().sum());
                 let mut missing = Vec::new();
                 for (group, quantity) in request.quantities.iter().enumerate() {
-                    for (offset, joint) in request.joints.iter().enumerate() {
+                    for (offset, joint) in request.names[group].iter().enumerate() {
                         let name = column_name(quantity, joint);
                         match position.get(name.as_str()) {
                             Some(&i) if targets[i] == Target::Skip => {
@@ -223,7 +283,7 @@ impl Layout {
                         hints,
                     });
                 }
-                (request.quantities.clone(), width, columns)
+                (request.quantities.clone(), widths, columns)
             }
             Wanted::AllNumeric => {
                 let mut columns = Vec::new();
@@ -236,7 +296,7 @@ impl Layout {
                         columns.push(name.clone());
                     }
                 }
-                (vec![String::new()], columns.len(), columns)
+                (vec![String::new()], vec![columns.len()], columns)
             }
         };
 
@@ -262,6 +322,14 @@ impl Layout {
             .filter(|(_, t)| **t != Target::Skip)
             .map(|(i, t)| (i, *t))
             .collect();
+        let starts = widths
+            .iter()
+            .scan(0, |start, w| {
+                let s = *start;
+                *start += w;
+                Some(s)
+            })
+            .collect();
         Ok(Layout {
             file: file.to_owned(),
             header_line: line,
@@ -270,8 +338,10 @@ impl Layout {
             targets,
             has_time,
             has_root,
+            has_contacts,
             quantities,
-            width,
+            widths,
+            starts,
             columns,
             ignored,
         })

@@ -24,6 +24,11 @@ use std::path::Path;
 pub const TIME: &str = "time";
 /// Name of the optional per-row root column.
 pub const ROOT: &str = "root";
+/// Name of the optional per-row contacts column.
+pub const CONTACTS: &str = "contacts";
+/// The separator of the frame names in a `contacts` field (`R_FOOT+L_FOOT`): a character that
+/// needs no CSV quoting.
+pub const CONTACT_SEPARATOR: char = '+';
 /// Quantity prefix of joint positions.
 pub const Q: &str = "q";
 /// Quantity prefix of joint velocities.
@@ -54,4 +59,27 @@ pub fn output_display_name(path: &Path) -> String {
 /// The name of a per-joint column: `column_name("q", "R_KN_joint")` is `q:R_KN_joint`.
 pub fn column_name(quantity: &str, joint: &str) -> String {
     format!("{quantity}:{joint}")
+}
+
+/// The frame names of a `contacts` field, white space around each removed: none for an empty
+/// field, `["R_FOOT", "L_FOOT"]` for `R_FOOT+L_FOOT`. An empty name (`R_FOOT++L_FOOT`, a
+/// leading or trailing `+`) is passed as `""`: the caller decides what that means.
+pub fn contact_frames(field: &str) -> impl Iterator<Item = &str> + '_ {
+    let field = field.trim_ascii();
+    field
+        .split(CONTACT_SEPARATOR)
+        .map(str::trim_ascii)
+        .take(if field.is_empty() { 0 } else { usize::MAX })
+}
+
+/// The `contacts` field of a list of frame names: `R_FOOT+L_FOOT`.
+pub fn contacts_field<N: AsRef<str>>(frames: &[N]) -> String {
+    let mut field = String::new();
+    for (k, name) in frames.iter().enumerate() {
+        if k > 0 {
+            field.push(CONTACT_SEPARATOR);
+        }
+        field.push_str(name.as_ref());
+    }
+    field
 }

@@ -4,7 +4,7 @@ use crate::layout::Wanted;
 use crate::output::AtomicOutput;
 use crate::reader::{open_input, TrajectoryReader};
 use crate::writer::{OutputLayout, TrajectoryWriter};
-use crate::{ROOT, TIME};
+use crate::{CONTACTS, ROOT, TIME};
 use std::collections::HashMap;
 use std::io::{Read, Write};
 use std::path::Path;
@@ -16,7 +16,11 @@ pub struct Trajectory {
     pub time: Option<Vec<f64>>,
     /// The `root` column, if any.
     pub root: Option<Vec<String>>,
-    /// The numeric column names (every column but `time` and `root`), in file order.
+    /// The `contacts` column, if any: per row the field as written, frame names separated by
+    /// `+` (see [`contact_frames`](crate::contact_frames)).
+    pub contacts: Option<Vec<String>>,
+    /// The numeric column names (every column but `time`, `root` and `contacts`), in file
+    /// order.
     pub columns: Vec<String>,
     /// `rows × columns.len()` values, row-major.
     pub data: Vec<f64>,
@@ -31,6 +35,8 @@ impl Trajectory {
             t.len()
         } else if let Some(r) = &self.root {
             r.len()
+        } else if let Some(c) = &self.contacts {
+            c.len()
         } else {
             0
         }
@@ -68,6 +74,7 @@ pub fn read_trajectory_from<R: Read>(input: R, name: &str) -> Result<Trajectory>
     let mut trajectory = Trajectory {
         time: layout.has_time.then(Vec::new),
         root: layout.has_root.then(Vec::new),
+        contacts: layout.has_contacts.then(Vec::new),
         columns: layout.columns.clone(),
         data: Vec::new(),
     };
@@ -81,12 +88,15 @@ pub fn read_trajectory_from<R: Read>(input: R, name: &str) -> Result<Trajectory>
         if let Some(root) = &mut trajectory.root {
             root.extend((0..chunk.rows()).map(|r| chunk.root(r).unwrap_or("").to_owned()));
         }
+        if let Some(contacts) = &mut trajectory.contacts {
+            contacts.extend((0..chunk.rows()).map(|r| chunk.contacts(r).unwrap_or("").to_owned()));
+        }
     }
     Ok(trajectory)
 }
 
 /// Write a whole trajectory to `path` atomically (`-` is standard output): `time`, `root`,
-/// then the numeric columns.
+/// `contacts`, then the numeric columns.
 pub fn write_trajectory(path: impl AsRef<Path>, trajectory: &Trajectory) -> Result<()> {
     let out = AtomicOutput::create(path)?;
     let name = out.name().to_owned();
@@ -118,7 +128,7 @@ pub fn write_trajectory_to<W: Write>(out: W, name: &str, trajectory: &Trajectory
     let mut seen: HashMap<&str, usize> = HashMap::with_capacity(cols);
     for (i, column) in trajectory.columns.iter().enumerate() {
         let seen_as = column.trim_ascii();
-        if seen_as == TIME || seen_as == ROOT {
+        if seen_as == TIME || seen_as == ROOT || seen_as == CONTACTS {
             return Err(Error::invalid(
                 name,
                 format!(
@@ -137,12 +147,14 @@ pub fn write_trajectory_to<W: Write>(out: W, name: &str, trajectory: &Trajectory
     let rows = trajectory.rows();
     let layout = OutputLayout::from_columns(&trajectory.columns)
         .with_time(trajectory.time.is_some())
-        .with_root(trajectory.root.is_some());
+        .with_root(trajectory.root.is_some())
+        .with_contacts(trajectory.contacts.is_some());
     let mut writer = TrajectoryWriter::new(out, name, layout)?;
-    writer.write_rows(
+    writer.write_rows_with_contacts(
         rows,
         trajectory.time.as_deref(),
         trajectory.root.as_deref(),
+        trajectory.contacts.as_deref(),
         &[&trajectory.data],
     )?;
     writer.finish()

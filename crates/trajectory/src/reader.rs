@@ -223,10 +223,9 @@ impl Layout {
                 found: row.field_count(),
             });
         }
-        let width = self.width;
-        let base = chunk.rows * width;
-        for v in &mut chunk.values {
-            v.resize(base + width, 0.0);
+        let row_index = chunk.rows;
+        for (v, &w) in chunk.values.iter_mut().zip(&self.widths) {
+            v.resize((row_index + 1) * w, 0.0);
         }
         let record_text = row.text();
         for &(i, target) in &self.plan {
@@ -235,7 +234,7 @@ impl Layout {
                 Target::Value { group, offset } => {
                     let value =
                         parse_number(text).map_err(|bad| self.field_error(bad, row, line, i))?;
-                    chunk.values[group][base + offset] = value;
+                    chunk.values[group][row_index * self.widths[group] + offset] = value;
                 }
                 Target::Time => {
                     let value =
@@ -244,6 +243,10 @@ impl Layout {
                 }
                 Target::Root => match text {
                     Some(name) => chunk.push_root(name.trim_ascii()),
+                    None => return Err(self.field_error(BadNumber::Utf8, row, line, i)),
+                },
+                Target::Contacts => match text {
+                    Some(list) => chunk.contacts.push(list.trim_ascii()),
                     None => return Err(self.field_error(BadNumber::Utf8, row, line, i)),
                 },
                 Target::Skip => {}

@@ -1,39 +1,51 @@
 //! [`TrajectoryWriter`] and [`RowFormatter`]: rows into CSV text.
 use crate::chunk::Chunk;
 use crate::error::{Error, Result};
-use crate::{column_name, ROOT, TIME};
+use crate::layout::common_width;
+use crate::{column_name, CONTACTS, ROOT, TIME};
 use std::io::Write;
 
 const IO_BUFFER: usize = 64 * 1024;
 
-/// The columns of an output file: `time` (optional), `root` (optional), then per quantity
-/// one column per joint in model joint order.
+/// The columns of an output file: `time` (optional), `root` (optional), `contacts`
+/// (optional), then per quantity one column per coordinate in model order.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OutputLayout {
     time: bool,
     root: bool,
+    contacts: bool,
     quantities: Vec<String>,
-    width: usize,
+    widths: Vec<usize>,
     columns: Vec<String>,
 }
 
 impl OutputLayout {
-    /// Columns `<quantity>:<joint>`, quantity by quantity, joints in the order given; no
-    /// `time`, no `root` (see [`OutputLayout::with_time`], [`OutputLayout::with_root`]).
+    /// Columns `<quantity>:<joint>`, quantity by quantity, joints in the order given (the same
+    /// names for every quantity, as for a fixed-base model; see [`OutputLayout::with_names`]);
+    /// no `time`, `root` or `contacts` (see [`OutputLayout::with_time`],
+    /// [`OutputLayout::with_root`], [`OutputLayout::with_contacts`]).
     pub fn new<J: AsRef<str>, Q: AsRef<str>>(joints: &[J], quantities: &[Q]) -> OutputLayout {
-        let columns = quantities
+        let groups: Vec<(&str, &[J])> = quantities.iter().map(|q| (q.as_ref(), joints)).collect();
+        OutputLayout::with_names(&groups)
+    }
+
+    /// Columns `<quantity>:<name>` for every `(quantity, names)` pair in order, each quantity
+    /// with its own coordinate names (see [`Request::with_names`](crate::Request::with_names)).
+    pub fn with_names<Q: AsRef<str>, N: AsRef<str>>(groups: &[(Q, &[N])]) -> OutputLayout {
+        let columns = groups
             .iter()
-            .flat_map(|q| {
-                joints
+            .flat_map(|(q, names)| {
+                names
                     .iter()
-                    .map(move |j| column_name(q.as_ref(), j.as_ref()))
+                    .map(move |n| column_name(q.as_ref(), n.as_ref()))
             })
             .collect();
         OutputLayout {
             time: false,
             root: false,
-            quantities: quantities.iter().map(|q| q.as_ref().to_owned()).collect(),
-            width: joints.len(),
+            contacts: false,
+            quantities: groups.iter().map(|(q, _)| q.as_ref().to_owned()).collect(),
+            widths: groups.iter().map(|(_, names)| names.len()).collect(),
             columns,
         }
     }
@@ -43,8 +55,9 @@ impl OutputLayout {
         OutputLayout {
             time: false,
             root: false,
+            contacts: false,
             quantities: vec![String::new()],
-            width: columns.len(),
+            widths: vec![columns.len()],
             columns: columns.iter().map(|c| c.as_ref().to_owned()).collect(),
         }
     }
@@ -61,6 +74,17 @@ impl OutputLayout {
         self
     }
 
+    /// Whether to write a `contacts` column (after `time` and `root`).
+    pub fn with_contacts(mut self, contacts: bool) -> OutputLayout {
+        self.contacts = contacts;
+        self
+    }
+
+    /// Whether a `contacts` column is written.
+    pub fn has_contacts(&self) -> bool {
+        self.contacts
+    }
+
     /// Whether a `time` column is written.
     pub fn has_time(&self) -> bool {
         self.time
@@ -71,9 +95,18 @@ impl OutputLayout {
         self.root
     }
 
-    /// Values per row and quantity.
+    /// Values per row of every quantity, when they all have the same number; see
+    /// [`OutputLayout::width`] otherwise.
+    ///
+    /// # Panics
+    /// If the quantities have different widths.
     pub fn dof(&self) -> usize {
-        self.width
+        common_width(&self.widths)
+    }
+
+    /// Values per row of quantity `quantity`.
+    pub fn width(&self, quantity: usize) -> usize {
+        self.widths[quantity]
     }
 
     /// The number of quantities (value buffers per row block).
@@ -83,12 +116,15 @@ impl OutputLayout {
 
     /// The full header row.
     pub fn header(&self) -> Vec<&str> {
-        let mut header = Vec::with_capacity(self.columns.len() + 2);
+        let mut header = Vec::with_capacity(self.columns.len() + 3);
         if self.time {
             header.push(TIME);
         }
         if self.root {
             header.push(ROOT);
+        }
+        if self.contacts {
+            header.push(CONTACTS);
         }
         header.extend(self.columns.iter().map(String::as_str));
         header
@@ -189,19 +225,34 @@ impl RowFormatter {
     }
 
     /// Append one row (with its line break) to `buf`: `time` and `root` where the layout has
-    /// those columns (ignored otherwise), then `values[k]`, the `dof` values of quantity `k`.
-    /// Numbers are written in the shortest form that reads back to the same bits; a NaN or
-    /// infinite value leaves `buf` as it was and is returned.
+    /// those columns (ignored otherwise), then `values[k]`, the `width(k)` values of quantity
+    /// `k`. Numbers are written in the shortest form that reads back to the same bits; a NaN
+    /// or infinite value leaves `buf` as it was and is returned.
     ///
     /// # Panics
-    /// If `values` does not hold one slice of `dof` values per quantity, or `time` or `root`
-    /// is missing for a layout that has it (callers check shapes once per block).
+    /// If `values` does not hold one slice of `width(k)` values per quantity, or `time` or
+    /// `root` is missing for a layout that has it (callers check shapes once per block), or
+    /// the layout has a `contacts` column (see [`RowFormatter::format_row_with_contacts`]).
     #[inline]
     pub fn format_row(
         &mut self,
         buf: &mut Vec<u8>,
         time: Option<f64>,
         root: Option<&str>,
+        values: &[&[f64]],
+    ) -> std::result::Result<(), NotFinite> {
+        self.format_row_with_contacts(buf, time, root, None, values)
+    }
+
+    /// [`RowFormatter::format_row`] with the `contacts` field (a `+`-separated list of frame
+    /// names, see [`contacts_field`](crate::contacts_field)) where the layout has that column.
+    #[inline]
+    pub fn format_row_with_contacts(
+        &mut self,
+        buf: &mut Vec<u8>,
+        time: Option<f64>,
+        root: Option<&str>,
+        contacts: Option<&str>,
         values: &[&[f64]],
     ) -> std::result::Result<(), NotFinite> {
         let start = buf.len();
@@ -221,13 +272,27 @@ impl RowFormatter {
             push_text(buf, root.expect("a root name for the root column"));
             column += 1;
         }
+        if self.layout.contacts {
+            if column > 0 {
+                buf.push(b',');
+            }
+            push_text(
+                buf,
+                contacts.expect("a contacts field for the contacts column"),
+            );
+            column += 1;
+        }
         assert_eq!(
             values.len(),
             self.layout.quantities.len(),
             "one value slice per quantity"
         );
-        for group in values {
-            assert_eq!(group.len(), self.layout.width, "dof values per quantity");
+        for (k, group) in values.iter().enumerate() {
+            assert_eq!(
+                group.len(),
+                self.layout.widths[k],
+                "width(k) values per quantity k"
+            );
             for &v in *group {
                 if let Err(e) = self.push_number(buf, v, column) {
                     buf.truncate(start);
@@ -310,13 +375,14 @@ impl<W: Write> TrajectoryWriter<W> {
             1,
             time.as_ref().map(|t| &t[..]),
             root.map(Roots::One),
+            None,
             values,
         )
     }
 
-    /// Write `rows` rows from flat buffers: `values[k]` holds `rows × dof` values of quantity
-    /// `k`, row-major. `time` and `root` (one per row) are required when the layout has those
-    /// columns and ignored otherwise.
+    /// Write `rows` rows from flat buffers: `values[k]` holds `rows × width(k)` values of
+    /// quantity `k`, row-major. `time` and `root` (one per row) are required when the layout
+    /// has those columns and ignored otherwise.
     pub fn write_rows(
         &mut self,
         rows: usize,
@@ -324,17 +390,39 @@ impl<W: Write> TrajectoryWriter<W> {
         root: Option<&[String]>,
         values: &[&[f64]],
     ) -> Result<()> {
-        self.write_block(rows, time, root.map(Roots::Strings), values)
+        self.write_block(rows, time, root.map(Roots::Strings), None, values)
     }
 
-    /// Write one row per row of `input`, taking `time` and `root` from `input` (as far as the
-    /// layout has those columns) and the values from `values` (`values[k]` holds
-    /// `input.rows() × dof` values of quantity `k`, row-major).
+    /// [`TrajectoryWriter::write_rows`] with one `contacts` field per row (required when the
+    /// layout has that column, ignored otherwise).
+    pub fn write_rows_with_contacts(
+        &mut self,
+        rows: usize,
+        time: Option<&[f64]>,
+        root: Option<&[String]>,
+        contacts: Option<&[String]>,
+        values: &[&[f64]],
+    ) -> Result<()> {
+        self.write_block(
+            rows,
+            time,
+            root.map(Roots::Strings),
+            contacts.map(Roots::Strings),
+            values,
+        )
+    }
+
+    /// Write one row per row of `input`, taking `time`, `root` and `contacts` from `input` (as
+    /// far as the layout has those columns) and the values from `values` (`values[k]` holds
+    /// `input.rows() × width(k)` values of quantity `k`, row-major).
     pub fn write_chunk(&mut self, input: &Chunk, values: &[&[f64]]) -> Result<()> {
         let root = input
             .has_root
             .then(|| Roots::Indexed(&input.root_names, &input.root_index));
-        self.write_block(input.rows, input.time(), root, values)
+        let contacts = input
+            .has_contacts
+            .then(|| Roots::Indexed(&input.contacts.names, &input.contacts.index));
+        self.write_block(input.rows, input.time(), root, contacts, values)
     }
 
     fn write_block(
@@ -342,22 +430,37 @@ impl<W: Write> TrajectoryWriter<W> {
         rows: usize,
         time: Option<&[f64]>,
         root: Option<Roots>,
+        contacts: Option<Roots>,
         values: &[&[f64]],
     ) -> Result<()> {
-        self.check_shapes(rows, time, root, values)?;
+        self.check_shapes(rows, time, root, contacts, values)?;
         let layout = &self.format.layout;
-        let (width, has_time, has_root) = (layout.width, layout.time, layout.root);
+        let (has_time, has_root, has_contacts) = (layout.time, layout.root, layout.contacts);
+        let widths = layout.widths.clone();
         let mut row_values: Vec<&[f64]> = Vec::with_capacity(values.len());
         for row in 0..rows {
             row_values.clear();
-            row_values.extend(values.iter().map(|g| &g[row * width..(row + 1) * width]));
+            row_values.extend(
+                values
+                    .iter()
+                    .zip(&widths)
+                    .map(|(g, &w)| &g[row * w..(row + 1) * w]),
+            );
             let t = if has_time { time.map(|t| t[row]) } else { None };
             let r = if has_root {
                 root.map(|r| r.get(row))
             } else {
                 None
             };
-            if let Err(e) = self.format.format_row(&mut self.buf, t, r, &row_values) {
+            let c = if has_contacts {
+                contacts.map(|c| c.get(row))
+            } else {
+                None
+            };
+            if let Err(e) =
+                self.format
+                    .format_row_with_contacts(&mut self.buf, t, r, c, &row_values)
+            {
                 return Err(Error::WriteNotFinite {
                     file: self.file.clone(),
                     line: self.line,
@@ -365,9 +468,9 @@ impl<W: Write> TrajectoryWriter<W> {
                     value: e.value,
                 });
             }
-            // Quoted line breaks in a root name move the line count on.
-            if let Some(name) = r {
-                self.line += name.bytes().filter(|&b| b == b'\n').count() as u64;
+            // Quoted line breaks in a root name (or contacts field) move the line count on.
+            for text in r.iter().chain(c.iter()) {
+                self.line += text.bytes().filter(|&b| b == b'\n').count() as u64;
             }
             self.line += 1;
             self.maybe_flush()?;
@@ -380,6 +483,7 @@ impl<W: Write> TrajectoryWriter<W> {
         rows: usize,
         time: Option<&[f64]>,
         root: Option<Roots>,
+        contacts: Option<Roots>,
         values: &[&[f64]],
     ) -> Result<()> {
         let file = &self.file;
@@ -396,9 +500,20 @@ impl<W: Write> TrajectoryWriter<W> {
                 Some(_) => {}
             }
         }
-        if layout.root {
-            let count = match root {
-                None => return Err(Error::invalid(file, "no root names for the root column")),
+        for (wanted, given, what, column) in [
+            (layout.root, root, "root names", ROOT),
+            (layout.contacts, contacts, "contacts fields", CONTACTS),
+        ] {
+            if !wanted {
+                continue;
+            }
+            let count = match given {
+                None => {
+                    return Err(Error::invalid(
+                        file,
+                        format!("no {what} for the {column} column"),
+                    ))
+                }
                 Some(Roots::Strings(s)) => s.len(),
                 Some(Roots::Indexed(_, index)) => index.len(),
                 Some(Roots::One(_)) => 1,
@@ -406,7 +521,7 @@ impl<W: Write> TrajectoryWriter<W> {
             if count != rows {
                 return Err(Error::invalid(
                     file,
-                    format!("{count} root names for {rows} rows"),
+                    format!("{count} {what} for {rows} rows"),
                 ));
             }
         }
@@ -420,15 +535,14 @@ impl<W: Write> TrajectoryWriter<W> {
                 ),
             ));
         }
-        for (k, group) in values.iter().enumerate() {
-            if group.len() != rows * layout.width {
+        for (k, (group, &width)) in values.iter().zip(&layout.widths).enumerate() {
+            if group.len() != rows * width {
                 return Err(Error::invalid(
                     file,
                     format!(
-                        "value buffer {k} has {} values, expected {rows} rows × {} = {}",
+                        "value buffer {k} has {} values, expected {rows} rows × {width} = {}",
                         group.len(),
-                        layout.width,
-                        rows * layout.width
+                        rows * width
                     ),
                 ));
             }

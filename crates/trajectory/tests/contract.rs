@@ -118,6 +118,7 @@ fn round_trip_in_memory_preserves_bits() {
     let trajectory = Trajectory {
         time: Some(time),
         root: None,
+        contacts: None,
         columns: columns.clone(),
         data,
     };
@@ -168,6 +169,7 @@ fn round_trip_through_files_preserves_bits() {
     let trajectory = Trajectory {
         time: None,
         root: Some(roots.clone()),
+        contacts: None,
         columns: columns.clone(),
         data: data.clone(),
     };
@@ -1075,6 +1077,7 @@ fn atomic_output_keeps_an_existing_file_untouched_unless_committed() {
     let bad = Trajectory {
         time: None,
         root: None,
+        contacts: None,
         columns: vec!["tau:a".to_owned()],
         data: vec![1.0, f64::NAN],
     };

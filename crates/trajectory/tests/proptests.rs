@@ -259,6 +259,7 @@ fn first_column_name_starting_with_bom_round_trips() {
     let t = Trajectory {
         time: None,
         root: None,
+        contacts: None,
         columns: vec!["\u{feff}x".to_string()],
         data: vec![1.0],
     };

@@ -288,6 +288,7 @@ pub fn zmp_trajectory(result: &WalkResult, stride: usize) -> Trajectory {
     let mut traj = Trajectory {
         time: Some(Vec::new()),
         root: Some(Vec::new()),
+        contacts: None,
         columns: columns.iter().map(|c| c.to_string()).collect(),
         data: Vec::new(),
     };

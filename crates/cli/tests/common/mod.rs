@@ -217,6 +217,7 @@ pub fn trajectory(model: &Model, quantities: &[(&str, &[f64])], rows: usize) -> 
     Trajectory {
         time: Some((0..rows).map(|r| r as f64 * 0.01).collect()),
         root: None,
+        contacts: None,
         columns,
         data,
     }
