@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 mod animate;
 mod configuration;
 mod contacts;
+mod centroidal;
 mod convert;
 mod derivatives;
 mod errors;

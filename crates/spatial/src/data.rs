@@ -76,6 +76,7 @@ pub struct Data {
     pub(crate) base_composite: Inertia,
     pub(crate) derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace,
     pub(crate) contact: crate::contact_buffers::ContactWorkspace,
+    pub(crate) centroidal: crate::algorithms::centroidal::CentroidalWorkspace,
 }
 
 impl Data {
@@ -115,6 +116,7 @@ impl Data {
             base_composite: Inertia::ZERO,
             derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace::new(model),
             contact: crate::contact_buffers::ContactWorkspace::new(model),
+            centroidal: crate::algorithms::centroidal::CentroidalWorkspace::new(model),
         }
     }
 
