@@ -36,6 +36,7 @@
 //! containing `--` (`<!-- ---- -->` rules are common), undeclared namespace prefixes (old
 //! `<gazebo>` blocks), an XML declaration after a blank line; quick-xml checks the syntax of each
 //! tag and leaves the rest to the reader, which is what a URDF loader needs.
+pub mod visual;
 mod xml;
 
 use super::builder::{check_inertia, indefinite_inertia, triangle_inequality_violation};
