@@ -17,12 +17,19 @@
 //! is −32768 where it is undefined), the support polygon up to [`MAX_SUPPORT`] points of two
 //! `i16`, the torques `f32`. Each array is little-endian bytes in base64 in a JSON object.
 //! The 3,161-row walk (23 DoF, 24 links, 15.8 s) at 30 frames/s is 475 frames, a 0.37 MB page.
+//!
+//! Links carry their URDF visual primitives when [`Options::visuals`] are given ([`scene`]).
+//! Contact forces, when [`Options::arrows`] are given, are per frame up to [`MAX_ARROWS`] arrows
+//! of six `f32` (origin x, y, z in m, force x, y, z in N, world frame) after one `f32` count;
+//! the player draws each as a shaft and a head of length `|f| · forceScale` (m/N: the robot's
+//! weight is half its size).
 pub mod motion;
 pub mod scene;
 
 use motion::{convex_hull, quaternion, Walker};
 use nalgebra::Vector3;
-use scene::Scene;
+use scene::{Scene, ShapeKind};
+use spatial::model::urdf::visual::Visual;
 use spatial::Model;
 use std::fmt::{self, Write as _};
 
@@ -33,6 +40,18 @@ const PLAYER_CSS: &str = include_str!("web/player.css");
 
 /// The most support-polygon points kept per frame.
 pub const MAX_SUPPORT: usize = 16;
+
+/// The most force arrows kept per frame.
+pub const MAX_ARROWS: usize = 8;
+
+/// A force arrow (a contact force), world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arrow {
+    /// Where the force acts (m).
+    pub origin: Vector3<f64>,
+    /// The force (N).
+    pub force: Vector3<f64>,
+}
 
 /// The sole frames whose contact rectangle is known (HOAP-3's, see
 /// [`hoap3::walk::SOLE_HALF_EXTENTS`]), with that rectangle's half-extents in the sole frame.
@@ -143,6 +162,11 @@ pub struct Options {
     pub title: Option<String>,
     /// The model's name in messages and in the default title.
     pub model_name: String,
+    /// The URDF visuals of the model's links (empty: capsules and inertia boxes only).
+    pub visuals: Vec<Visual>,
+    /// Force arrows per trajectory row (`arrows[r]` for row `r`, at most [`MAX_ARROWS`] each),
+    /// e.g. the contact forces; `None`: no arrows.
+    pub arrows: Option<Vec<Vec<Arrow>>>,
 }
 
 impl Default for Options {
@@ -151,6 +175,8 @@ impl Default for Options {
             fps: 30.0,
             title: None,
             model_name: "model".into(),
+            visuals: Vec::new(),
+            arrows: None,
         }
     }
 }
@@ -180,6 +206,8 @@ pub struct Page {
     /// Whether the page shows the ZMP and the support polygon (a walk: the rows give a `root`
     /// or the model is fixed at a sole, and q̇, q̈ are given).
     pub zmp: bool,
+    /// The URDF visual primitives drawn (over all links).
+    pub shapes: usize,
 }
 
 /// A bad input: one line naming the table, the line or row and the column.
@@ -237,6 +265,29 @@ pub fn build(
         .map_err(|m| trajectory.missing(&m))?;
     if rows == 0 {
         return Err(Error(format!("{}: no rows", trajectory.name)));
+    }
+    if let Some(arrows) = &options.arrows {
+        if arrows.len() != rows {
+            return Err(Error(format!(
+                "arrows: {} rows of arrows for the {rows} rows of {}",
+                arrows.len(),
+                trajectory.name
+            )));
+        }
+        for (r, row) in arrows.iter().enumerate() {
+            if row.len() > MAX_ARROWS {
+                return Err(Error(format!(
+                    "arrows: row {r}: {} arrows, at most {MAX_ARROWS}",
+                    row.len()
+                )));
+            }
+            if row
+                .iter()
+                .any(|a| !(a.origin.iter().chain(a.force.iter()).all(|x| x.is_finite())))
+            {
+                return Err(Error(format!("arrows: row {r}: not finite")));
+            }
+        }
     }
     if let Some(root) = trajectory.root {
         if root.len() != rows {
@@ -311,7 +362,7 @@ pub fn build(
     let walk = dynamics.is_some()
         && (trajectory.root.is_some() || sole_rectangle(model.root_name()).is_some());
 
-    let scene = Scene::new(model);
+    let scene = Scene::with_visuals(model, &options.visuals);
     let shown = sample(&time, options.fps);
     let mut walker = Walker::new(model);
     let (mut q, mut qd, mut qdd, mut tau_row) =
@@ -361,7 +412,8 @@ pub fn build(
             } else {
                 Vec::new()
             };
-            frames.push(time[r], &row, tau, walk, support);
+            let arrows = options.arrows.as_ref().map(|a| &a[r][..]);
+            frames.push(time[r], &row, tau, walk, support, arrows);
         }
     }
     let title = options
@@ -375,6 +427,7 @@ pub fn build(
         frames: frames.time.len(),
         torques,
         zmp: walk,
+        shapes: scene.links.iter().map(|l| l.shapes.len()).sum(),
     })
 }
 
@@ -454,6 +507,8 @@ struct Frames {
     /// The root per frame, as an index into `roots`.
     root: Vec<usize>,
     roots: Vec<String>,
+    /// Per frame (when arrows are given): the count, then `MAX_ARROWS` × origin, force.
+    arrows: Vec<f32>,
 }
 
 impl Frames {
@@ -464,8 +519,20 @@ impl Frames {
         tau: Option<&[f64]>,
         walk: bool,
         support: Vec<[f64; 2]>,
+        arrows: Option<&[Arrow]>,
     ) {
         self.time.push(t);
+        if let Some(arrows) = arrows {
+            self.arrows.push(arrows.len() as f32);
+            for k in 0..MAX_ARROWS {
+                match arrows.get(k) {
+                    Some(a) => self
+                        .arrows
+                        .extend(a.origin.iter().chain(a.force.iter()).map(|&x| x as f32)),
+                    None => self.arrows.extend([0.0; 6]),
+                }
+            }
+        }
         for pose in &row.links {
             self.position.extend(pose.translation.iter());
             self.rotation.extend(quaternion(pose));
@@ -547,6 +614,19 @@ impl Frames {
         for &k in &self.root {
             root.extend((k as u16).to_le_bytes());
         }
+        let mut arrows = Vec::with_capacity(4 * self.arrows.len());
+        for &x in &self.arrows {
+            arrows.extend(x.to_le_bytes());
+        }
+        // Arrow lengths: the robot's weight is drawn as half its size.
+        let mass: f64 =
+            model.root_inertia().mass + model.bodies().iter().map(|b| b.inertia.mass).sum::<f64>();
+        let weight = mass * model.gravity().norm();
+        let force_scale = if weight > 0.0 {
+            0.5 * scene.size / weight
+        } else {
+            1e-3
+        };
 
         let mut j = String::new();
         j.push('{');
@@ -561,6 +641,10 @@ impl Frames {
         };
         let _ = write!(j, ",\"torques\":{},\"walk\":{walk}", string(torque_source));
         let _ = write!(j, ",\"maxSupport\":{MAX_SUPPORT}");
+        let _ = write!(
+            j,
+            ",\"maxArrows\":{MAX_ARROWS},\"forceScale\":{force_scale:e}"
+        );
         j.push_str(",\"roots\":[");
         for (k, r) in self.roots.iter().enumerate() {
             if k > 0 {
@@ -602,6 +686,33 @@ impl Frames {
             if let Some((origin, axis)) = &link.joint_axis {
                 let _ = write!(j, ",\"axis\":[{},{}]", vec3(origin), vec3(axis));
             }
+            if !link.shapes.is_empty() {
+                let _ = write!(j, ",\"shapesOnly\":{},\"shapes\":[", link.shapes_only);
+                for (c, shape) in link.shapes.iter().enumerate() {
+                    if c > 0 {
+                        j.push(',');
+                    }
+                    let kind = match shape.kind {
+                        ShapeKind::Box => "box",
+                        ShapeKind::Cylinder => "cylinder",
+                        ShapeKind::Sphere => "sphere",
+                    };
+                    let axes: Vec<String> =
+                        (0..3).map(|c| vec3(&shape.axes.column(c).into())).collect();
+                    let _ = write!(
+                        j,
+                        "{{\"kind\":\"{kind}\",\"center\":{},\"axes\":[{}],\"half\":{}",
+                        vec3(&shape.center),
+                        axes.join(","),
+                        vec3(&shape.half)
+                    );
+                    if let Some(c) = shape.rgba {
+                        let _ = write!(j, ",\"rgba\":[{},{},{},{}]", c[0], c[1], c[2], c[3]);
+                    }
+                    j.push('}');
+                }
+                j.push(']');
+            }
             j.push('}');
         }
         j.push(']');
@@ -628,6 +739,7 @@ impl Frames {
             ("support", &support),
             ("tau", &tau),
             ("root", &root),
+            ("arrows", &arrows),
         ] {
             let _ = write!(j, ",\"{name}\":\"{}\"", base64(bytes));
         }
@@ -740,6 +852,90 @@ mod tests {
         assert_eq!(*rows.last().unwrap(), 100);
         // Frames denser than the rows: every row once.
         assert_eq!(sample(&time, 1000.0), (0..101).collect::<Vec<_>>());
+    }
+
+    /// The page's base64 array `key` as f32.
+    fn f32s(html: &str, key: &str) -> Vec<f32> {
+        let start = html.find(&format!("\"{key}\":\"")).unwrap() + key.len() + 4;
+        let b64 = &html[start..start + html[start..].find('"').unwrap()];
+        let value = |c: u8| match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'+' => 62,
+            _ => 63,
+        };
+        let mut bytes = Vec::new();
+        for chunk in b64.as_bytes().chunks(4) {
+            let pad = chunk.iter().filter(|&&c| c == b'=').count();
+            let n = chunk.iter().fold(0u32, |n, &c| {
+                (n << 6) | if c == b'=' { 0 } else { u32::from(value(c)) }
+            });
+            bytes.extend_from_slice(&[(n >> 16) as u8, (n >> 8) as u8, n as u8][..3 - pad]);
+        }
+        bytes
+            .chunks(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect()
+    }
+
+    #[test]
+    fn force_arrows_are_packed_per_frame() {
+        let model = spatial::model::urdf::from_str(include_str!("../tests/shapes.urdf")).unwrap();
+        let columns = vec!["q:pan".to_string(), "q:wrist".to_string()];
+        let data = [0.0, 0.0, 0.5, 0.1, 1.0, 0.2];
+        let time = [0.0, 1.0, 2.0];
+        let table = Table {
+            name: "t",
+            csv_lines: false,
+            time: Some(&time),
+            root: None,
+            columns: &columns,
+            data: &data,
+        };
+        // One synthetic arrow on row 1 (a contact force of 10 N, up and forward), none else.
+        let arrow = Arrow {
+            origin: Vector3::new(0.4, 0.0, 0.15),
+            force: Vector3::new(3.0, 0.0, 10.0),
+        };
+        let options = Options {
+            fps: 1.0,
+            arrows: Some(vec![vec![], vec![arrow], vec![]]),
+            ..Options::default()
+        };
+        let page = build(&model, &table, None, &options).unwrap();
+        assert_eq!(page.frames, 3);
+        let arrows = f32s(&page.html, "arrows");
+        let stride = 1 + 6 * MAX_ARROWS;
+        assert_eq!(arrows.len(), 3 * stride);
+        assert_eq!(
+            (arrows[0], arrows[stride], arrows[2 * stride]),
+            (0.0, 1.0, 0.0)
+        );
+        assert_eq!(
+            &arrows[stride + 1..stride + 7],
+            &[0.4, 0.0, 0.15, 3.0, 0.0, 10.0]
+        );
+        // The arrow scale: the robot's weight (3.2 kg · 9.81 m/s²) is half the robot's size.
+        let mass = 2.0 + 1.0 + 0.2;
+        let size = Scene::new(&model).size;
+        let want = 0.5 * size / (mass * 9.81);
+        let at = page.html.find("\"forceScale\":").unwrap() + 13;
+        let got: f64 = page.html[at..at + page.html[at..].find(',').unwrap()]
+            .parse()
+            .unwrap();
+        assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
+        // No arrows: an empty array, and the wrong number of rows is an error.
+        let plain = build(&model, &table, None, &Options::default()).unwrap();
+        assert!(plain.html.contains("\"arrows\":\"\""));
+        let wrong = Options {
+            arrows: Some(vec![vec![]]),
+            ..Options::default()
+        };
+        assert_eq!(
+            build(&model, &table, None, &wrong).unwrap_err().0,
+            "arrows: 1 rows of arrows for the 3 rows of t"
+        );
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! The robot's shapes, built from the dynamics model alone (the model keeps no URDF visuals).
+//! The robot's shapes, built from the dynamics model and, when the model comes from a URDF, its
+//! `<visual>` elements (read by [`spatial::model::urdf::visual`]; the model keeps no visuals).
 //!
 //! The drawn links are the model's root link (index 0) and its bodies (index `1 + i` for body
 //! `i`). Each link gets, in its own link frame:
@@ -7,11 +8,17 @@
 //! - the box of equivalent inertia at its centre of mass: the solid box of the link's mass whose
 //!   principal moments are the link's, `a_x² = 6 (I₂ + I₃ − I₁) / m` and so on (sides a, principal
 //!   moments I₁, I₂, I₃ about the centre of mass, the box axes the principal axes);
-//! - its joint axis (drawn on demand), through the joint origin.
+//! - its joint axis (drawn on demand), through the joint origin;
+//! - the URDF's boxes, cylinders and spheres of the link and of every URDF link welded to it (a
+//!   fixed joint's child is a frame of the model), placed in the link frame with their colours.
+//!   When these primitives are the link's whole visual (no mesh or other geometry), they replace
+//!   its capsules and its inertia box in the drawing ([`Link::shapes_only`]); a mesh is not read,
+//!   so a link with one keeps its capsules (and draws its primitives too).
 //!
 //! Everything is measured once at q = 0 in the root frame and expressed in the link frame, where
 //! it does not move: a revolute joint's origin and axis are fixed in both bodies it connects.
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use spatial::model::urdf::visual::{Geometry, Visual};
 use spatial::model::Location;
 use spatial::{forward_kinematics, pose_of, Data, Inertia, Model, Pose};
 
@@ -35,6 +42,32 @@ pub struct InertiaBox {
     pub half_extents: Vector3<f64>,
 }
 
+/// What a [`Shape`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeKind {
+    /// A box: `half` holds half its sides.
+    Box,
+    /// A cylinder along the shape's z axis: `half` is (radius, radius, half the length).
+    Cylinder,
+    /// A sphere: `half` is (radius, radius, radius).
+    Sphere,
+}
+
+/// A URDF visual primitive in its drawn link's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape {
+    /// Box, cylinder or sphere.
+    pub kind: ShapeKind,
+    /// The shape's centre in the link frame (m).
+    pub center: Vector3<f64>,
+    /// The shape's axes in the link frame, as columns.
+    pub axes: Matrix3<f64>,
+    /// The half-extents along those axes (m), see [`ShapeKind`].
+    pub half: Vector3<f64>,
+    /// The material colour (red, green, blue, alpha in [0, 1]), if the URDF gives one.
+    pub rgba: Option<[f64; 4]>,
+}
+
 /// One drawn link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
@@ -50,6 +83,11 @@ pub struct Link {
     pub inertia_box: Option<InertiaBox>,
     /// The joint origin and unit axis in the link frame (`None` for the root).
     pub joint_axis: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The URDF visual primitives of the link and of the URDF links welded to it.
+    pub shapes: Vec<Shape>,
+    /// Whether `shapes` are the link's whole URDF visual (at least one primitive, no mesh): the
+    /// player then draws them instead of the capsules and the inertia box.
+    pub shapes_only: bool,
 }
 
 /// The drawn robot.
@@ -80,8 +118,14 @@ const MIN_SEGMENT: f64 = 1e-3;
 const MIN_SIDE: f64 = 4e-3;
 
 impl Scene {
-    /// Builds the shapes of `model` (see the module documentation).
+    /// Builds the shapes of `model` without URDF visuals (see the module documentation).
     pub fn new(model: &Model) -> Scene {
+        Scene::with_visuals(model, &[])
+    }
+
+    /// Builds the shapes of `model` with the URDF `visuals` it was imported from (visuals of
+    /// links the model does not name are skipped).
+    pub fn with_visuals(model: &Model, visuals: &[Visual]) -> Scene {
         let n = model.dof();
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &vec![0.0; n]);
@@ -119,6 +163,8 @@ impl Scene {
                     capsules: Vec::new(),
                     inertia_box: None,
                     joint_axis: None,
+                    shapes: Vec::new(),
+                    shapes_only: false,
                 }
             })
             .collect();
@@ -171,6 +217,45 @@ impl Scene {
                 link.joint_axis = Some((from, axis.normalize()));
             }
             link.inertia_box = inertia_box;
+        }
+
+        // URDF visuals: pose in the drawn link frame = link⁻¹ · (URDF link) · origin, at q = 0.
+        let mut others = vec![0usize; n + 1];
+        for visual in visuals {
+            let Some(at) = model.locate(&visual.link) else {
+                continue;
+            };
+            let k = match at {
+                Location::Root => 0,
+                Location::Body(i) => i + 1,
+                Location::Frame(f) => model.frames()[f].body.map_or(0, |b| b + 1),
+            };
+            let pose = link_pose[k]
+                .inverse()
+                .compose(&pose_of(model, &data, at))
+                .compose(&visual.origin);
+            let (kind, half) = match &visual.geometry {
+                Geometry::Box { size } => (ShapeKind::Box, size / 2.0),
+                Geometry::Cylinder { radius, length } => (
+                    ShapeKind::Cylinder,
+                    Vector3::new(*radius, *radius, length / 2.0),
+                ),
+                Geometry::Sphere { radius } => (ShapeKind::Sphere, Vector3::repeat(*radius)),
+                Geometry::Mesh { .. } | Geometry::Other(_) => {
+                    others[k] += 1;
+                    continue;
+                }
+            };
+            links[k].shapes.push(Shape {
+                kind,
+                center: pose.translation,
+                axes: pose.rotation,
+                half,
+                rgba: visual.rgba,
+            });
+        }
+        for (link, others) in links.iter_mut().zip(others) {
+            link.shapes_only = !link.shapes.is_empty() && others == 0;
         }
 
         let mut lo = Vector3::repeat(f64::INFINITY);

@@ -395,3 +395,95 @@ fn reproduce_writes_the_walk_and_dance_pages() {
     }
     let _ = fs::remove_dir_all(&dir);
 }
+
+fn f64s(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_urdf_is_drawn_with_its_visual_shapes() {
+    // crates/animate/tests/shapes.urdf: base cylinder, arm box + rotated cylinder + welded
+    // sphere, tool mesh only.
+    let dir = scratch("shapes");
+    let tests = repo().join("crates/animate/tests");
+    let model = tests.join("shapes.urdf");
+    let (_, d) = animate(
+        model.to_str().unwrap(),
+        &tests.join("shapes.csv"),
+        &dir,
+        &[],
+    );
+    let links = d["links"].as_array().unwrap();
+    let names: Vec<&str> = links.iter().map(|l| l["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["base", "arm", "tool"]);
+    let base = &links[0]["shapes"].as_array().unwrap();
+    assert_eq!(base.len(), 1);
+    assert_eq!(base[0]["kind"], "cylinder");
+    assert_eq!(f64s(&base[0]["center"]), [0.0, 0.0, 0.05]);
+    assert_eq!(f64s(&base[0]["half"]), [0.1, 0.1, 0.05]);
+    assert_eq!(f64s(&base[0]["rgba"]), [0.5, 0.5, 0.5, 1.0]);
+    assert_eq!(links[0]["shapesOnly"], true);
+    let arm = &links[1]["shapes"].as_array().unwrap();
+    let kinds: Vec<&str> = arm.iter().map(|s| s["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["box", "cylinder", "sphere"]);
+    assert_eq!(f64s(&arm[0]["center"]), [0.2, 0.0, 0.0]);
+    assert_eq!(f64s(&arm[0]["half"]), [0.2, 0.03, 0.03]);
+    assert_eq!(f64s(&arm[0]["rgba"]), [0.9, 0.1, 0.1, 1.0]);
+    // rpy = (π/2, 0, 0): the cylinder's axis (its z) is the link's −y; its colour is the
+    // material named in the base's visual.
+    assert_eq!(f64s(&arm[1]["axes"][2]), [0.0, -1.0, 0.0]);
+    assert_eq!(f64s(&arm[1]["rgba"]), [0.5, 0.5, 0.5, 1.0]);
+    // The sphere of the welded link `hand`, at the fixed joint's origin in the arm frame, in
+    // the robot-level material's colour.
+    assert_eq!(f64s(&arm[2]["center"]), [0.4, 0.0, 0.0]);
+    assert_eq!(f64s(&arm[2]["half"]), [0.05, 0.05, 0.05]);
+    assert_eq!(f64s(&arm[2]["rgba"]), [0.1, 0.2, 0.9, 1.0]);
+    assert_eq!(links[1]["shapesOnly"], true);
+    // The tool has a mesh only: no shapes, its capsules stay.
+    assert!(links[2].get("shapes").is_none());
+    assert!(!links[2]["capsules"].as_array().unwrap().is_empty());
+
+    // Re-rooted at the tool, the shapes stay on their links, in the same link frames.
+    let (_, r) = animate(
+        model.to_str().unwrap(),
+        &tests.join("shapes.csv"),
+        &dir,
+        &["--root", "tool"],
+    );
+    let by_name = |d: &Value, name: &str| -> Value {
+        d["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["name"] == name)
+            .unwrap()["shapes"]
+            .clone()
+    };
+    for name in ["base", "arm"] {
+        let (a, b) = (by_name(&d, name), by_name(&r, name));
+        for (x, y) in a.as_array().unwrap().iter().zip(b.as_array().unwrap()) {
+            for key in ["center", "half"] {
+                for (p, q) in f64s(&x[key]).iter().zip(f64s(&y[key])) {
+                    assert!((p - q).abs() < 1e-6, "{name} {key}: {x} vs {y}");
+                }
+            }
+        }
+    }
+    // A built-in model has no shapes.
+    let (_, h) = animate(
+        "hoap3-upper",
+        &repo().join("data/dance.csv"),
+        &dir,
+        &["--fps", "5"],
+    );
+    assert!(h["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|l| l.get("shapes").is_none()));
+    let _ = fs::remove_dir_all(&dir);
+}

@@ -2,8 +2,9 @@
 // with WebGL 1 (no library). Frames hold the world pose of every link, written by the engine
 // (crates/animate/src/lib.rs describes the packing); the player interpolates between frames
 // (positions linearly, orientations by normalised quaternion interpolation), draws each link's
-// capsules and box of equivalent inertia, the ground grid, the world axes and the overlays, and
-// answers the mouse and the controls.
+// URDF shapes (boxes, cylinders, spheres) or else its capsules and box of equivalent inertia, the
+// ground grid, the world axes and the overlays (centre of mass, ZMP, support polygon, force
+// arrows), and answers the mouse and the controls.
 //
 // Test hook: window.rigidtreeTest (setTime, getTime, play, pause, ...) and the URL fragment,
 // e.g. motion.html#t=2.5&view=side&follow=0&play=1; the body's data-time, data-draws and
@@ -49,6 +50,8 @@
   const supportData = new Int16Array(buffer(D.support));
   const tauData = new Float32Array(buffer(D.tau));
   const rootData = new Uint16Array(buffer(D.root));
+  // Per frame: the arrow count, then maxArrows × [origin x y z, force x y z] (m, N, world).
+  const arrowData = new Float32Array(buffer(D.arrows || ""));
   const F = time.length;
   const L = D.links.length;
   const N = D.joints.length;
@@ -57,6 +60,9 @@
   const t0 = time[0];
   const t1 = time[F - 1];
   const hasTau = tauData.length === F * N && N > 0;
+  const ARROW_STRIDE = 1 + 6 * (D.maxArrows || 0);
+  const hasArrows = D.maxArrows > 0 && arrowData.length === F * ARROW_STRIDE;
+  const hasShapes = D.links.some((link) => link.shapes && link.shapes.length > 0);
 
   // Per joint, what |τ| is divided by for the colours: the effort limit, else the peak |τ| of
   // the motion (said so in the legend).
@@ -236,6 +242,47 @@
     }
     return mesh(v, idx);
   })();
+  // The closed cylinder of radius 1 from z = −1 to z = 1 (a URDF cylinder, scaled).
+  const SOLID_CYLINDER = (() => {
+    const v = [], idx = [], K = 24;
+    for (let k = 0; k <= K; k++) {
+      const a = (2 * Math.PI * k) / K, c = Math.cos(a), s = Math.sin(a);
+      v.push(c, s, -1, c, s, 0, c, s, 1, c, s, 0);
+    }
+    for (let k = 0; k < K; k++) {
+      const i = 2 * k;
+      idx.push(i, i + 2, i + 1, i + 1, i + 2, i + 3);
+    }
+    for (const z of [-1, 1]) {
+      const centre = v.length / 6;
+      v.push(0, 0, z, 0, 0, z);
+      for (let k = 0; k <= K; k++) {
+        const a = (2 * Math.PI * k) / K;
+        v.push(Math.cos(a), Math.sin(a), z, 0, 0, z);
+      }
+      for (let k = 0; k < K; k++)
+        if (z > 0) idx.push(centre, centre + 1 + k, centre + 2 + k);
+        else idx.push(centre, centre + 2 + k, centre + 1 + k);
+    }
+    return mesh(v, idx);
+  })();
+  // The cone of base radius 1 at z = 0 and apex at z = 1 (arrow heads), with its base.
+  const CONE = (() => {
+    const v = [], idx = [], K = 18, slope = Math.SQRT1_2;
+    for (let k = 0; k <= K; k++) {
+      const a = (2 * Math.PI * k) / K, c = Math.cos(a), s = Math.sin(a);
+      v.push(c, s, 0, c * slope, s * slope, slope, 0, 0, 1, c * slope, s * slope, slope);
+    }
+    for (let k = 0; k < K; k++) idx.push(2 * k, 2 * k + 2, 2 * k + 1);
+    const centre = v.length / 6;
+    v.push(0, 0, 0, 0, 0, -1);
+    for (let k = 0; k <= K; k++) {
+      const a = (2 * Math.PI * k) / K;
+      v.push(Math.cos(a), Math.sin(a), 0, 0, 0, -1);
+    }
+    for (let k = 0; k < K; k++) idx.push(centre, centre + 2 + k, centre + 1 + k);
+    return mesh(v, idx);
+  })();
   // The sphere of radius 1.
   const SPHERE = (() => {
     const v = [], idx = [], LAT = 10, LON = 18;
@@ -355,6 +402,20 @@
       out.push([supportData[f * stride + 1 + 2 * k] * S, supportData[f * stride + 2 + 2 * k] * S]);
     return out;
   }
+  /** The force arrows of the nearer frame: [{origin, force}] (world, m and N). */
+  function arrowsAt(i, a) {
+    if (!hasArrows) return [];
+    const f = a < 0.5 ? i : Math.min(i + 1, F - 1);
+    const base = f * ARROW_STRIDE, out = [];
+    for (let k = 0; k < arrowData[base]; k++) {
+      const o = base + 1 + 6 * k;
+      out.push({
+        origin: [arrowData[o], arrowData[o + 1], arrowData[o + 2]],
+        force: [arrowData[o + 3], arrowData[o + 4], arrowData[o + 5]],
+      });
+    }
+    return out;
+  }
   function tauAt(i, a) {
     const j = Math.min(i + 1, F - 1);
     const out = new Float64Array(N);
@@ -371,10 +432,14 @@
       for (let k = 0; k < L; k++) {
         const p = vec16(position, (f * L + k) * 3);
         minZ = Math.min(minZ, p[2] - R);
-        const box = D.links[k].box;
-        if (box && !D.walk) {
-          const c = add(p, mulMatVec(linkPose(f, 0, k).rot, box.center));
-          minZ = Math.min(minZ, c[2] - norm(box.half));
+        const link = D.links[k];
+        const boxes = (link.box && !link.shapesOnly ? [link.box] : []).concat(link.shapes || []);
+        if (boxes.length && !D.walk) {
+          const rot = linkPose(f, 0, k).rot;
+          for (const box of boxes) {
+            const c = add(p, mulMatVec(rot, box.center));
+            minZ = Math.min(minZ, c[2] - norm(box.half));
+          }
         }
         lo = [Math.min(lo[0], p[0]), Math.min(lo[1], p[1])];
         hi = [Math.max(hi[0], p[0]), Math.max(hi[1], p[1])];
@@ -426,10 +491,15 @@
     zmp: document.getElementById("rt-zmp"),
     tau: document.getElementById("rt-tau"),
     boxes: document.getElementById("rt-boxes"),
+    shapes: document.getElementById("rt-shapes"),
+    forces: document.getElementById("rt-forces"),
     axes: document.getElementById("rt-axes"),
   };
   if (!D.walk) document.getElementById("rt-zmp-label").hidden = true;
   if (!hasTau) document.getElementById("rt-tau-label").hidden = true;
+  if (!hasShapes) document.getElementById("rt-shapes-label").hidden = true;
+  if (!hasArrows) document.getElementById("rt-forces-label").hidden = true;
+  if (params.get("shapes") === "0") ui.shapes.checked = false;
   if (params.get("axes") === "1") ui.axes.checked = true;
   if (params.get("torques") === "0") ui.tau.checked = false;
   // For pixel tests: `robot=0` draws only the ground and the axes, `hud=0` hides the text.
@@ -441,6 +511,14 @@
 
   const BODY = [0.62, 0.67, 0.76, 1];
   const ROD = [0.32, 0.36, 0.46, 1];
+  const FORCE = [0.9, 0.45, 0.05, 1];
+  /** The columns `axes` (as the page stores them) placed by a link rotation (rows). */
+  const placed = (rot, axes) => mulMat(rot, [
+    [axes[0][0], axes[1][0], axes[2][0]],
+    [axes[0][1], axes[1][1], axes[2][1]],
+    [axes[0][2], axes[1][2], axes[2][2]],
+  ]);
+  const SHAPE_MESH = { box: BOX, cylinder: SOLID_CYLINDER, sphere: SPHERE };
   /** The torque colour ramp: grey-blue at 0, yellow at 0.5, red at 1 and above. */
   function torqueColor(r) {
     const s = Math.min(Math.max(r, 0), 1);
@@ -489,15 +567,17 @@
         body = torqueColor(Math.abs(tau[link.joint]) / tauScale[link.joint]);
         rod = body;
       }
-      for (const [from, to] of link.capsules) drawRod(world(from), world(to), R, rod, true);
-      if (link.box && ui.boxes.checked) {
-        const rot = mulMat(pose.rot, [
-          [link.box.axes[0][0], link.box.axes[1][0], link.box.axes[2][0]],
-          [link.box.axes[0][1], link.box.axes[1][1], link.box.axes[2][1]],
-          [link.box.axes[0][2], link.box.axes[1][2], link.box.axes[2][2]],
-        ]);
-        drawMesh(BOX, rot, link.box.half, world(link.box.center), body);
+      // The URDF shapes, in their material colour unless the torques colour the link; when
+      // they are the link's whole visual they replace its capsules and its inertia box.
+      const shapes = ui.shapes.checked && link.shapes ? link.shapes : [];
+      for (const shape of shapes) {
+        const color = colorTorque && link.joint >= 0 ? body : shape.rgba || BODY;
+        drawMesh(SHAPE_MESH[shape.kind], placed(pose.rot, shape.axes), shape.half, world(shape.center), color);
       }
+      const replaced = shapes.length > 0 && link.shapesOnly;
+      if (!replaced) for (const [from, to] of link.capsules) drawRod(world(from), world(to), R, rod, true);
+      if (link.box && ui.boxes.checked && !replaced)
+        drawMesh(BOX, placed(pose.rot, link.box.axes), link.box.half, world(link.box.center), body);
       if (ui.axes.checked && link.axis) {
         const o = world(link.axis[0]), u = mulMatVec(pose.rot, link.axis[1]);
         const half = 0.08 * D.size;
@@ -520,6 +600,19 @@
         drawLines(poly.map((p) => [p[0], p[1], ground + lift]), [0.95, 0.5, 0.05, 1], gl.LINE_LOOP);
       const z = zmpAt(i, a);
       if (z) drawMesh(SPHERE, IDENTITY3, [2 * R, 2 * R, 0.15 * R], [z[0], z[1], ground + 2 * lift], [0.85, 0.1, 0.1, 1]);
+    }
+
+    // Force arrows (contact forces): a shaft and a head, |f| · forceScale long.
+    if (hasArrows && ui.forces.checked) {
+      for (const { origin, force } of arrowsAt(i, a)) {
+        const length = norm(force) * D.forceScale;
+        if (length < 1e-6) continue;
+        const u = scale(force, 1 / norm(force));
+        const head = Math.min(0.35 * length, 6 * R);
+        const neck = add(origin, scale(u, length - head));
+        drawRod(origin, neck, 0.5 * R, FORCE, false);
+        drawMesh(CONE, frameAlong(u), [1.4 * R, 1.4 * R, head], neck, FORCE);
+      }
     }
 
     finish(i, a, tau);
@@ -550,6 +643,8 @@
     }
     if (ui.com.checked) parts.push('<span style="color:#1a9a33">●</span> centre of mass');
     if (D.walk && ui.zmp.checked) parts.push('<span style="color:#d91a1a">●</span> ZMP <span style="color:#f2800d">▭</span> support polygon');
+    if (hasArrows && ui.forces.checked)
+      parts.push(`<span style="color:#e6730d">➔</span> force (${(D.size / 2).toFixed(2)} m = ${(D.size / 2 / D.forceScale).toFixed(0)} N, the weight)`);
     ui.legend.innerHTML = parts.join("<br>");
   }
 
@@ -585,7 +680,7 @@
 
   ui.play.addEventListener("click", () => (playing ? pause() : play()));
   ui.slider.addEventListener("input", () => setTime(t0 + (Number(ui.slider.value) / 1000) * (t1 - t0)));
-  for (const el of [ui.com, ui.zmp, ui.tau, ui.boxes, ui.axes]) el.addEventListener("change", requestDraw);
+  for (const el of [ui.com, ui.zmp, ui.tau, ui.boxes, ui.axes, ui.shapes, ui.forces]) el.addEventListener("change", requestDraw);
   document.querySelectorAll("[data-view]").forEach((b) => b.addEventListener("click", () => setView(b.dataset.view)));
   window.addEventListener("resize", requestDraw);
   window.addEventListener("keydown", (e) => {
@@ -636,9 +731,13 @@
     setTime, getTime: () => current, play, pause, isPlaying: () => playing,
     duration: t1 - t0, start: t0, frames: F, links: L, errors,
     draws: () => draws, setView,
-    /** Test options: {robot, hud, follow} (booleans), then one picture is drawn. */
+    shapes: D.links.reduce((n, link) => n + (link.shapes ? link.shapes.length : 0), 0),
+    arrows: hasArrows,
+    /** Test options: {robot, hud, follow, shapes, forces} (booleans), then one picture is drawn. */
     configure(options) {
       if ("robot" in options) showRobot = !!options.robot;
+      if ("shapes" in options) ui.shapes.checked = !!options.shapes;
+      if ("forces" in options) ui.forces.checked = !!options.forces;
       if ("hud" in options) showHud(!!options.hud);
       if ("follow" in options) follow = D.walk && !!options.follow;
       draw();

@@ -9,6 +9,7 @@ use crate::output;
 use clap::Args;
 use rigidtree_animate::{self as animate, Options, Table, Torques};
 use rigidtree_trajectory::{input_display_name, read_trajectory, Trajectory};
+use spatial::model::urdf::visual::{self, Visual};
 use spatial::Model;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,7 +19,8 @@ use std::time::Instant;
 /// Reads `q:<joint>` for every joint of the model (and, when present, `qd:`, `qdd:` for the ZMP
 /// and the torques by RNEA, `tau:` for given torques; `time`; a `root` column fixes the tree per
 /// row at that link or frame, as for `inverse`, and the motion is drawn in one world frame).
-/// The page needs no network access: the player and the motion are inside it.
+/// The page needs no network access: the player and the motion are inside it. A URDF model is
+/// drawn with its `<visual>` boxes, cylinders and spheres where it has them.
 #[derive(Args, Debug)]
 pub struct AnimateArgs {
     #[command(flatten)]
@@ -52,6 +54,8 @@ pub struct Written {
     pub torques: Torques,
     /// Whether the ZMP and the support polygon are shown.
     pub zmp: bool,
+    /// The URDF visual primitives drawn.
+    pub shapes: usize,
     /// Wall time to read, compute and write (s).
     pub seconds: f64,
 }
@@ -67,10 +71,13 @@ fn table<'a>(name: &'a str, t: &'a Trajectory) -> Table<'a> {
     }
 }
 
-/// Reads `input` (and `tau`), builds the page and writes it to `output` atomically.
+/// Reads `input` (and `tau`), builds the page (with the URDF `visuals` of the model's links)
+/// and writes it to `output` atomically.
+#[allow(clippy::too_many_arguments)]
 pub fn write_page(
     model: &Model,
     model_name: &str,
+    visuals: Vec<Visual>,
     input: &Path,
     tau: Option<&Path>,
     output: &Path,
@@ -94,6 +101,8 @@ pub fn write_page(
         fps,
         title,
         model_name: model_name.to_string(),
+        visuals,
+        arrows: None,
     };
     let page = animate::build(
         model,
@@ -104,6 +113,7 @@ pub fn write_page(
     .map_err(|e| CliError::new(e.to_string()))?;
     output::write_file(output, page.html.as_bytes())?;
     Ok(Written {
+        shapes: page.shapes,
         bytes: page.html.len(),
         frames: page.frames,
         rows: page.rows,
@@ -117,9 +127,23 @@ pub fn write_page(
 pub fn run(args: &AnimateArgs, global: &Global) -> CliResult {
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
+    // A URDF model's visuals (the model itself keeps none); a built-in model has none.
+    let visuals = if hoap3::models::BUILTIN_NAMES.contains(&args.model.model.as_str()) {
+        Vec::new()
+    } else {
+        let read =
+            visual::read_file(&args.model.model).map_err(|e| CliError::new(e.to_string()))?;
+        if !global.quiet {
+            for w in &read.warnings {
+                crate::stdio::eprint_line(&format!("warning: {}: {w}", args.model.model));
+            }
+        }
+        read.visuals
+    };
     let written = write_page(
         &loaded.model,
         &loaded.name,
+        visuals,
         &args.input,
         args.tau.as_deref(),
         &args.output,
@@ -140,7 +164,7 @@ pub fn summary(output: &Path, w: &Written) -> String {
         Torques::Rnea => "torques from the RNEA",
     };
     format!(
-        "{}: {:.0} kB, {} frames of {} rows ({torques}{}), {:.2} s",
+        "{}: {:.0} kB, {} frames of {} rows ({torques}{}{}), {:.2} s",
         output.display(),
         w.bytes as f64 / 1000.0,
         w.frames,
@@ -149,6 +173,11 @@ pub fn summary(output: &Path, w: &Written) -> String {
             ", ZMP and support polygon"
         } else {
             ""
+        },
+        match w.shapes {
+            0 => String::new(),
+            1 => ", 1 URDF shape".to_string(),
+            k => format!(", {k} URDF shapes"),
         },
         w.seconds
     )
@@ -167,6 +196,7 @@ pub fn reproduce_pages(dir: &Path, files: &mut Vec<String>, quiet: bool) -> CliR
         let written = write_page(
             &model_value,
             model,
+            Vec::new(),
             &dir.join(format!("{name}.csv")),
             None,
             &page,

@@ -7,8 +7,9 @@
 //!   along the origin's z, centred), `<sphere radius>`; `<mesh filename [scale]>` is kept as a
 //!   [`Geometry::Mesh`] (the file itself is not read); any other geometry (`<capsule>`, an
 //!   extension) as [`Geometry::Other`];
-//! - the colour: the `<color rgba>` inside the visual's `<material>`, else the `<color>` of the
-//!   robot-level `<material>` of the same name (as urdfdom resolves it), else none.
+//! - the colour: the `<color rgba>` inside the visual's `<material>`, else the colour of the
+//!   material of that name defined earlier in the file (at the robot level, or with a colour in
+//!   an earlier visual; as urdfdom resolves it), else none.
 //!
 //! The dynamics reader accepts a file whatever its visuals say, so this reader does too: a
 //! visual it cannot read (a missing or non-numeric size, a negative radius, no `<geometry>`) is
@@ -109,7 +110,7 @@ pub fn read(text: &str) -> Result<Visuals, UrdfError> {
             continue; // the dynamics reader refuses such a file
         };
         for v in doc.children(l, "visual") {
-            match visual(&doc, v, &link, &materials) {
+            match visual(&doc, v, &link, &mut materials) {
                 Ok(visual) => out.visuals.push(visual),
                 Err(what) => out.warnings.push(format!(
                     "{}: <link name=\"{link}\">: visual left out: {what}",
@@ -161,7 +162,7 @@ fn visual(
     doc: &Document,
     v: usize,
     link: &str,
-    materials: &HashMap<String, [f64; 4]>,
+    materials: &mut HashMap<String, [f64; 4]>,
 ) -> Result<Visual, String> {
     let origin = match doc.child(v, "origin") {
         None => Pose::IDENTITY,
@@ -222,12 +223,18 @@ fn visual(
     };
     let rgba = match doc.child(v, "material") {
         None => None,
-        Some(m) => match color(doc, m)? {
-            Some(rgba) => Some(rgba),
-            None => doc
-                .string(m, "name")?
-                .and_then(|name| materials.get(name.as_ref()).copied()),
-        },
+        Some(m) => {
+            let name = doc.string(m, "name")?;
+            match (color(doc, m)?, name) {
+                (Some(rgba), Some(name)) => {
+                    materials.entry(name.into_owned()).or_insert(rgba);
+                    Some(rgba)
+                }
+                (Some(rgba), None) => Some(rgba),
+                (None, Some(name)) => materials.get(name.as_ref()).copied(),
+                (None, None) => None,
+            }
+        }
     };
     let name = doc.string(v, "name")?.map(|n| n.into_owned());
     Ok(Visual {
@@ -257,13 +264,14 @@ mod tests {
     <visual><geometry><sphere radius="-1"/></geometry></visual>
     <visual><geometry><mesh filename="package://m/arm.stl" scale="0.001 0.001 0.001"/></geometry></visual>
     <visual><geometry><sphere radius="0.02"/></geometry><material name="unknown"/></visual>
+    <visual><geometry><sphere radius="0.03"/></geometry><material name="grey"/></visual>
   </link>
 </robot>"#;
 
     #[test]
     fn shapes_origins_and_colours() {
         let got = read(ROBOT).unwrap();
-        assert_eq!(got.visuals.len(), 4, "{:?}", got.visuals);
+        assert_eq!(got.visuals.len(), 5, "{:?}", got.visuals);
         let drum = &got.visuals[0];
         assert_eq!(drum.link, "base");
         assert_eq!(drum.name.as_deref(), Some("drum"));
@@ -296,6 +304,8 @@ mod tests {
         }
         assert!(!got.visuals[2].geometry.is_primitive());
         assert_eq!(got.visuals[3].rgba, None);
+        // A material named in an earlier visual, with its colour there.
+        assert_eq!(got.visuals[4].rgba, Some([0.5, 0.5, 0.5, 1.0]));
         // The negative radius is left out with a warning naming where.
         assert_eq!(
             got.warnings,
