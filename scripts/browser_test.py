@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The browser test of `rigidtree animate`, as a person would check a page: headless Chromium
-opens each page from disk (no network) and
+"""The browser test of `rigidtree animate`, as a person would check a page: a headless browser
+(Chromium, and Firefox on one page) opens each page from disk (no network) and
 
 - the page reports no error (uncaught exceptions and console.error are counted by the player in
   the body's data-errors attribute) and the time shown is the time set;
@@ -8,18 +8,25 @@ opens each page from disk (no network) and
 - the robot moves between two slider positions: the pixels of t = 0 and mid-motion differ, and
   they differ only where the robot (or its overlays) is in one picture or the other — the
   "robot=0" picture (ground and axes only, same view) tells where that is;
-- play advances the time (the page is opened playing and read back after a virtual delay).
+- play advances the time (the play button is clicked, the time read back after a while);
+- on a page with URDF shapes (--shapes PAGE): the picture with the shapes differs from the
+  capsule drawing, and only where the robot is; a synthetic force arrow written into a copy of
+  the page is drawn (the picture with it differs from the one without, near its origin).
 
-Chromium is driven through its command line (--screenshot, --dump-dom, --virtual-time-budget),
-so nothing but the standard library is needed here. The screenshots stay in the output
-directory as test artefacts.
+Chromium is driven through the DevTools protocol over a pipe, Firefox through WebDriver BiDi
+over a WebSocket (both with the same checks), so nothing but the standard library is needed
+here. The screenshots stay in the output directory as test artefacts.
 
-Usage: browser_test.py CHROMIUM OUTDIR PAGE.html [PAGE.html ...]
+Usage: browser_test.py [--firefox FIREFOX PAGE.html] [--shapes PAGE.html] CHROMIUM OUTDIR
+       PAGE.html [PAGE.html ...]
 """
 import base64
 import json
 import os
+import re
 import select
+import shutil
+import socket
 import struct
 import subprocess
 import sys
@@ -175,6 +182,222 @@ class Browser:
             self.process.kill()
 
 
+class Firefox:
+    """Firefox driven through WebDriver BiDi (its built-in remote protocol) over a WebSocket on
+    127.0.0.1 — a minimal client of RFC 6455 here, nothing beyond the standard library. The same
+    methods as Browser, so that check_page runs unchanged.
+
+    Firefox's --headless mode has no WebGL (https://bugzil.la/1375585: "Exhausted GL driver
+    options"), so Firefox runs as a normal window on a virtual X display (Xvfb, started here
+    on a free display number; Mesa's software GL draws)."""
+
+    def __init__(self, executable, xvfb="Xvfb"):
+        read_end, write_end = os.pipe()
+        self.xvfb = subprocess.Popen(
+            [xvfb, "-displayfd", str(write_end), "-screen", "0", f"{WIDTH + 320}x{HEIGHT + 320}x24", "-nolisten", "tcp"],
+            pass_fds=(write_end,),
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        os.close(write_end)
+        display = b""
+        while not display.endswith(b"\n"):
+            ready, _, _ = select.select([read_end], [], [], 30)
+            chunk = os.read(read_end, 64) if ready else b""
+            if not chunk:
+                raise AssertionError("Xvfb did not start")
+            display += chunk
+        os.close(read_end)
+        self.profile = tempfile.mkdtemp(prefix="rigidtree-firefox-")
+        with open(os.path.join(self.profile, "user.js"), "w") as f:
+            # WebGL without a GPU (software rendering), no first-run pages or updates.
+            for pref, value in [
+                ("webgl.force-enabled", "true"),
+                ("browser.shell.checkDefaultBrowser", "false"),
+                ("browser.startup.homepage_override.mstone", '"ignore"'),
+                ("datareporting.policy.dataSubmissionEnabled", "false"),
+                ("app.update.disabledForTesting", "true"),
+                ("remote.active-protocols", "2"),  # WebDriver BiDi only
+            ]:
+                f.write(f"user_pref({json.dumps(pref)}, {value});\n")
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            port = s.getsockname()[1]
+        self.process = subprocess.Popen(
+            [
+                executable,
+                "--no-remote",
+                "--profile", self.profile,
+                f"--remote-debugging-port={port}",
+                f"--width={WIDTH}", f"--height={HEIGHT}",
+                "about:blank",
+            ],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            env=dict(
+                os.environ,
+                DISPLAY=":" + display.decode().strip(),
+                MOZ_CRASHREPORTER_DISABLE="1",
+                DBUS_SESSION_BUS_ADDRESS="disabled:",
+            ),
+        )
+        deadline = time.time() + 60
+        while True:
+            try:
+                self.sock = socket.create_connection(("127.0.0.1", port), timeout=5)
+                break
+            except OSError:
+                if time.time() > deadline or self.process.poll() is not None:
+                    raise AssertionError("firefox did not open its remote port")
+                time.sleep(0.25)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.sock.sendall(
+            (
+                f"GET /session HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+                f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+                "Sec-WebSocket-Version: 13\r\n\r\n"
+            ).encode()
+        )
+        self.sock.settimeout(120)
+        head = b""
+        while b"\r\n\r\n" not in head:
+            chunk = self.sock.recv(4096)
+            if not chunk:
+                raise AssertionError("firefox closed the WebSocket handshake")
+            head += chunk
+        head, self._buffer = head.split(b"\r\n\r\n", 1)
+        assert b" 101 " in head.split(b"\r\n")[0], f"firefox refused the WebSocket: {head!r}"
+        self._next = 0
+        self.events = []
+        self.context = None
+        self.caps = self.call("session.new", capabilities={})["capabilities"]
+        self.call("session.subscribe", events=["log.entryAdded"])
+        self.context = self.call("browsingContext.getTree")["contexts"][0]["context"]
+
+    def _recv_exact(self, n):
+        while len(self._buffer) < n:
+            chunk = self.sock.recv(1 << 20)
+            if not chunk:
+                raise AssertionError("firefox closed the WebSocket")
+            self._buffer += chunk
+        out, self._buffer = self._buffer[:n], self._buffer[n:]
+        return out
+
+    def _read(self):
+        """One text message (frames reassembled; pings answered)."""
+        message = b""
+        while True:
+            b0, b1 = self._recv_exact(2)
+            opcode, length = b0 & 15, b1 & 127
+            if length == 126:
+                length = struct.unpack(">H", self._recv_exact(2))[0]
+            elif length == 127:
+                length = struct.unpack(">Q", self._recv_exact(8))[0]
+            payload = self._recv_exact(length)
+            if opcode == 9:  # ping
+                self._send(payload, opcode=10)
+                continue
+            if opcode == 8:
+                raise AssertionError("firefox closed the WebSocket")
+            message += payload
+            if b0 & 128:
+                return json.loads(message)
+
+    def _send(self, payload, opcode=1):
+        mask = os.urandom(4)
+        n = len(payload)
+        header = bytes([128 | opcode])
+        if n < 126:
+            header += bytes([128 | n])
+        elif n < 1 << 16:
+            header += bytes([128 | 126]) + struct.pack(">H", n)
+        else:
+            header += bytes([128 | 127]) + struct.pack(">Q", n)
+        masked = bytes(b ^ mask[i % 4] for i, b in enumerate(payload))
+        self.sock.sendall(header + mask + masked)
+
+    def call(self, method, **params):
+        self._next += 1
+        self._send(json.dumps({"id": self._next, "method": method, "params": params}).encode())
+        while True:
+            reply = self._read()
+            if reply.get("id") == self._next:
+                if reply.get("type") == "error":
+                    raise AssertionError(f"{method}: {reply.get('error')}: {reply.get('message')}")
+                return reply.get("result", {})
+            self.events.append(reply)
+
+    def open(self, url):
+        self.call(
+            "browsingContext.setViewport",
+            context=self.context,
+            viewport={"width": WIDTH, "height": HEIGHT},
+        )
+        self.events.clear()
+        self.call("browsingContext.navigate", context=self.context, url=url, wait="complete")
+
+    def eval(self, expression):
+        r = self.call(
+            "script.evaluate",
+            expression=expression,
+            target={"context": self.context},
+            awaitPromise=True,
+        )
+        if r.get("type") == "exception":
+            raise AssertionError(f"{expression}: {r['exceptionDetails'].get('text')}")
+        return _bidi_value(r["result"])
+
+    def errors(self):
+        out = []
+        for e in self.events:
+            if e.get("method") == "log.entryAdded":
+                p = e.get("params", {})
+                if p.get("level") == "error":
+                    out.append(p.get("text", ""))
+        return out
+
+    def screenshot(self, path):
+        # The picture just drawn reaches the screen at the next refresh: wait for two frames.
+        self.eval("new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)))")
+        data = self.call("browsingContext.captureScreenshot", context=self.context)["data"]
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(data))
+        return read_png(path)
+
+    def version(self):
+        return f"{self.caps.get('browserName', 'firefox')} {self.caps.get('browserVersion', '?')}"
+
+    def close(self):
+        try:
+            self.call("browser.close")
+        except Exception:
+            pass
+        try:
+            self.process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+        self.xvfb.terminate()
+        self.xvfb.wait(timeout=10)
+        shutil.rmtree(self.profile, ignore_errors=True)
+
+
+def _bidi_value(v):
+    """A WebDriver BiDi remote value as a Python value (the kinds the checks read)."""
+    kind = v.get("type")
+    if kind in ("undefined", "null"):
+        return None
+    if kind == "number":
+        x = v["value"]
+        return float(x) if isinstance(x, str) else x  # "NaN", "Infinity", "-0"
+    if kind == "array":
+        return [_bidi_value(x) for x in v.get("value", [])]
+    if kind == "object":
+        return {k: _bidi_value(x) for k, x in v.get("value", [])}
+    return v.get("value")
+
+
 def read_png(path):
     """(width, height, rows of (r, g, b) tuples) of an 8-bit RGB or RGBA PNG."""
     with open(path, "rb") as f:
@@ -320,18 +543,96 @@ def check_page(browser, page, outdir):
     )
 
 
-def main():
-    if len(sys.argv) < 4:
-        sys.exit(__doc__)
-    executable, outdir, pages = sys.argv[1], sys.argv[2], sys.argv[3:]
-    os.makedirs(outdir, exist_ok=True)
-    browser = Browser(executable)
+def with_arrow(page, out):
+    """A copy of `page` with one synthetic force arrow per frame: at the first link's origin
+    region (0.3, 0, 0.3) m, 1.5 × the robot's weight along +x then up — written into the page's
+    arrays as the Rust writer packs them (crates/animate/src/lib.rs)."""
+    with open(page, encoding="utf-8") as f:
+        html = f.read()
+    data = json.loads(re.search(r'<script id="rt-data" type="application/json">(.*?)</script>', html, re.S).group(1))
+    frames, max_arrows = data["frames"], data["maxArrows"]
+    weight = 0.5 * data["size"] / data["forceScale"]
+    values = []
+    for _ in range(frames):
+        values += [1.0, 0.3, 0.0, 0.3, 1.0 * weight, 0.0, 0.5 * weight] + [0.0] * (6 * (max_arrows - 1))
+    packed = base64.b64encode(struct.pack(f"<{len(values)}f", *values)).decode()
+    assert '"arrows":""' in html, f"{page}: the page has arrows already"
+    with open(out, "w", encoding="utf-8") as f:
+        f.write(html.replace('"arrows":""', f'"arrows":"{packed}"', 1))
+
+
+def check_shapes(browser, page, outdir):
+    """The URDF shapes are drawn (they change the picture, only where the robot is), and so is a
+    synthetic force arrow."""
+    name = os.path.splitext(os.path.basename(page))[0]
+    T = "window.rigidtreeTest"
+    browser.open("file://" + os.path.abspath(page))
+    shapes = browser.eval(f"{T}.shapes")
+    assert shapes > 0, f"{name}: the page has no URDF shapes"
+    browser.eval(f"{T}.setView('reset'); {T}.configure({{hud: false, follow: false, shapes: true}})")
+    w, h, a = browser.screenshot(f"{outdir}/{name}-shapes.png")
+    browser.eval(f"{T}.configure({{shapes: false}})")
+    _, _, b = browser.screenshot(f"{outdir}/{name}-capsules.png")
+    browser.eval(f"{T}.configure({{robot: false}})")
+    _, _, g = browser.screenshot(f"{outdir}/{name}-ground.png")
+    robot = [[differs(p, r) or differs(q, r) for p, q, r in zip(ra, rb, rg)] for ra, rb, rg in zip(a, b, g)]
+    near = dilate(robot, w, h, 2)
+    changed = [[differs(p, q) for p, q in zip(ra, rb)] for ra, rb in zip(a, b)]
+    changed_px = sum(map(sum, changed))
+    outside = sum(c and not n for cr, nr in zip(changed, near) for c, n in zip(cr, nr))
+    assert changed_px > 1000, f"{name}: the shapes change only {changed_px} pixels"
+    assert outside <= 0.002 * changed_px, f"{name}: {outside} of {changed_px} changed pixels away from the robot"
+    errors = browser.errors()
+    assert not errors and browser.eval("document.body.dataset.errors") == "0", f"{name}: {errors}"
+
+    arrow = os.path.join(outdir, f"{name}-arrow.html")
+    with_arrow(page, arrow)
+    browser.open("file://" + os.path.abspath(arrow))
+    assert browser.eval(f"{T}.arrows") is True, f"{name}: the arrow was not read"
+    browser.eval(f"{T}.setView('reset'); {T}.configure({{hud: false, follow: false, forces: false}})")
+    _, _, c = browser.screenshot(f"{outdir}/{name}-no-arrow.png")
+    browser.eval(f"{T}.configure({{forces: true}})")
+    _, _, d = browser.screenshot(f"{outdir}/{name}-arrow.png")
+    arrow_px = sum(differs(p, q) for rc, rd in zip(c, d) for p, q in zip(rc, rd))
+    assert arrow_px > 300, f"{name}: the arrow changes only {arrow_px} pixels"
+    errors = browser.errors()
+    assert not errors and browser.eval("document.body.dataset.errors") == "0", f"{name}: {errors}"
+    print(
+        f"browser test {name} shapes: ok ({shapes} shapes change {changed_px} px, {outside} "
+        f"away from the robot; the synthetic arrow {arrow_px} px)"
+    )
+
+
+def run(browser, pages, shapes, outdir):
     try:
         print(f"browser test with {browser.version()}")
         for page in pages:
             check_page(browser, page, outdir)
+        if shapes:
+            check_shapes(browser, shapes, outdir)
     finally:
         browser.close()
+
+
+def main():
+    args = sys.argv[1:]
+    firefox = shapes = None
+    while args and args[0].startswith("--"):
+        if args[0] == "--firefox" and len(args) >= 3:
+            firefox, args = (args[1], args[2]), args[3:]
+        elif args[0] == "--shapes" and len(args) >= 2:
+            shapes, args = args[1], args[2:]
+        else:
+            sys.exit(__doc__)
+    if len(args) < 3:
+        sys.exit(__doc__)
+    executable, outdir, pages = args[0], args[1], args[2:]
+    os.makedirs(outdir, exist_ok=True)
+    run(Browser(executable), pages, shapes, outdir)
+    if firefox:
+        # One page (and the shapes page) in Firefox: the same checks, the CI time kept small.
+        os.makedirs(f"{outdir}/firefox", exist_ok=True)
+        run(Firefox(firefox[0]), [firefox[1]], shapes, f"{outdir}/firefox")
 
 
 if __name__ == "__main__":

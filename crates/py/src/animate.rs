@@ -1,12 +1,14 @@
 //! `rigidtree.animate`: the HTML page of `rigidtree animate`, built by the same Rust code
 //! (`rigidtree-animate`). The Python wrapper (`python/rigidtree/_animate.py`) turns a
-//! `Trajectory` or arrays into columns, writes the file or shows the page in Jupyter.
+//! `Trajectory` or arrays into columns, writes the file or shows the page in Jupyter. A model
+//! loaded from URDF is drawn with its `<visual>` boxes, cylinders and spheres.
 use crate::convert::{self, shape_str};
 use crate::errors::TrajectoryError;
-use crate::model::PyModel;
+use crate::model::{PyModel, Source};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rigidtree_animate::{build, Options, Table, Torques};
+use spatial::model::urdf::visual;
 
 /// A table's values as a row-major `(N, len(columns))` buffer.
 fn values(data: &Bound<'_, PyAny>, name: &str, columns: usize) -> PyResult<(Vec<f64>, usize)> {
@@ -21,8 +23,9 @@ fn values(data: &Bound<'_, PyAny>, name: &str, columns: usize) -> PyResult<(Vec<
     Ok((x.slice().to_vec(), shape[0]))
 }
 
-/// Builds the page: returns `(html, frames, rows, torques, zmp)` with `torques` one of
-/// `"none"`, `"given"`, `"rnea"`.
+/// Builds the page: returns `(html, frames, rows, torques, zmp, shapes, warnings)` with
+/// `torques` one of `"none"`, `"given"`, `"rnea"`, `shapes` the URDF visual primitives drawn and
+/// `warnings` the URDF visuals left out (one line each).
 #[pyfunction]
 #[pyo3(
     name = "_animate_html",
@@ -42,7 +45,7 @@ pub fn animate_html(
     fps: f64,
     title: Option<String>,
     model_name: String,
-) -> PyResult<(String, usize, usize, &'static str, bool)> {
+) -> PyResult<(String, usize, usize, &'static str, bool, usize, Vec<String>)> {
     let (data, rows) = values(data, "data", columns.len())?;
     let time = match time.filter(|t| !t.is_none()) {
         Some(t) => {
@@ -63,6 +66,14 @@ pub fn animate_html(
             Some((c, v))
         }
         _ => None,
+    };
+    // The URDF's visuals (the model keeps none); its text parsed when the model was loaded.
+    let (visuals, warnings) = match &model.source {
+        Some(Source::Urdf(text)) => match visual::read(text) {
+            Ok(v) => (v.visuals, v.warnings),
+            Err(e) => (Vec::new(), vec![e.to_string()]),
+        },
+        _ => (Vec::new(), Vec::new()),
     };
     let model = std::sync::Arc::clone(&model.model);
     let result = py.detach(|| {
@@ -86,6 +97,8 @@ pub fn animate_html(
             fps,
             title,
             model_name,
+            visuals,
+            arrows: None,
         };
         build(&model, &table, tau_table.as_ref(), &options)
     });
@@ -95,5 +108,13 @@ pub fn animate_html(
         Torques::Given => "given",
         Torques::Rnea => "rnea",
     };
-    Ok((page.html, page.frames, page.rows, torques, page.zmp))
+    Ok((
+        page.html,
+        page.frames,
+        page.rows,
+        torques,
+        page.zmp,
+        page.shapes,
+        warnings,
+    ))
 }

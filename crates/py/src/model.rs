@@ -56,7 +56,7 @@ pub enum Step {
 pub struct PyModel {
     pub(crate) model: Arc<SpModel>,
     pool: Mutex<Vec<Data>>,
-    source: Option<Source>,
+    pub(crate) source: Option<Source>,
     steps: Vec<Step>,
 }
 

@@ -3,11 +3,13 @@
 The page is built by the same Rust code as the command line (the ``rigidtree-animate`` crate):
 the engine computes every link's world pose, the centre of mass, the ZMP and the torques when
 the page is written, and the page holds its own WebGL player (no network needed to open it).
+A model loaded from URDF is drawn with its ``<visual>`` boxes, cylinders and spheres.
 """
 from __future__ import annotations
 
 import os
 import tempfile
+import warnings
 from typing import Mapping, Optional, Union
 
 import numpy as np
@@ -24,19 +26,22 @@ class Animation:
         frames, rows: frames in the page and rows of the trajectory.
         torques: ``"none"``, ``"given"`` (``tau:`` columns) or ``"rnea"`` (computed).
         zmp: whether the page shows the ZMP and the support polygon.
+        shapes: the URDF visual primitives (boxes, cylinders, spheres) drawn.
     """
 
-    __slots__ = ("html", "path", "frames", "rows", "torques", "zmp")
+    __slots__ = ("html", "path", "frames", "rows", "torques", "zmp", "shapes")
 
-    def __init__(self, html, path, frames, rows, torques, zmp):
+    def __init__(self, html, path, frames, rows, torques, zmp, shapes=0):
         self.html, self.path = html, path
         self.frames, self.rows, self.torques, self.zmp = frames, rows, torques, zmp
+        self.shapes = shapes
 
     def __repr__(self) -> str:
         where = f"path={self.path!r}, " if self.path else ""
         return (
             f"Animation({where}frames={self.frames}, rows={self.rows}, "
-            f"torques={self.torques!r}, zmp={self.zmp}, bytes={len(self.html)})"
+            f"torques={self.torques!r}, zmp={self.zmp}, shapes={self.shapes}, "
+            f"bytes={len(self.html)})"
         )
 
     def _repr_html_(self) -> str:
@@ -111,7 +116,7 @@ def animate(
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and fps > 0):
         raise ValueError(f"fps: {fps!r} is not a positive number of frames per second")
     name = "trajectory"
-    html, frames, rows, torques, zmp = _animate_html(
+    html, frames, rows, torques, zmp, shapes, left_out = _animate_html(
         model,
         name,
         time,
@@ -124,11 +129,13 @@ def animate(
         title,
         "model",
     )
+    for line in left_out:
+        warnings.warn(f"URDF visual: {line}", stacklevel=2)
     out = None
     if path is not None:
         out = os.fspath(path)
         _write_atomic(out, html)
-    return Animation(html, out, frames, rows, torques, zmp)
+    return Animation(html, out, frames, rows, torques, zmp, shapes)
 
 
 def _write_atomic(path: str, text: str) -> None:
