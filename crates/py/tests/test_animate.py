@@ -68,3 +68,20 @@ def test_bad_input_raises_and_writes_nothing(tmp_path, dance, upper):
     with pytest.raises(TypeError):
         rigidtree.animate(upper, "dance.csv", out)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_urdf_model_is_drawn_with_its_visual_shapes(tmp_path):
+    tests = REPO / "crates" / "animate" / "tests"
+    model = rigidtree.Model.from_urdf(tests / "shapes.urdf")
+    traj = rigidtree.read_trajectory(tests / "shapes.csv")
+    a = rigidtree.animate(model, traj)
+    # base: a cylinder; arm: a box, a cylinder and the welded hand's sphere; tool: a mesh (none).
+    assert a.shapes == 4
+    links = {link["name"]: link for link in page_data(a.html)["links"]}
+    assert [s["kind"] for s in links["base"]["shapes"]] == ["cylinder"]
+    assert [s["kind"] for s in links["arm"]["shapes"]] == ["box", "cylinder", "sphere"]
+    assert links["arm"]["shapes"][2]["center"] == [0.4, 0, 0]
+    assert links["arm"]["shapes"][2]["rgba"] == [0.1, 0.2, 0.9, 1]
+    assert "shapes" not in links["tool"]
+    # A built-in model has none.
+    assert rigidtree.animate(rigidtree.Model.builtin("hoap3-upper"), np.zeros((2, 8))).shapes == 0
