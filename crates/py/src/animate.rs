@@ -23,6 +23,9 @@ fn values(data: &Bound<'_, PyAny>, name: &str, columns: usize) -> PyResult<(Vec<
     Ok((x.slice().to_vec(), shape[0]))
 }
 
+/// `(html, frames, rows, torques, zmp, shapes, warnings)`.
+type PageTuple = (String, usize, usize, &'static str, bool, usize, Vec<String>);
+
 /// Builds the page: returns `(html, frames, rows, torques, zmp, shapes, warnings)` with
 /// `torques` one of `"none"`, `"given"`, `"rnea"`, `shapes` the URDF visual primitives drawn and
 /// `warnings` the URDF visuals left out (one line each).
@@ -45,7 +48,7 @@ pub fn animate_html(
     fps: f64,
     title: Option<String>,
     model_name: String,
-) -> PyResult<(String, usize, usize, &'static str, bool, usize, Vec<String>)> {
+) -> PyResult<PageTuple> {
     let (data, rows) = values(data, "data", columns.len())?;
     let time = match time.filter(|t| !t.is_none()) {
         Some(t) => {
