@@ -19,6 +19,7 @@ here. The screenshots stay in the output directory as test artefacts.
 
 Usage: browser_test.py [--firefox FIREFOX PAGE.html] [--shapes PAGE.html] CHROMIUM OUTDIR
        PAGE.html [PAGE.html ...]
+(Chromium: every PAGE and the --shapes checks; Firefox: check_page on its one PAGE.)
 """
 import base64
 import json
@@ -630,9 +631,11 @@ def main():
     os.makedirs(outdir, exist_ok=True)
     run(Browser(executable), pages, shapes, outdir)
     if firefox:
-        # One page (and the shapes page) in Firefox: the same checks, the CI time kept small.
+        # One page in Firefox (check_page: no errors, drawn, moves, plays), to keep the CI time
+        # small; the shapes-against-capsules and arrow pictures are the player's logic, checked
+        # in Chromium.
         os.makedirs(f"{outdir}/firefox", exist_ok=True)
-        run(Firefox(firefox[0]), [firefox[1]], shapes, f"{outdir}/firefox")
+        run(Firefox(firefox[0]), [firefox[1]], None, f"{outdir}/firefox")
 
 
 if __name__ == "__main__":
