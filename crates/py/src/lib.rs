@@ -9,9 +9,9 @@
 use pyo3::prelude::*;
 
 mod animate;
+mod centroidal;
 mod configuration;
 mod contacts;
-mod centroidal;
 mod convert;
 mod derivatives;
 mod errors;

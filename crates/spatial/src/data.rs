@@ -74,9 +74,9 @@ pub struct Data {
     pub(crate) base_articulated: ArticulatedInertia,
     pub(crate) base_bias: Force,
     pub(crate) base_composite: Inertia,
-    pub(crate) derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace,
-    pub(crate) contact: crate::contact_buffers::ContactWorkspace,
-    pub(crate) centroidal: crate::algorithms::centroidal::CentroidalWorkspace,
+    pub(crate) derivatives: crate::workspaces::derivatives::DerivativeWorkspace,
+    pub(crate) contact: crate::workspaces::contacts::ContactWorkspace,
+    pub(crate) centroidal: crate::workspaces::centroidal::CentroidalWorkspace,
 }
 
 impl Data {
@@ -114,9 +114,9 @@ impl Data {
             base_articulated: ArticulatedInertia::default(),
             base_bias: Force::ZERO,
             base_composite: Inertia::ZERO,
-            derivatives: crate::algorithms::rnea_derivatives::DerivativeWorkspace::new(model),
-            contact: crate::contact_buffers::ContactWorkspace::new(model),
-            centroidal: crate::algorithms::centroidal::CentroidalWorkspace::new(model),
+            derivatives: crate::workspaces::derivatives::DerivativeWorkspace::new(model),
+            contact: crate::workspaces::contacts::ContactWorkspace::new(model),
+            centroidal: crate::workspaces::centroidal::CentroidalWorkspace::new(model),
         }
     }
 

@@ -28,7 +28,6 @@ pub mod algebra;
 pub mod algorithms;
 #[cfg(feature = "std")]
 pub mod batch;
-mod contact_buffers;
 mod data;
 mod error;
 pub mod model;
@@ -37,6 +36,7 @@ pub mod random;
 mod real;
 #[cfg(feature = "std")]
 mod simd;
+mod workspaces;
 
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};
 pub use algorithms::aba::{aba, forward_dynamics_aba};

@@ -194,11 +194,13 @@ fn the_refusals_that_remain_name_the_line_and_the_element() {
         refusal(&two_links("-2", "revolute")),
         "line 4, column 15: link \"b\": negative mass -2"
     );
+    // A floating joint from an empty root link is the free-flyer of a floating base.
+    let free = urdf::from_str(&two_links("1", "floating")).unwrap();
+    assert_eq!((free.nq(), free.nv(), free.root_name()), (7, 6, "b"));
     assert_eq!(
-        refusal(&two_links("1", "floating")),
-        "line 6, column 3: joint \"j\": floating joints are not supported: models are fixed-base \
-         trees (bolted to the world at their root link); remove the joint so that link \"b\" is \
-         the root, and choose the link bolted to the world with --root"
+        refusal(&two_links("1", "floating").replace(r#"<link name="a"/>"#, r#"<link name="a"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1"/></inertial></link>"#)),
+        "line 6, column 3: joint \"j\": a floating joint must hang from a link without <inertial> \
+         (the world), but link \"a\" has one"
     );
     assert_eq!(
         refusal(&two_links("1", "revolute").replace("<mass value=\"1\"/>", "")),

@@ -39,53 +39,10 @@
 //! out of c; with a floating base the two agree after swapping the halves.
 use super::kinematics::forward_kinematics;
 use super::multiversion;
-use crate::algebra::{Force, Inertia, Motion, Pose};
+use crate::algebra::{Force, Motion, Pose};
 use crate::data::Data;
 use crate::model::Model;
-use alloc::vec;
-use alloc::vec::Vec;
 use nalgebra::{DMatrix, Vector3};
-
-/// The buffers of the centroidal algorithms (one per `Data`).
-#[derive(Clone, Debug)]
-pub(crate) struct CentroidalWorkspace {
-    /// Body inertias `Iᵢ⁰` in world coordinates, then (in the matrix pass) the composite
-    /// inertias `I^c_i`.
-    inertia: Vec<Inertia>,
-    /// Joint subspaces `Sᵢ⁰` in world coordinates.
-    subspace: Vec<Motion>,
-    /// Body spatial velocities `vᵢ⁰` (world coordinates).
-    velocity: Vec<Motion>,
-    /// Body spatial accelerations `aᵢ⁰` (world coordinates, no gravity).
-    acceleration: Vec<Motion>,
-    /// `A_G` (6 × nv).
-    matrix: DMatrix<f64>,
-    /// `h_G`.
-    momentum: Force,
-    /// `ḣ_G`.
-    rate: Force,
-    /// Centre of mass c (world).
-    com: Vector3<f64>,
-    /// Centre of mass velocity ċ (world).
-    com_velocity: Vector3<f64>,
-}
-
-impl CentroidalWorkspace {
-    pub(crate) fn new(model: &Model) -> CentroidalWorkspace {
-        let n = model.bodies().len();
-        CentroidalWorkspace {
-            inertia: vec![Inertia::ZERO; n],
-            subspace: vec![Motion::ZERO; n],
-            velocity: vec![Motion::ZERO; n],
-            acceleration: vec![Motion::ZERO; n],
-            matrix: DMatrix::zeros(6, model.nv()),
-            momentum: Force::ZERO,
-            rate: Force::ZERO,
-            com: Vector3::zeros(),
-            com_velocity: Vector3::zeros(),
-        }
-    }
-}
 
 impl Data {
     /// The centroidal momentum matrix `A_G` (6 × nv, rows `[angular; linear]`, world-aligned

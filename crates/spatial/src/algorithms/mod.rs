@@ -11,9 +11,9 @@
 pub mod aba;
 pub mod aba_derivatives;
 pub mod center_of_mass;
+pub mod centroidal;
 pub mod contact_dynamics;
 pub mod contact_inverse_dynamics;
-pub mod centroidal;
 pub mod crba;
 pub mod energy;
 pub mod frames;

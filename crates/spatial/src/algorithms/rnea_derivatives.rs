@@ -45,11 +45,10 @@
 //! body-k coordinates (`f_ext,k` is given in body k's frame; world-frame
 //! [`frame_jacobian`](crate::frame_jacobian) columns rotated by body k's pose).
 use super::{check_len, multiversion, update_transforms};
-use crate::algebra::{Force, Motion, Pose};
+use crate::algebra::{Force, Motion};
 use crate::data::Data;
 use crate::model::{Model, NO_PARENT};
-use alloc::vec;
-use alloc::vec::Vec;
+use crate::workspaces::derivatives::DerivativeWorkspace;
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 
 /// Three nv × nv results borrowed from a [`Data`]: `(∂τ/∂q, ∂τ/∂q̇, H)` or
@@ -58,60 +57,6 @@ pub type DerivativeMatrices<'d> = (&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatr
 
 /// The owned form of [`DerivativeMatrices`] (the allocating functions).
 pub type OwnedDerivativeMatrices = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
-
-/// The buffers of [`rnea_derivatives`] and [`aba_derivatives`](crate::aba_derivatives), one
-/// per model, inside [`Data`].
-#[derive(Clone, Debug)]
-pub(crate) struct DerivativeWorkspace {
-    /// `∂τ/∂q` (nv × nv).
-    pub(crate) dtau_dq: DMatrix<f64>,
-    /// `∂τ/∂q̇` (nv × nv).
-    pub(crate) dtau_dqd: DMatrix<f64>,
-    /// `∂q̈/∂q` (nv × nv).
-    pub(crate) dqdd_dq: DMatrix<f64>,
-    /// `∂q̈/∂q̇` (nv × nv).
-    pub(crate) dqdd_dqd: DMatrix<f64>,
-    /// `∂q̈/∂τ = H⁻¹` (nv × nv).
-    pub(crate) minv: DMatrix<f64>,
-    /// The acceleration the last [`aba_derivatives`](crate::aba_derivatives) linearised at.
-    pub(crate) qdd: Vec<f64>,
-    /// Per body, world coordinates: `Sᵢ`, `Ψ̇ᵢ`, `Ψ̈ᵢ`, `vᵢ`, `aᵢ` as 6-vectors.
-    s: Vec<Vector6<f64>>,
-    psi_d: Vec<Vector6<f64>>,
-    psi_dd: Vec<Vector6<f64>>,
-    v: Vec<Motion>,
-    a: Vec<Motion>,
-    /// `Fᵢ` (subtree sums after the backward pass).
-    f: Vec<Force>,
-    /// `I^C_i`, `B^C_i` (world, 6 × 6).
-    ic: Vec<Matrix6<f64>>,
-    bc: Vec<Matrix6<f64>>,
-    /// World poses of the bodies.
-    pose: Vec<Pose>,
-}
-
-impl DerivativeWorkspace {
-    pub(crate) fn new(model: &Model) -> DerivativeWorkspace {
-        let (n, nv) = (model.bodies().len(), model.nv());
-        DerivativeWorkspace {
-            dtau_dq: DMatrix::zeros(nv, nv),
-            dtau_dqd: DMatrix::zeros(nv, nv),
-            dqdd_dq: DMatrix::zeros(nv, nv),
-            dqdd_dqd: DMatrix::zeros(nv, nv),
-            minv: DMatrix::zeros(nv, nv),
-            qdd: vec![0.0; nv],
-            s: vec![Vector6::zeros(); n],
-            psi_d: vec![Vector6::zeros(); n],
-            psi_dd: vec![Vector6::zeros(); n],
-            v: vec![Motion::ZERO; n],
-            a: vec![Motion::ZERO; n],
-            f: vec![Force::ZERO; n],
-            ic: vec![Matrix6::zeros(); n],
-            bc: vec![Matrix6::zeros(); n],
-            pose: vec![Pose::IDENTITY; n],
-        }
-    }
-}
 
 impl Data {
     /// `∂τ/∂q` of the last [`rnea_derivatives`] (nv × nv; row = torque, column = coordinate).

@@ -1,7 +1,6 @@
 //! The buffers of the frame and contact algorithms (`algorithms::frames`,
 //! `algorithms::contact_dynamics`, `impulse_dynamics`, `contact_inverse_dynamics`): one field of
-//! `Data`. They live below `data` (layer 2, beside `model`) so that `data` needs nothing from
-//! `algorithms` (tests/module_graph.rs).
+//! `Data` (see the module `workspaces`).
 use crate::algebra::Motion;
 use crate::model::Model;
 use alloc::vec;
