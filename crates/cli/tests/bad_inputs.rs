@@ -33,7 +33,7 @@ fn bad_inputs_fail_with_one_line_and_leave_outputs_untouched() {
     let floating = write_urdf(
         &dir,
         "floating.urdf",
-        r#"<robot name="f"><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+        r#"<robot name="f"><link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link><link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
         <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#,
     );
     let singular = write_urdf(

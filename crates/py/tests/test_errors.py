@@ -180,7 +180,8 @@ def test_singular_inertia_gives_dynamics_error(tmp_path, method):
 BAD_URDFS = {
     "malformed": ("<robot name='x'><link name='a'>", "malformed URDF"),
     "floating": (
-        """<robot name="x"><link name="a"/><link name="b"/>
+        """<robot name="x"><link name="a"><inertial><mass value="1"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link><link name="b"/>
         <joint name="j" type="floating"><parent link="a"/><child link="b"/></joint></robot>""",
         'joint "j"',
     ),
