@@ -4,7 +4,7 @@
 //! command reads the files, runs it and writes the page atomically.
 use super::Global;
 use crate::error::{CliError, CliResult};
-use crate::model_args::{require_dof, ModelArgs};
+use crate::model_args::{require_dof, require_fixed_base, ModelArgs};
 use crate::output;
 use clap::Args;
 use rigidtree_animate::{self as animate, Options, Table, Torques};
@@ -127,6 +127,7 @@ pub fn write_page(
 pub fn run(args: &AnimateArgs, global: &Global) -> CliResult {
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
+    require_fixed_base(&loaded, "animate")?;
     // A URDF model's visuals (the model itself keeps none); a built-in model has none.
     let visuals = if hoap3::models::BUILTIN_NAMES.contains(&args.model.model.as_str()) {
         Vec::new()

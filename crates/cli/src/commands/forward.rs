@@ -1,7 +1,7 @@
 //! `rigidtree forward`: q̈ = FD(q, q̇, τ) per row, by ABA or CRBA + LᵀDL.
 use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::CliResult;
-use crate::model_args::{require_dof, ModelArgs};
+use crate::model_args::{require_dof, require_fixed_base, ModelArgs};
 use crate::pipeline::{self, Job, Op};
 use clap::{Args, ValueEnum};
 use spatial::batch::ForwardMethod;
@@ -57,6 +57,7 @@ pub fn run(args: &ForwardArgs, global: &Global) -> CliResult {
     let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
+    require_fixed_base(&loaded, "forward")?;
     pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,

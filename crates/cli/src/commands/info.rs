@@ -53,7 +53,7 @@ fn short(x: f64) -> String {
 
 fn com(model: &Model) -> nalgebra::Vector3<f64> {
     let mut data = Data::new(model);
-    center_of_mass(model, &mut data, &vec![0.0; model.dof()])
+    center_of_mass(model, &mut data, &model.neutral())
 }
 
 fn parent_name(model: &Model, i: usize) -> &str {
@@ -68,12 +68,27 @@ pub fn describe(model: &Model, name: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "model: {name}");
     let _ = writeln!(s, "degrees of freedom: {}", model.dof());
-    let _ = writeln!(
-        s,
-        "root (fixed to the world): {} ({} kg)",
-        model.root_name(),
-        short(model.root_inertia().mass)
-    );
+    match model.floating_joint_name() {
+        None => {
+            let _ = writeln!(
+                s,
+                "root (fixed to the world): {} ({} kg)",
+                model.root_name(),
+                short(model.root_inertia().mass)
+            );
+        }
+        Some(joint) => {
+            let _ = writeln!(
+                s,
+                "floating base: {} ({} kg), free-flyer joint \"{joint}\" (nq = {}, nv = {}; \
+                 gravity in world coordinates)",
+                model.root_name(),
+                short(model.root_inertia().mass),
+                model.nq(),
+                model.nv()
+            );
+        }
+    }
     let _ = writeln!(
         s,
         "gravity: {} m/s² (root coordinates)",

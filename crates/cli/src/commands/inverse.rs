@@ -1,7 +1,7 @@
 //! `rigidtree inverse`: τ = RNEA(q, q̇, q̈) per row.
 use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::CliResult;
-use crate::model_args::{require_dof, ModelArgs};
+use crate::model_args::{require_dof, require_fixed_base, ModelArgs};
 use crate::pipeline::{self, Job, Op};
 use clap::Args;
 use std::path::PathBuf;
@@ -34,6 +34,7 @@ pub fn run(args: &InverseArgs, global: &Global) -> CliResult {
     let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
+    require_fixed_base(&loaded, "inverse")?;
     pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,
