@@ -137,16 +137,10 @@ impl PyModel {
 
     /// The discrete-time linearisation ``x⁺ ≈ A x + B u`` of the dynamics about one state
     /// ``x = (q, qd)`` and torque ``u = tau``, under the semi-implicit (symplectic) Euler step
-    /// of length ``dt``::
-    ///
-    ///     qd⁺ = qd + dt · FD(q, qd, tau)
-    ///     q⁺  = q + dt · qd⁺
-    ///
-    /// so that, with ``Fq, Fv, Minv`` = ``aba_derivatives(q, qd, tau)``::
-    ///
-    ///     A = [[1 + dt² Fq, dt·1 + dt² Fv],      B = [[dt² Minv],
-    ///          [dt Fq,      1 + dt Fv   ]]            [dt Minv ]]
-    ///
+    /// of length ``dt``: ``qd⁺ = qd + dt · FD(q, qd, tau)``, ``q⁺ = q + dt · qd⁺``; so that, with
+    /// ``Fq, Fv, Minv = aba_derivatives(q, qd, tau)``,
+    /// ``A = [[1 + dt² Fq, dt·1 + dt² Fv], [dt Fq, 1 + dt Fv]]`` and
+    /// ``B = [[dt² Minv], [dt Minv]]``
     /// (A is ``(2 dof, 2 dof)``, B ``(2 dof, dof)``; the linearisation is about the point
     /// itself: it is an equilibrium when ``FD(q, qd, tau) = 0`` and ``qd = 0``).
     ///
