@@ -196,3 +196,65 @@ fn a_single_prismatic_body_has_momentum_m_v() {
     assert!((data.centroidal_com() - Vector3::new(0.2, 0.1, 0.0)).norm() < 1e-15);
     assert!((data.com_velocity() - Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
 }
+
+#[test]
+fn floating_rate_is_gravity_plus_the_external_wrenches_about_the_centre_of_mass() {
+    // Newton–Euler for a free robot: with no base actuation (τ_base = 0) and external forces
+    // f_b on the base and the bodies (body coordinates), the accelerations of the ABA make
+    // ḣ_G = [0; m g] + Σ_b (⁰X_b* f_b moved to G). Also ḣ_G = A_G q̈ + Ȧ_G q̇ is checked against
+    // the derivative of h_G along the motion elsewhere; here the identity the dynamics imply.
+    let mut models: Vec<(String, Model)> = (0..8)
+        .map(|seed| {
+            (
+                format!("random_tree({seed}) floating"),
+                random_tree(40 + seed, seed as usize * 3, &TreeOptions::default())
+                    .with_floating_base()
+                    .unwrap(),
+            )
+        })
+        .collect();
+    models.push((
+        "humanoid_tree(3) floating".into(),
+        humanoid_tree(3).with_floating_base().unwrap(),
+    ));
+    let hoap3 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
+    models.push((
+        "hoap3.urdf floating".into(),
+        model::urdf::from_file(hoap3)
+            .unwrap()
+            .with_floating_base()
+            .unwrap(),
+    ));
+    let mut rng = Rng::new(21);
+    for (name, model) in models {
+        let mut data = Data::new(&model);
+        for _ in 0..5 {
+            let (q, qd, mut tau) = spatial::random::random_model_state(&model, &mut rng);
+            tau[..6].iter_mut().for_each(|t| *t = 0.0);
+            let f_ext: Vec<Force> = (0..model.bodies().len() + 1)
+                .map(|_| Force::new(rng.vector3(2.0), rng.vector3(5.0)))
+                .collect();
+            let qdd = aba(&model, &mut data, &q, &qd, &tau, Some(&f_ext))
+                .unwrap()
+                .to_vec();
+            // World poses of the base and the bodies at q.
+            forward_kinematics(&model, &mut data, &q);
+            let mut total = data
+                .base_pose()
+                .to_transform()
+                .transpose_apply_force(&f_ext[0]);
+            for (i, f) in f_ext[1..].iter().enumerate() {
+                total += data.body_poses()[i].to_transform().transpose_apply_force(f);
+            }
+            let rate = centroidal_momentum_rate(&model, &mut data, &q, &qd, &qdd);
+            let c = data.centroidal_com();
+            let want = Force::new(
+                total.angular - c.cross(&total.linear),
+                total.linear + model.gravity() * model.total_mass(),
+            );
+            let err =
+                (force_vec(&rate) - force_vec(&want)).norm() / force_vec(&want).norm().max(1.0);
+            assert!(err < 1e-10, "{name}: off by {err:e}");
+        }
+    }
+}
