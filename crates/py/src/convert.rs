@@ -215,9 +215,15 @@ pub fn states<'py>(
                         None => shape_str(&[width]),
                         Some(n) => shape_str(&[n, width]),
                     };
+                    // Same width as the first argument: "the shape of q" (as always on a
+                    // fixed base); a floating base's q is wider (nq), so its shape is quoted.
+                    let reference = if first_shape.last() == Some(&width) {
+                        format!("the shape of {first_name}")
+                    } else {
+                        format!("to match {first_name} of shape {}", shape_str(first_shape))
+                    };
                     return Err(PyValueError::new_err(format!(
-                        "{name}: expected shape {want} (to match {first_name} of shape {}), got {}",
-                        shape_str(first_shape),
+                        "{name}: expected shape {want} ({reference}), got {}",
                         shape_str(x.shape())
                     )));
                 }

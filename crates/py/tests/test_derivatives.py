@@ -99,7 +99,10 @@ class Pin:
 def cases():
     out = [("models/hoap3.urdf", str(REPO / "models/hoap3.urdf"))]
     for name in rigidtree.Model.builtin_names():
-        out.append((f"builtin {name}", name))
+        # The floating-base built-ins: the derivatives are fixed-base for now (a ValueError,
+        # tested in test_errors_matrix.py).
+        if not rigidtree.Model.builtin(name).is_floating:
+            out.append((f"builtin {name}", name))
     for path in OTHER_URDFS:
         out.append((str(path.relative_to(REPO)), str(path)))
     return out
