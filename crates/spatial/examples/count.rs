@@ -19,6 +19,9 @@ fn main() {
     let tau = rnea(&model, &mut data, &q, &qd, &qdd, None).to_vec();
     crba(&model, &mut data, &q);
     ltdl(&model, &mut data).unwrap();
+    // The lane kernels at width 1 (docs/ARCHITECTURE.md's decision): `rnea-lane1`, `aba-lane1`.
+    #[cfg(target_arch = "x86_64")]
+    let mut kernels = GenericKernels::new(&model);
     for _ in 0..calls {
         match algo {
             "rnea" => {
@@ -44,6 +47,14 @@ fn main() {
                 let mut x = black_box(tau.clone());
                 ltdl_solve(&model, &data, &mut x);
                 black_box(&x);
+            }
+            #[cfg(target_arch = "x86_64")]
+            "rnea-lane1" => {
+                black_box(kernels.rnea(black_box(&q), &qd, &qdd));
+            }
+            #[cfg(target_arch = "x86_64")]
+            "aba-lane1" => {
+                black_box(kernels.aba(black_box(&q), &qd, &tau).unwrap());
             }
             "none" => {}
             _ => panic!("unknown algorithm {algo}"),

@@ -36,6 +36,11 @@ pub mod random;
 mod real;
 #[cfg(feature = "std")]
 mod simd;
+/// The lane kernels run per call at width 1, for the benchmark and test behind
+/// docs/ARCHITECTURE.md's decision on writing an algorithm once for both paths. Not an API.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[doc(hidden)]
+pub use simd::prototype::GenericKernels;
 mod workspaces;
 
 pub use algebra::{ArticulatedInertia, Force, Inertia, Motion, Pose, Transform};

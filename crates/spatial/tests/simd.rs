@@ -574,3 +574,32 @@ fn large_angles_and_special_values() {
         }
     }
 }
+
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn width_one_lane_kernels_give_the_per_call_bits() {
+    // The prototype of docs/ARCHITECTURE.md's decision: the lane RNEA and ABA at width 1 (a
+    // plain f64, no CPU feature needed) are the per-call algorithms bit for bit.
+    let mut models: Vec<Model> = (0..40)
+        .map(|seed| random_tree(seed, 1 + seed as usize % 30, &TreeOptions::default()))
+        .collect();
+    models.push(humanoid_tree(3));
+    for (m, model) in models.iter().enumerate() {
+        let n = model.dof();
+        let [q, qd, qdd, tau] = inputs(model, 8, 500 + m as u64);
+        let mut data = Data::new(model);
+        let mut kernels = spatial::GenericKernels::new(model);
+        for k in 0..8 {
+            let r = k * n..(k + 1) * n;
+            let (q, qd) = (&q[r.clone()], &qd[r.clone()]);
+            let want = rnea(model, &mut data, q, qd, &qdd[r.clone()], None).to_vec();
+            let got = kernels.rnea(q, qd, &qdd[r.clone()]).to_vec();
+            assert_eq!(bits_differ(&got, &want), 0, "model {m}, sample {k}: RNEA");
+            let want = aba(model, &mut data, q, qd, &tau[r.clone()], None)
+                .unwrap()
+                .to_vec();
+            let got = kernels.aba(q, qd, &tau[r]).unwrap().to_vec();
+            assert_eq!(bits_differ(&got, &want), 0, "model {m}, sample {k}: ABA");
+        }
+    }
+}

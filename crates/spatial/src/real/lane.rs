@@ -79,6 +79,124 @@ pub(crate) struct F64x4(__m256d);
 #[repr(C, align(32))]
 pub(crate) struct F64x8(__m256d, __m256d);
 
+/// One sample in a plain `f64`: the 1-wide lane type of the prototype that runs the lane
+/// kernels per call (docs/ARCHITECTURE.md, "Writing an algorithm once for both paths"). Needs
+/// no CPU feature; every operation is the scalar one.
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+pub(crate) struct F64x1(pub(crate) f64);
+
+macro_rules! scalar_binop {
+    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
+        impl $tr for F64x1 {
+            type Output = F64x1;
+            #[inline(always)]
+            fn $f(self, o: F64x1) -> F64x1 {
+                F64x1(self.0 $op o.0)
+            }
+        }
+        impl $tra for F64x1 {
+            #[inline(always)]
+            fn $fa(&mut self, o: F64x1) {
+                self.0 = self.0 $op o.0;
+            }
+        }
+    };
+}
+scalar_binop!(Add, add, AddAssign, add_assign, +);
+scalar_binop!(Sub, sub, SubAssign, sub_assign, -);
+scalar_binop!(Mul, mul, MulAssign, mul_assign, *);
+impl Div for F64x1 {
+    type Output = F64x1;
+    #[inline(always)]
+    fn div(self, o: F64x1) -> F64x1 {
+        F64x1(self.0 / o.0)
+    }
+}
+impl Neg for F64x1 {
+    type Output = F64x1;
+    #[inline(always)]
+    fn neg(self) -> F64x1 {
+        F64x1(-self.0)
+    }
+}
+
+impl Lane for F64x1 {
+    const WIDTH: usize = 1;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        F64x1(x)
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        F64x1(0.0)
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        F64x1(f(0))
+    }
+    #[inline(always)]
+    fn strided(src: &[f64], _stride: usize) -> Self {
+        F64x1(src[0])
+    }
+    #[inline(always)]
+    fn lane(self, _l: usize) -> f64 {
+        self.0
+    }
+    #[inline(always)]
+    fn store_transposed4(v: &[Self; 4], dst: &mut [f64], _stride: usize) {
+        for (d, x) in dst[..4].iter_mut().zip(v) {
+            *d = x.0;
+        }
+    }
+    #[inline(always)]
+    unsafe fn store_transposed4_raw(v: &[Self; 4], dst: *mut f64, _stride: usize) {
+        for (c, x) in v.iter().enumerate() {
+            // SAFETY: the caller guarantees `dst + c` is valid for c < 4 (one lane).
+            unsafe { *dst.add(c) = x.0 };
+        }
+    }
+    #[inline(always)]
+    unsafe fn store_zero4_raw(dst: *mut f64, _stride: usize) {
+        for c in 0..4 {
+            // SAFETY: as store_transposed4_raw.
+            unsafe { *dst.add(c) = 0.0 };
+        }
+    }
+    #[inline(always)]
+    fn load_transposed4(src: &[f64], _stride: usize) -> [Self; 4] {
+        [F64x1(src[0]), F64x1(src[1]), F64x1(src[2]), F64x1(src[3])]
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        F64x1(f64::mul_add(self.0, b.0, c.0))
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        F64x1(f64::mul_add(-self.0, b.0, c.0))
+    }
+    #[inline(always)]
+    fn mul_sub(self, b: Self, c: Self) -> Self {
+        F64x1(f64::mul_add(self.0, b.0, -c.0))
+    }
+    #[inline(always)]
+    fn round(self) -> Self {
+        F64x1(f64::round_ties_even(self.0))
+    }
+    #[inline(always)]
+    fn floor(self) -> Self {
+        F64x1(f64::floor(self.0))
+    }
+    #[inline(always)]
+    fn all_gt(self, t: f64) -> bool {
+        self.0 > t
+    }
+    #[inline(always)]
+    fn any_abs_gt(self, t: f64) -> bool {
+        self.0.abs() > t
+    }
+}
+
 macro_rules! binop {
     ($t:ident, $tr:ident, $f:ident, $tra:ident, $fa:ident, |$a:ident, $b:ident| $x:expr) => {
         impl $tr for $t {

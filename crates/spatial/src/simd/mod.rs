@@ -79,6 +79,8 @@ mod ltdl;
 #[cfg(target_arch = "x86_64")]
 mod model;
 #[cfg(target_arch = "x86_64")]
+pub(crate) mod prototype;
+#[cfg(target_arch = "x86_64")]
 mod rnea;
 
 /// How a batch call evaluates its samples (an argument of every function of [`crate::batch`]).
