@@ -1,4 +1,6 @@
-"""Floating base against Pinocchio's ``JointModelFreeFlyer``, to 1e-10.
+"""Floating base against Pinocchio's ``JointModelFreeFlyer``, to 1e-10: RNEA, CRBA, ABA,
+``integrate``/``difference``, frame poses, Jacobians, velocities and accelerations, and the
+contact and impulse dynamics (``constraintDynamics``, ``impulseDynamics``) on the soles or feet.
 
 Both sides load the same URDF with a free-flyer at its root link. Pinocchio orders the base
 velocity ``[v; ω]`` (both in the base frame), rigidtree ``[ω; v]``: the first six entries of
@@ -63,6 +65,7 @@ class Pair:
     """A rigidtree model and the Pinocchio model of one URDF, with the coordinate maps."""
 
     def __init__(self, path: Path):
+        self.path = path
         self.rt = rigidtree.Model.from_urdf(path, floating_base=True)
         self.pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
         self.pm.gravity.linear = np.array([0.0, 0.0, -9.81])
@@ -168,3 +171,95 @@ def test_bad_quaternion_is_a_value_error(pair):
         rt.rnea(q, np.zeros(rt.nv), np.zeros(rt.nv))
     with pytest.raises(ValueError, match=r"q\[1\]"):
         rt.mass_matrix(np.stack([rt.neutral(), q]))
+
+
+# Contact frames per robot (by the Path's name): 6D soles of the humanoids, 3D feet of the
+# quadrupeds; the free-flying quadrotor has none.
+CONTACTS = {
+    "hoap3.urdf": [(["R_FOOT", "L_FOOT"], "6d"), (["R_FOOT", "L_FOOT"], "3d")],
+    "solo12.urdf": [(["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"], "3d")],
+    "anymal.urdf": [(["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"], "3d")],
+    "talos_reduced.urdf": [(["left_sole_link", "right_sole_link"], "6d")],
+}
+SWAP = np.r_[3:6, 0:3]  # Pinocchio's [linear; angular] rows to rigidtree's [angular; linear]
+REFS = {"local": "LOCAL", "world": "WORLD", "local_world_aligned": "LOCAL_WORLD_ALIGNED"}
+
+
+def contact_frames(pair):
+    for names, _ in CONTACTS.get(pair.path.name, []):
+        yield from names
+
+
+def test_frame_jacobians_and_accelerations_with_the_base(pair):
+    """Frame Jacobians, velocities and (spatial and classical) accelerations in the three
+    reference frames, as Pinocchio's ``getFrame*`` after ``forwardKinematics``."""
+    rt, pm, pd = pair.rt, pair.pm, pair.pd
+    names = list(dict.fromkeys(contact_frames(pair))) or [(rt.link_names or [rt.root])[-1]]
+    q, v, a = pair.states(3, 6)
+    for k in range(len(q)):
+        pq, pv, pa = pair.q_to_pin(q[k]), pair.v_to_pin(v[k]), pair.v_to_pin(a[k])
+        pin.forwardKinematics(pm, pd, pq, pv, pa)
+        pin.computeJointJacobians(pm, pd, pq)
+        pin.updateFramePlacements(pm, pd)
+        for name in names:
+            fid = pm.getFrameId(name)
+            for ref, pref in REFS.items():
+                rf = getattr(pin, pref)
+                jac = pin.getFrameJacobian(pm, pd, fid, rf)[SWAP][:, pair.pv]
+                close(rt.frame_jacobian(q[k], name, reference=ref), jac)
+                close(rt.frame_velocity(q[k], v[k], name, reference=ref), pin.getFrameVelocity(pm, pd, fid, rf).vector[SWAP])
+                close(
+                    rt.frame_acceleration(q[k], v[k], a[k], name, reference=ref),
+                    pin.getFrameAcceleration(pm, pd, fid, rf).vector[SWAP],
+                )
+                close(
+                    rt.frame_acceleration(q[k], v[k], a[k], name, reference=ref, classical=True),
+                    pin.getFrameClassicalAcceleration(pm, pd, fid, rf).vector[SWAP],
+                )
+
+
+def pin_constraints(pm, names, kind):
+    ctype = pin.ContactType.CONTACT_6D if kind == "6d" else pin.ContactType.CONTACT_3D
+    cms = []
+    for n in names:
+        f = pm.frames[pm.getFrameId(n)]
+        cms.append(pin.RigidConstraintModel(ctype, pm, f.parentJoint, f.placement, pin.LOCAL))
+    return cms, [cm.createData() for cm in cms]
+
+
+def pin_forces(lam, kind, count):
+    lam = np.asarray(lam).reshape(count, 6 if kind == "6d" else 3)
+    return lam[:, SWAP] if kind == "6d" else lam
+
+
+def test_contact_and_impulse_dynamics_with_the_base(pair):
+    """``contact_dynamics`` as ``constraintDynamics`` (proximal settings: one iteration, mu = 0,
+    i.e. the exact KKT solution) and ``impulse_dynamics`` as ``impulseDynamics``, with the
+    robots standing on their soles (6D) or feet (3D); zero base torque."""
+    rt, pm = pair.rt, pair.pm
+    cases = CONTACTS.get(pair.path.name, [])
+    if not cases:
+        pytest.skip("no contact frames for this robot")
+    settings = pin.ProximalSettings(1e-12, 0.0, 1)
+    q, v, _ = pair.states(4, 7)
+    rng = np.random.default_rng(8)
+    for names, kind in cases:
+        pd = pm.createData()
+        cms, cds = pin_constraints(pm, names, kind)
+        pin.initConstraintDynamics(pm, pd, cms, cds)
+        tau = rng.uniform(-3.0, 3.0, size=(len(q), rt.nv))
+        tau[:, :6] = 0.0
+        qdd_b, f_b = rt.contact_dynamics(q, v, tau, contacts=names, kind=kind)
+        for k in range(len(q)):
+            pq, pv = pair.q_to_pin(q[k]), pair.v_to_pin(v[k])
+            ddq = pin.constraintDynamics(pm, pd, pq, pv, pair.v_to_pin(tau[k]), cms, cds, settings)
+            qdd, f = rt.contact_dynamics(q[k], v[k], tau[k], contacts=names, kind=kind)
+            close(qdd, pair.v_from_pin(ddq))
+            close(f, pin_forces(pd.lambda_c, kind, len(names)))
+            np.testing.assert_array_equal(qdd_b[k], qdd)
+            np.testing.assert_array_equal(f_b[k], f)
+            for e in (0.0, 0.5):
+                pin.impulseDynamics(pm, pd, pq, pv, cms, cds, e, settings)
+                v_plus, imp = rt.impulse_dynamics(q[k], v[k], contacts=names, restitution=e, kind=kind)
+                close(v_plus, pair.v_from_pin(pd.dq_after))
+                close(imp, pin_forces(pd.impulse_c, kind, len(names)))
