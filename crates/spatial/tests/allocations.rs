@@ -321,7 +321,39 @@ fn floating_base_algorithms_do_not_allocate() {
     let mut x = qdd.clone();
     let mut q_next = q.clone();
     let mut dq = qd.clone();
+    // Standing on two 6D contacts; the workspace sized once beforehand.
+    let contacts = ContactSet::from_contacts(
+        &model,
+        vec![
+            Contact::new(&model, "f_ankle_roll", ContactKind::SixD).unwrap(),
+            Contact::new(&model, "r_elbow", ContactKind::SixD).unwrap(),
+        ],
+    );
+    data.reserve_contacts(&contacts);
+    let qdd_contact = contact_dynamics(&model, &mut data, &q, &qd, &tau, &contacts)
+        .unwrap()
+        .0
+        .to_vec();
     let checks: Vec<(&str, usize)> = vec![
+        (
+            "contact_dynamics",
+            count(|| {
+                contact_dynamics(&model, &mut data, &q, &qd, &tau, &contacts).unwrap();
+            }),
+        ),
+        (
+            "impulse_dynamics",
+            count(|| {
+                impulse_dynamics(&model, &mut data, &q, &qd, &contacts, 0.5).unwrap();
+            }),
+        ),
+        (
+            "contact_inverse_dynamics",
+            count(|| {
+                contact_inverse_dynamics(&model, &mut data, &q, &qd, &qdd_contact, &contacts)
+                    .unwrap();
+            }),
+        ),
         (
             "rnea",
             count(|| {

@@ -2,14 +2,15 @@
 //! against a dense KKT solve (nalgebra LU), the constraint identities, energy and power.
 //! Models: HOAP-3 welded at R_FOOT with a 6D contact at L_FOOT (double support), HOAP-3 fixed
 //! at its waist with 3D contacts at the hands, a humanoid-shaped tree, random trees with mixed
-//! 6D and 3D contacts.
+//! 6D and 3D contacts; and floating bases: HOAP-3 with a free-flyer standing on both soles (6D)
+//! or held at the hands (3D), and a floating random tree with mixed contacts.
 mod common;
 use common::rel_err;
 use nalgebra::{DMatrix, DVector, Matrix3};
 use spatial::algorithms::contact_dynamics::log3;
 use spatial::model::reroot::reroot;
 use spatial::model::urdf;
-use spatial::random::{humanoid_tree, random_tree, Rng, TreeOptions};
+use spatial::random::{humanoid_tree, random_base_pose, random_tree, Rng, TreeOptions};
 use spatial::*;
 
 fn hoap3() -> Model {
@@ -52,7 +53,38 @@ fn cases() -> Vec<(Model, ContactSet)> {
         &mixed,
     )
     .unwrap();
-    vec![(right, double), (h, hands), (hum, hum_set), (tree, mixed)]
+    let floating = h.with_floating_base().unwrap();
+    let soles = ContactSet::new(&floating, &["R_FOOT", "L_FOOT"], ContactKind::SixD).unwrap();
+    let held = ContactSet::new(&floating, &["R_HAND", "L_HAND"], ContactKind::ThreeD).unwrap();
+    let floating_tree = tree.with_floating_base().unwrap();
+    let floating_mixed = ContactSet::from_contacts(
+        &floating_tree,
+        vec![
+            Contact::new(&floating_tree, "link13", ContactKind::SixD).unwrap(),
+            Contact::new(&floating_tree, "link4", ContactKind::ThreeD).unwrap(),
+        ],
+    );
+    vec![
+        (right, double),
+        (h, hands),
+        (hum, hum_set),
+        (tree, mixed),
+        (floating.clone(), soles),
+        (floating, held),
+        (floating_tree, floating_mixed),
+    ]
+}
+
+/// A configuration: `nv` values in ±1 on a fixed base (the joints), a random unit-quaternion
+/// base pose then the joints on a floating one.
+fn configuration(m: &Model, rng: &mut Rng) -> Vec<f64> {
+    if m.is_floating() {
+        let mut q = random_base_pose(rng).to_vec();
+        q.extend(rng.vec(m.nv() - 6, 1.0));
+        q
+    } else {
+        rng.vec(m.nv(), 1.0)
+    }
 }
 
 /// The LOCAL contact Jacobian (m × nv) and drift γ from the frame functions.
@@ -115,7 +147,11 @@ fn contact_dynamics_matches_a_dense_kkt_solve() {
         let n = m.nv();
         let mut d = Data::new(&m);
         for _ in 0..5 {
-            let (q, qd, tau) = (rng.vec(n, 1.0), rng.vec(n, 1.0), rng.vec(n, 1.0));
+            let (q, qd, tau) = (
+                configuration(&m, &mut rng),
+                rng.vec(n, 1.0),
+                rng.vec(n, 1.0),
+            );
             let (qdd, lambda) = contact_dynamics(&m, &mut d, &q, &qd, &tau, &set).unwrap();
             let (qdd, lambda) = (qdd.to_vec(), lambda.to_vec());
             assert_eq!(d.contact_forces(), &lambda[..]);
@@ -146,7 +182,11 @@ fn contact_frames_do_not_accelerate_with_zero_gains() {
     for (m, set) in cases() {
         let n = m.nv();
         let mut d = Data::new(&m);
-        let (q, qd, tau) = (rng.vec(n, 1.0), rng.vec(n, 1.0), rng.vec(n, 1.0));
+        let (q, qd, tau) = (
+            configuration(&m, &mut rng),
+            rng.vec(n, 1.0),
+            rng.vec(n, 1.0),
+        );
         let qdd = contact_dynamics(&m, &mut d, &q, &qd, &tau, &set)
             .unwrap()
             .0
@@ -297,7 +337,7 @@ fn power_balance_holds_with_contacts() {
     for (m, set) in cases() {
         let n = m.nv();
         let mut d = Data::new(&m);
-        let q = rng.vec(n, 1.0);
+        let q = configuration(&m, &mut rng);
         // A velocity the contacts allow (a perfectly inelastic impulse on a random one): then the
         // contact forces do no work.
         let v0 = rng.vec(n, 1.0);
@@ -313,9 +353,9 @@ fn power_balance_holds_with_contacts() {
         let contact_power: f64 = jv.iter().zip(&lambda).map(|(a, b)| a * b).sum();
         let tau_power: f64 = tau.iter().zip(&qd).map(|(a, b)| a * b).sum();
         let mut energy = |t: f64| {
-            let qt: Vec<f64> = (0..n)
-                .map(|i| q[i] + t * qd[i] + 0.5 * t * t * qdd[i])
-                .collect();
+            // q(t) = q ⊕ (t q̇ + ½ t² q̈) (a plain sum on a fixed base): q'(0) = q̇.
+            let step: Vec<f64> = (0..n).map(|i| t * qd[i] + 0.5 * t * t * qdd[i]).collect();
+            let qt = m.integrate(&q, &step, 1.0);
             let vt: Vec<f64> = (0..n).map(|i| qd[i] + t * qdd[i]).collect();
             kinetic_energy(&m, &mut d, &qt, &vt) + potential_energy(&m, &mut d, &qt)
         };
@@ -342,7 +382,7 @@ fn impulse_dynamics_matches_kkt_and_never_adds_energy() {
         let n = m.nv();
         let mut d = Data::new(&m);
         for e in [0.0, 0.4, 1.0] {
-            let (q, v_minus) = (rng.vec(n, 1.0), rng.vec(n, 1.0));
+            let (q, v_minus) = (configuration(&m, &mut rng), rng.vec(n, 1.0));
             let (v_plus, imp) = impulse_dynamics(&m, &mut d, &q, &v_minus, &set, e).unwrap();
             let (v_plus, imp) = (v_plus.to_vec(), imp.to_vec());
             let h = mass_matrix(&m, &q);
@@ -393,8 +433,7 @@ fn impulse_dynamics_matches_kkt_and_never_adds_energy() {
     let n = m.nv();
     let mut d = Data::new(&m);
     for bad in [-0.1, 1.5, f64::NAN] {
-        let err =
-            impulse_dynamics(&m, &mut d, &vec![0.0; n], &vec![0.0; n], &set, bad).unwrap_err();
+        let err = impulse_dynamics(&m, &mut d, &m.neutral(), &vec![0.0; n], &set, bad).unwrap_err();
         assert!(matches!(err, DynamicsError::InvalidRestitution { .. }));
     }
     assert_eq!(
@@ -406,7 +445,7 @@ fn impulse_dynamics_matches_kkt_and_never_adds_energy() {
 #[test]
 fn contact_inverse_dynamics_on_a_fixed_base() {
     let mut rng = Rng::new(36);
-    for (m, set) in cases() {
+    for (m, set) in cases().into_iter().filter(|(m, _)| !m.is_floating()) {
         let n = m.nv();
         let mut d = Data::new(&m);
         let (q, qd, tau) = (rng.vec(n, 1.0), rng.vec(n, 1.0), rng.vec(n, 1.0));
