@@ -1,6 +1,6 @@
-//! The timing primitives of `bench`, `reproduce` and the examples (`examples/scaling.rs`
-//! includes this file with `#[path]`; it depends on nothing but `std`): the median of rounds and
-//! the CPU time of the calling thread.
+//! The timing primitives of `bench`, `reproduce` and the examples (`examples/scaling.rs` and
+//! `crates/spatial/examples/{timing,batch_timing}.rs` include this file with `#[path]`; it
+//! depends on nothing but `std`): the median of rounds and the CPU time of the calling thread.
 
 /// The median of `values` (the mean of the two middle ones for an even count; NaN sorts last;
 /// NaN when empty).

@@ -33,10 +33,10 @@ fn cpu_ns() -> Option<u64> {
     Some(total)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[v.len() / 2]
-}
+// The one median of the project's timing code (crates/cli/src/clock.rs, std only).
+#[path = "../../cli/src/clock.rs"]
+mod clock;
+use clock::median;
 
 fn main() {
     let rounds: usize = std::env::args()

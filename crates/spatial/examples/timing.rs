@@ -4,11 +4,15 @@ use spatial::*;
 use std::hint::black_box;
 use std::time::Instant;
 
+// The one median of the project's timing code (crates/cli/src/clock.rs, std only).
+#[path = "../../cli/src/clock.rs"]
+mod clock;
+
 fn median_ns(mut f: impl FnMut()) -> f64 {
     for _ in 0..20_000 {
         f();
     }
-    let mut rounds: Vec<f64> = (0..15)
+    let rounds: Vec<f64> = (0..15)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..20_000 {
@@ -17,8 +21,7 @@ fn median_ns(mut f: impl FnMut()) -> f64 {
             t.elapsed().as_nanos() as f64 / 20_000.0
         })
         .collect();
-    rounds.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    rounds[rounds.len() / 2]
+    clock::median(rounds)
 }
 
 fn main() {
