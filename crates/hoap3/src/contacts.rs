@@ -72,7 +72,10 @@ use clarabel::solver::{
 };
 use nalgebra::{Matrix6, Vector3, Vector6};
 use spatial::algorithms::zmp::support_wrench;
-use spatial::{forward_kinematics, pose_of, rnea, Data, Force, Location, Model, Transform};
+use spatial::{
+    forward_kinematics, frame_kinematics, jacobian, pose_of, rnea, Data, Force, Location, Model,
+    Pose, ReferenceFrame, Transform,
+};
 use std::fmt;
 
 /// Which soles are on the ground.
@@ -387,7 +390,6 @@ pub fn distribute_weighted(
     let b = vec6(&total);
     let (r, o) = (soles.root, 1 - soles.root);
     let gamma = [weights[r], weights[o]];
-    let mut wrenches = [Force::ZERO; 2];
     let loaded = match contacts {
         Contacts::Right => Some(0),
         Contacts::Left => Some(1),
@@ -400,6 +402,31 @@ pub fn distribute_weighted(
             ["R_FOOT", "L_FOOT"][r]
         )));
     }
+    let (wrenches, relaxed) = split(&a, &b, r, loaded, gamma, params)?;
+    Ok(Distribution {
+        wrenches,
+        total,
+        relaxed,
+    })
+}
+
+/// The sole wrenches `[right, left]` (sole frames) of a total wrench `b` given in the frame of
+/// sole `r` (moment about its origin), with `A = X_oᵀ` taking the other sole's wrench to that
+/// frame: all of `b` on sole `r` in single support (`loaded = Some(r)`, checked against the
+/// constraints), the QP of the module overview (weights `gamma = [γ_r, γ_o]`) in double support
+/// (`loaded = None`). Returns the wrenches and the relaxed family.
+fn split(
+    a: &Matrix6<f64>,
+    b: &Vector6<f64>,
+    r: usize,
+    loaded: Option<usize>,
+    gamma: [f64; 2],
+    params: &ContactParams,
+) -> Result<([Force; 2], Option<Constraint>), ContactError> {
+    let (a, b) = (*a, *b);
+    let o = 1 - r;
+    let total = force6(&b);
+    let mut wrenches = [Force::ZERO; 2];
     let mut relaxed = None;
     match loaded {
         Some(s) => {
@@ -441,11 +468,7 @@ pub fn distribute_weighted(
             wrenches[r] = force6(&(b - a * x));
         }
     }
-    Ok(Distribution {
-        wrenches,
-        total,
-        relaxed,
-    })
+    Ok((wrenches, relaxed))
 }
 
 enum QpFailure {
@@ -546,6 +569,62 @@ pub fn contact_torques<'d>(
     f_ext.fill(Force::ZERO);
     f_ext[soles.other_body] = placement.transpose_apply_force(&dist.wrenches[1 - soles.root]);
     Ok(rnea(model, data, q, qd, qdd, Some(f_ext)))
+}
+
+impl Contacts {
+    /// The `contacts` column field: `R_FOOT`, `L_FOOT` or `R_FOOT+L_FOOT`.
+    pub fn field(self) -> &'static str {
+        match self {
+            Contacts::Right => "R_FOOT",
+            Contacts::Left => "L_FOOT",
+            Contacts::Both => "R_FOOT+L_FOOT",
+        }
+    }
+
+    /// The soles named by a `contacts` field (frames separated by `+`, white space ignored, in
+    /// any order): `R_FOOT`, `L_FOOT`, or both. An empty field, another frame name, or a sole
+    /// named twice is an error naming it.
+    pub fn parse(field: &str) -> Result<Contacts, ContactError> {
+        let mut on = [false; 2];
+        let mut any = false;
+        for name in rigidtree_trajectory::contact_frames(field) {
+            any = true;
+            let s = match name {
+                "R_FOOT" => 0,
+                "L_FOOT" => 1,
+                other => {
+                    return Err(ContactError::Model(format!(
+                        "unknown contact frame `{other}` in `{field}`: the soles are R_FOOT and \
+                         L_FOOT"
+                    )))
+                }
+            };
+            if on[s] {
+                return Err(ContactError::Model(format!(
+                    "contact frame `{name}` named twice in `{field}`"
+                )));
+            }
+            on[s] = true;
+        }
+        match (any, on) {
+            (_, [true, true]) => Ok(Contacts::Both),
+            (_, [true, false]) => Ok(Contacts::Right),
+            (_, [false, true]) => Ok(Contacts::Left),
+            _ => Err(ContactError::Model(
+                "empty contacts field: at least one sole (R_FOOT, L_FOOT) must be on the ground"
+                    .into(),
+            )),
+        }
+    }
+
+    /// The soles on the ground, `[right, left]`.
+    pub fn on_ground(self) -> [bool; 2] {
+        match self {
+            Contacts::Right => [true, false],
+            Contacts::Left => [false, true],
+            Contacts::Both => [true, true],
+        }
+    }
 }
 
 impl From<crate::walk::Phase> for Contacts {
@@ -762,4 +841,317 @@ pub fn distribute_trajectory(
         });
     }
     Ok(out)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Floating base
+// ---------------------------------------------------------------------------------------------
+
+/// The two sole frames of a floating-base model (`hoap3-floating`): frame indices, the bodies
+/// they are welded to and their placements on those bodies, `[right, left]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloatingSoles {
+    /// Frame indices of `R_FOOT` and `L_FOOT`.
+    pub frames: [usize; 2],
+    /// The bodies the sole frames are welded to.
+    pub bodies: [usize; 2],
+    /// `X_b`: body → sole frame.
+    pub placements: [Transform; 2],
+}
+
+impl FloatingSoles {
+    /// Finds the soles of `model`, which must have a floating base and frames `R_FOOT` and
+    /// `L_FOOT` on moving bodies.
+    pub fn of(model: &Model) -> Result<FloatingSoles, ContactError> {
+        if !model.is_floating() {
+            return Err(ContactError::Model(format!(
+                "the model (root `{}`) has a fixed base: the floating-base distribution needs \
+                 hoap3-floating",
+                model.root_name()
+            )));
+        }
+        let mut frames = [0; 2];
+        let mut bodies = [0; 2];
+        let mut placements = [Transform::IDENTITY; 2];
+        for (s, name) in ["R_FOOT", "L_FOOT"].into_iter().enumerate() {
+            let f = model
+                .frame_index(name)
+                .ok_or_else(|| ContactError::Model(format!("no frame `{name}`")))?;
+            let frame = &model.frames()[f];
+            bodies[s] = frame
+                .body
+                .ok_or_else(|| ContactError::Model(format!("`{name}` is welded to the base")))?;
+            frames[s] = f;
+            placements[s] = frame.placement;
+        }
+        Ok(FloatingSoles {
+            frames,
+            bodies,
+            placements,
+        })
+    }
+}
+
+/// One row of the floating-base distribution ([`distribute_floating`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloatingDistribution {
+    /// `[right, left]` sole wrenches `[n; f]` acting on the robot, each in its own sole frame
+    /// about its origin (N·m, N); zero for a sole off the ground.
+    pub wrenches: [Force; 2],
+    /// The total ground wrench the motion needs, world coordinates, moment about the world
+    /// origin ([`support_wrench`] of the floating model).
+    pub total: Force,
+    /// The world poses of the sole frames `[right, left]`.
+    pub sole_poses: [Pose; 2],
+    /// The constraint family dropped to solve this row ([`OnInfeasible::Relax`]), if any.
+    pub relaxed: Option<Constraint>,
+    /// `τ = RNEA(q, v, q̇) − Σ_s J_sᵀ w_s` (nv, the model's velocity order): the first six
+    /// entries are the wrench left on the base (zero to rounding), then the joint torques (N·m).
+    pub tau: Vec<f64>,
+}
+
+impl FloatingDistribution {
+    /// The joint torques (`tau[6..]`, model joint order, N·m).
+    pub fn joint_torques(&self) -> &[f64] {
+        &self.tau[6..]
+    }
+
+    /// The normal force `f_z` of sole `s` (0 right, 1 left) (N).
+    pub fn normal_force(&self, s: usize) -> f64 {
+        self.wrenches[s].linear.z
+    }
+
+    /// The centre of pressure of sole `s` in its sole frame, `(−n_y, n_x) / f_z` (m); `None`
+    /// when the sole carries no normal force.
+    pub fn centre_of_pressure(&self, s: usize) -> Option<[f64; 2]> {
+        let w = &self.wrenches[s];
+        (w.linear.z > 0.0).then(|| [-w.angular.y / w.linear.z, w.angular.x / w.linear.z])
+    }
+
+    /// The sum of the sole wrenches in world coordinates about the world origin
+    /// (`Σ_s X_sᵀ w_s`; equals [`FloatingDistribution::total`] to rounding).
+    pub fn world_sum(&self) -> Force {
+        let mut sum = Force::ZERO;
+        for s in 0..2 {
+            sum += self.sole_poses[s]
+                .to_transform()
+                .transpose_apply_force(&self.wrenches[s]);
+        }
+        sum
+    }
+
+    /// The global centre of pressure of the two soles on the plane `z = height` of the world
+    /// (m), `None` without a positive normal force.
+    pub fn centre_of_pressure_world(&self, height: f64) -> Option<nalgebra::Vector3<f64>> {
+        spatial::algorithms::zmp::zmp_of_wrench(
+            &self.world_sum(),
+            &nalgebra::Vector3::new(0.0, 0.0, height),
+            &nalgebra::Vector3::z(),
+        )
+        .ok()
+    }
+}
+
+/// The contact wrenches and joint torques of one row of a **floating-base** model
+/// (`hoap3-floating`: free-flyer at WAIST) for `(q, v, q̇)` (lengths nq, nv, nv; the model's
+/// conventions: `v = [ω; v]` of the base in the base frame), with the soles `contacts` on the
+/// ground.
+///
+/// The base is unactuated, so the base's Newton–Euler equations (the first six rows of
+/// `RNEA(q, v, q̇)`) fix the total ground wrench `W` ([`support_wrench`]: world, about the
+/// world origin). It is split between the soles by the same rule as [`distribute_weighted`]:
+/// all on the loaded sole in single support (checked against the contact constraints), the QP of
+/// the module overview with the sole weights `weights = [γ_right, γ_left]` in double support
+/// (the right sole's wrench eliminated by the balance, so `Σ_s X_sᵀ w_s = W` to rounding). The
+/// joint torques are `τ = RNEA(q, v, q̇, f_ext)` with each sole's wrench applied to its foot
+/// (`f_ext,b = X_bᵀ w_s`), i.e. `τ = RNEA − Σ_s J_sᵀ w_s`; its base entries are zero to
+/// rounding. With the sole of a single support fixed in the world, this is exactly the
+/// re-rooted model `hoap3-right` / `hoap3-left` (tests/floating_contacts.rs: 1e-9).
+///
+/// The motion is not checked against the contacts (a sole on the ground should have zero
+/// velocity and acceleration; [`sole_motion`] measures it). `data` is the model's workspace.
+/// Allocates (the QP and the result).
+#[allow(clippy::too_many_arguments)]
+pub fn distribute_floating(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    qdd: &[f64],
+    contacts: Contacts,
+    weights: [f64; 2],
+    params: &ContactParams,
+) -> Result<FloatingDistribution, ContactError> {
+    if !weights.iter().all(|w| w.is_finite() && *w > 0.0) {
+        return Err(ContactError::InvalidParameter(format!(
+            "sole weights must be finite and > 0 (got {weights:?})"
+        )));
+    }
+    check_params(params)?;
+    let soles = FloatingSoles::of(model)?;
+    model
+        .check_configuration(q)
+        .map_err(|e| ContactError::InvalidParameter(e.to_string()))?;
+    if v.len() != model.nv() || qdd.len() != model.nv() {
+        return Err(ContactError::InvalidParameter(format!(
+            "v and qdd need length nv = {} (got {} and {})",
+            model.nv(),
+            v.len(),
+            qdd.len()
+        )));
+    }
+    let total = support_wrench(model, data, q, v, qdd);
+    forward_kinematics(model, data, q);
+    let sole_poses = soles
+        .frames
+        .map(|f| pose_of(model, data, Location::Frame(f)));
+    let (r, loaded) = match contacts {
+        Contacts::Right => (0, Some(0)),
+        Contacts::Left => (1, Some(1)),
+        Contacts::Both => (0, None),
+    };
+    let o = 1 - r;
+    // The total in the frame of sole r; the other sole's pose in that frame.
+    let b = vec6(&sole_poses[r].to_transform().apply_force(&total));
+    let rel = sole_poses[r].inverse().compose(&sole_poses[o]);
+    let a = transpose_force_matrix(&rel.to_transform());
+    let (wrenches, relaxed) = split(&a, &b, r, loaded, [weights[r], weights[o]], params)?;
+    // One external force per moving body, the floating base first (body coordinates).
+    let mut f_ext = vec![Force::ZERO; model.bodies().len() + 1];
+    for s in 0..2 {
+        f_ext[soles.bodies[s] + 1] += soles.placements[s].transpose_apply_force(&wrenches[s]);
+    }
+    let tau = rnea(model, data, q, v, qdd, Some(&f_ext)).to_vec();
+    Ok(FloatingDistribution {
+        wrenches,
+        total,
+        sole_poses,
+        relaxed,
+        tau,
+    })
+}
+
+/// [`distribute_floating`] for every row (`q[row]`, `v[row]`, `qdd[row]` in the model's
+/// coordinates), with the sole weights [`load_transfer_weights`] of the contact sequence, so
+/// that the load moves smoothly from one foot to the other through each double support. The
+/// first row that fails is reported with its index and time. Allocates per row.
+pub fn distribute_floating_trajectory(
+    model: &Model,
+    time: &[f64],
+    q: &[Vec<f64>],
+    v: &[Vec<f64>],
+    qdd: &[Vec<f64>],
+    contacts: &[Contacts],
+    params: &ContactParams,
+) -> Result<Vec<FloatingDistribution>, RowError> {
+    let at = |row: usize, error: ContactError| RowError {
+        row,
+        time: time.get(row).copied().unwrap_or(f64::NAN),
+        error,
+    };
+    let n = contacts.len();
+    if [time.len(), q.len(), v.len(), qdd.len()] != [n; 4] {
+        return Err(at(
+            0,
+            ContactError::InvalidParameter(format!(
+                "{n} contact states for {} times and {}/{}/{} rows of q/v/qdd",
+                time.len(),
+                q.len(),
+                v.len(),
+                qdd.len()
+            )),
+        ));
+    }
+    let mut data = Data::new(model);
+    let weights = load_transfer_weights(contacts);
+    (0..n)
+        .map(|row| {
+            distribute_floating(
+                model,
+                &mut data,
+                &q[row],
+                &v[row],
+                &qdd[row],
+                contacts[row],
+                weights[row],
+                params,
+            )
+            .map_err(|e| at(row, e))
+        })
+        .collect()
+}
+
+/// The largest spatial velocity and acceleration components of the sole frames on the ground,
+/// `(max |v_s|, max |a_s|)` over the soles of `contacts` (LOCAL frame; m/s, rad/s, m/s², rad/s²):
+/// both are zero when the motion keeps the soles at rest.
+pub fn sole_motion(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    qdd: &[f64],
+    contacts: Contacts,
+) -> Result<(f64, f64), ContactError> {
+    let soles = FloatingSoles::of(model)?;
+    frame_kinematics(model, data, q, v, Some(qdd));
+    let mut out = (0.0f64, 0.0f64);
+    for (s, on) in contacts.on_ground().into_iter().enumerate() {
+        if on {
+            let loc = Location::Frame(soles.frames[s]);
+            let vel = spatial::frame_velocity(model, data, loc, ReferenceFrame::Local);
+            let acc = spatial::frame_acceleration(model, data, loc, ReferenceFrame::Local);
+            out.0 = out.0.max(vel.to_vector().amax());
+            out.1 = out.1.max(acc.to_vector().amax());
+        }
+    }
+    Ok(out)
+}
+
+/// The floating-base state `(q, v, q̇)` of `model` (`hoap3-floating`) for a joint state
+/// `(q_j, q̇_j, q̈_j)` (model joint order, nv − 6 each) with the sole `sole` (0 right, 1 left)
+/// at rest at the world pose `sole_pose`: the base pose that puts the sole there, and the base
+/// velocity and acceleration with `J_s v = 0` and `J_s q̇ + J̇_s v = 0` (LOCAL; the base block
+/// of `J_s` is the invertible 6 × 6 `X_s←base`). This is a re-rooted model's row (the paper's
+/// method, `hoap3-right` / `hoap3-left` on `data/walk.csv`) in floating-base coordinates.
+pub fn floating_state_on_sole(
+    model: &Model,
+    data: &mut Data,
+    joints: [&[f64]; 3],
+    sole: usize,
+    sole_pose: &Pose,
+) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), ContactError> {
+    use spatial::model::configuration::rotation_to_quaternion;
+    let soles = FloatingSoles::of(model)?;
+    let nj = model.nv() - 6;
+    if joints.iter().any(|j| j.len() != nj) {
+        return Err(ContactError::InvalidParameter(format!(
+            "joint rows need {nj} values"
+        )));
+    }
+    let loc = Location::Frame(soles.frames[sole]);
+    let mut q = model.neutral();
+    q[7..].copy_from_slice(joints[0]);
+    forward_kinematics(model, data, &q);
+    let base = sole_pose.compose(&pose_of(model, data, loc).inverse());
+    q[..3].copy_from_slice(base.translation.as_slice());
+    q[3..7].copy_from_slice(&rotation_to_quaternion(&base.rotation));
+    let (mut v, mut a) = (vec![0.0; model.nv()], vec![0.0; model.nv()]);
+    v[6..].copy_from_slice(joints[1]);
+    a[6..].copy_from_slice(joints[2]);
+    forward_kinematics(model, data, &q);
+    let mut j = nalgebra::DMatrix::zeros(6, model.nv());
+    jacobian(model, data, loc, ReferenceFrame::Local, &mut j);
+    let jb = j.columns(0, 6).clone_owned().lu();
+    let jj = j.columns(6, nj).clone_owned();
+    let vb = jb
+        .solve(&(-(&jj * nalgebra::DVector::from_column_slice(&v[6..]))))
+        .ok_or_else(|| ContactError::Model("singular sole Jacobian".into()))?;
+    v[..6].copy_from_slice(vb.as_slice());
+    frame_kinematics(model, data, &q, &v, Some(&a));
+    let drift = spatial::frame_acceleration(model, data, loc, ReferenceFrame::Local).to_vector();
+    let ab = jb
+        .solve(&(-drift))
+        .ok_or_else(|| ContactError::Model("singular sole Jacobian".into()))?;
+    a[..6].copy_from_slice(ab.as_slice());
+    Ok((q, v, a))
 }
