@@ -104,12 +104,14 @@
 //! (`sin`/`cos` from Rust's std, i.e. the platform libm), with fixed iteration orders and
 //! stopping rules: the same binary on the same platform produces the same bytes
 //! (`committed_walk_csv_matches_generator`, `walk_is_deterministic`).
+pub mod floating;
 pub mod footsteps;
 pub mod gait;
 pub mod leg_ik;
 pub mod preview;
 pub mod swing;
 
+pub use floating::{feet_motion, floating_walk, generate_committed_floating_csv, FloatingWalk};
 pub use footsteps::{FootstepPlan, Phase, Side, Swing, SOLE_HALF_EXTENTS};
 pub use gait::{
     generate_committed_csv, walk, GaitParams, WalkDiagnostics, WalkError, WalkResult,
