@@ -102,6 +102,47 @@ fn generate_walk_and_dance_match_the_generators() {
 }
 
 #[test]
+fn generate_walk_floating_base_matches_the_committed_file() {
+    let dir = temp_dir("generate-floating");
+    let out_path = dir.join("walk_floating.csv");
+    let out = run(&["generate", "walk", "--floating-base", "-o", s(&out_path)]);
+    assert_ok(&out);
+    assert_eq!(
+        fs::read(&out_path).unwrap(),
+        fs::read(repo().join("data/walk_floating.csv")).unwrap(),
+        "generate walk --floating-base = data/walk_floating.csv"
+    );
+    // Another gait and stride: the library's floating walk.
+    let short = dir.join("short.csv");
+    assert_ok(&run(&[
+        "generate",
+        "walk",
+        "--floating-base",
+        "--steps",
+        "1",
+        "--stride",
+        "3",
+        "-o",
+        s(&short),
+    ]));
+    let params = hoap3::walk::GaitParams {
+        steps: 1,
+        csv_stride: 3,
+        ..Default::default()
+    };
+    let result = hoap3::walk::walk(&params).unwrap();
+    let model = hoap3::models::hoap3_floating().unwrap();
+    let expected = hoap3::walk::floating_walk(&result, 3)
+        .unwrap()
+        .to_csv_bytes(&model);
+    assert_eq!(fs::read(&short).unwrap(), expected);
+    let text = String::from_utf8(expected).unwrap();
+    assert!(text.starts_with("time,contacts,q:root_joint:x,"));
+    assert!(text.contains(",R_FOOT,") && text.contains(",L_FOOT,"));
+    let _ = fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn plot_writes_svg_and_png_figures() {
     let dir = temp_dir("plot");
     let walk = repo().join("data/walk.csv");

@@ -101,6 +101,11 @@ pub struct WalkArgs {
     /// Also write the ZMP diagnostics (reference, cart-table, multibody ZMP; CoM) to this CSV.
     #[arg(long, value_name = "FILE")]
     pub zmp: Option<PathBuf>,
+    /// Write the walk for `hoap3-floating`: the WAIST pose, velocity and acceleration (exact, from
+    /// the generator's kinematics), the joints, and a `contacts` column (R_FOOT, L_FOOT,
+    /// R_FOOT+L_FOOT), as data/walk_floating.csv.
+    #[arg(long)]
+    pub floating_base: bool,
 }
 
 fn dance_defaults() -> DanceParams {
@@ -258,6 +263,26 @@ pub fn generate_dance(params: &DanceParams) -> Result<DanceResult, CliError> {
     hoap3::dance::dance(params).map_err(|e| CliError::new(format!("dance: {e}")))
 }
 
+/// Writes the walk in `hoap3-floating` coordinates (every `stride`-th sample), atomically.
+pub fn write_floating_walk(
+    path: &Path,
+    result: &WalkResult,
+    stride: usize,
+) -> Result<usize, CliError> {
+    let walk = hoap3::walk::floating_walk(result, stride)
+        .map_err(|e| CliError::new(format!("walk: --floating-base: {e}")))?;
+    let model = hoap3::models::hoap3_floating()
+        .map_err(|e| CliError::new(format!("walk: --floating-base: {e}")))?;
+    crate::signal::check()?;
+    let mut out = Output::create(path)?;
+    let name = out.name();
+    walk.to_csv(&model, &mut out)
+        .and_then(|()| out.flush())
+        .map_err(|e| io_error(&name, "write error", e))?;
+    out.commit()?;
+    Ok(walk.len())
+}
+
 /// Writes a trajectory in the project's CSV format, atomically.
 pub fn write_joint_trajectory(path: &Path, trajectory: &JointTrajectory) -> Result<(), CliError> {
     crate::signal::check()?;
@@ -334,6 +359,23 @@ pub fn run(args: &GenerateArgs, global: &Global) -> CliResult {
             let params = w.params()?;
             let result = generate_walk(&params)?;
             crate::signal::check()?;
+            if w.floating_base {
+                let rows = write_floating_walk(&w.output, &result, w.stride)?;
+                if let Some(zmp) = &w.zmp {
+                    write_trajectory(zmp, &zmp_trajectory(&result, w.stride))?;
+                }
+                if !global.quiet {
+                    crate::stdio::eprint_line(&format!(
+                        "walk: {} samples over {:.3} s; wrote {} rows (every {}) for \
+                         hoap3-floating (base pose, velocity, acceleration; 23 joints; contacts)",
+                        result.trajectory.len(),
+                        result.trajectory.time.last().copied().unwrap_or(0.0),
+                        rows,
+                        w.stride,
+                    ));
+                }
+                return Ok(0);
+            }
             let traj = result.trajectory.decimate(w.stride);
             write_joint_trajectory(&w.output, &traj)?;
             if let Some(zmp) = &w.zmp {
