@@ -6,6 +6,10 @@ use crate::convert::{self, shape_str, States};
 use crate::errors::dynamics_error;
 use crate::model::PyModel;
 use crate::par::for_each_sample;
+use hoap3::contacts::{
+    distribute_floating, load_transfer_weights, ContactError, ContactParams, Contacts,
+    FloatingDistribution, FloatingSoles, OnInfeasible,
+};
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
@@ -412,17 +416,51 @@ impl PyModel {
 
     /// Inverse dynamics with contacts: the torques and contact forces that produce the motion
     /// ``(q, qd, qdd)`` with the listed contacts held. With a floating base its six coordinates
-    /// get no torque and the forces are those of minimum Euclidean norm that give the base its
-    /// wrench; on a fixed base every coordinate is actuated, the motion does not determine the
-    /// forces, and the minimum-norm answer is zero forces and ``tau = rnea(q, qd, qdd)``.
+    /// get no torque and, by default (``distribution=None``), the forces are those of minimum
+    /// Euclidean norm that give the base its wrench; on a fixed base every coordinate is
+    /// actuated, the motion does not determine the forces, and the minimum-norm answer is zero
+    /// forces and ``tau = rnea(q, qd, qdd)``.
+    ///
+    /// ``distribution="qp"`` (``hoap3-floating``: the soles ``R_FOOT`` and ``L_FOOT``) splits the
+    /// ground wrench as a balance controller would (``hoap3::contacts``, docs/CONTACTS.md): all
+    /// on the sole in single support; in double support the quadratic program minimising
+    /// ``Σ γ_s w_sᵀ diag(1/ℓ², 1/ℓ², 1/ℓ², 1, 1, 1) w_s`` (ℓ = 0.02 m) under the base's
+    /// Newton–Euler equations, ``f_z ≥ 0``, a friction pyramid inscribed in the cone of
+    /// coefficient ``friction`` and the centre of pressure inside each sole. A batch is taken as
+    /// a trajectory in time order: the sole weights ``γ`` move the load smoothly from one foot
+    /// to the other through each double support. The motion itself is not checked.
+    ///
+    /// Args:
+    ///     q: ``(nq,)`` or ``(N, nq)``; qd, qdd: ``(nv,)`` or ``(N, nv)``.
+    ///     contacts: link or frame names (a str or a list). With ``"qp"`` also a field
+    ///         ``"R_FOOT+L_FOOT"``, or for a batch one entry per state, a list of N lists (or
+    ///         fields): ``[["R_FOOT"], ["R_FOOT", "L_FOOT"], …]``.
+    ///     kind: ``"6d"`` (default) or ``"3d"``, or one per contact (``"qp"``: 6d only).
+    ///     distribution: ``None`` (minimum norm) or ``"qp"``.
+    ///     friction: ``"qp"`` only: the friction coefficient μ ≥ 0 (default 0.7).
+    ///     soles: ``"qp"`` only: the sole rectangle ``(length, width)`` in m, centred on the
+    ///         sole frame (default ``(0.091, 0.071)``, HOAP-3's).
+    ///     on_infeasible: ``"qp"`` only: ``"error"`` (default) raises for a state with no
+    ///         admissible wrenches; ``"relax"`` drops the violated constraint family and names
+    ///         it in ``relaxed``.
     ///
     /// Returns:
-    ///     ``(tau, forces)``, shaped as ``contact_dynamics``'s ``(qdd, forces)``.
+    ///     ``(tau, forces)``, shaped as ``contact_dynamics``'s ``(qdd, forces)``. With ``"qp"``:
+    ///     ``(tau, wrenches, cop, relaxed)``: ``tau`` ``(nv,)`` / ``(N, nv)`` (base entries zero to
+    ///     rounding); ``wrenches`` ``(2, 6)`` / ``(N, 2, 6)``, the right then the left sole's
+    ///     ``[n; f]`` on the robot in its sole frame about its centre (zero off the ground; the
+    ///     normal force is ``wrenches[..., 5]``); ``cop`` ``(2, 2)`` / ``(N, 2, 2)``, each sole's
+    ///     centre of pressure ``(x, y)`` in its frame (NaN without normal force); ``relaxed``:
+    ///     ``None`` or ``"unilateral"``, ``"friction"``, ``"cop"`` (a list of N for a batch).
     ///
     /// Raises:
     ///     DynamicsError: the motion moves a contact (``|J qdd + J̇ qd|`` above 1e-8), or the
-    ///         contacts cannot hold the floating base; the message states the residual.
-    #[pyo3(signature = (q, qd, qdd, contacts, kind=None), text_signature = "(self, q, qd, qdd, contacts, kind=\"6d\")")]
+    ///         contacts cannot hold the floating base; the message states the residual. With
+    ///         ``"qp"``: no admissible contact wrenches (the message names the constraint, and
+    ///         the sample of a batch).
+    ///     ValueError: unknown contact names, bad shapes or values.
+    #[pyo3(signature = (q, qd, qdd, contacts, kind=None, distribution=None, friction=0.7, soles=None, on_infeasible=None), text_signature = "(self, q, qd, qdd, contacts, kind=\"6d\", distribution=None, friction=0.7, soles=None, on_infeasible=\"error\")")]
+    #[allow(clippy::too_many_arguments)]
     fn contact_inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -431,8 +469,35 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
         contacts: &Bound<'py, PyAny>,
         kind: Option<&Bound<'py, PyAny>>,
+        distribution: Option<&Bound<'py, PyAny>>,
+        friction: f64,
+        soles: Option<&Bound<'py, PyAny>>,
+        on_infeasible: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let model: &SpModel = &self.model;
+        match distribution.filter(|d| !d.is_none()) {
+            None => {}
+            Some(d) => match convert::str_arg(d, "distribution")?.as_str() {
+                "qp" => {
+                    return qp_inverse(
+                        py,
+                        model,
+                        [q, qd, qdd],
+                        contacts,
+                        kind,
+                        friction,
+                        soles,
+                        on_infeasible,
+                    )
+                }
+                "min_norm" => {}
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "distribution: expected None, \"min_norm\" or \"qp\", got {other:?}"
+                    )))
+                }
+            },
+        }
         let set = contact_set(model, contacts, kind, 0.0)?;
         let (sq, sv) = state_args(model, q, &[("qd", qd), ("qdd", qdd)])?;
         let (nq, nv, m) = (model.nq(), model.nv(), set.dim());
@@ -453,4 +518,190 @@ impl PyModel {
         })?;
         split_out(py, sq.batch, nv, &set, out)
     }
+}
+
+/// The soles on the ground of a `contacts` argument of the QP distribution: one entry (a str
+/// field or a list of names) for every state, or a list of lists with one per state.
+fn qp_contacts(contacts: &Bound<'_, PyAny>, batch: Option<usize>) -> PyResult<Vec<Contacts>> {
+    let parse = |field: &str| {
+        Contacts::parse(field).map_err(|e| match e {
+            ContactError::Model(m) => PyValueError::new_err(format!("contacts: {m}")),
+            other => PyValueError::new_err(format!("contacts: {other}")),
+        })
+    };
+    let n = batch.unwrap_or(1);
+    if let Ok(s) = contacts.extract::<String>() {
+        return Ok(vec![parse(&s)?; n]);
+    }
+    if let Ok(names) = contacts.extract::<Vec<String>>() {
+        if names.is_empty() {
+            return Err(PyValueError::new_err("contacts: the list is empty"));
+        }
+        return Ok(vec![parse(&names.join("+"))?; n]);
+    }
+    let per_row: Vec<Bound<'_, PyAny>> = contacts.extract().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(
+            "contacts: expected a str, a list of frame names, or one list per state",
+        )
+    })?;
+    if batch.is_none() || per_row.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "contacts: {} per-state entries for {} state{}",
+            per_row.len(),
+            n,
+            if n == 1 { "" } else { "s" }
+        )));
+    }
+    per_row
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let field = if let Ok(s) = c.extract::<String>() {
+                s
+            } else {
+                c.extract::<Vec<String>>()
+                    .map_err(|_| {
+                        pyo3::exceptions::PyTypeError::new_err(format!(
+                            "contacts[{i}]: expected a str or a list of frame names"
+                        ))
+                    })?
+                    .join("+")
+            };
+            parse(&field).map_err(|e| PyValueError::new_err(format!("contacts[{i}]: {e}")))
+        })
+        .collect()
+}
+
+/// `contact_inverse_dynamics(…, distribution="qp")`.
+#[allow(clippy::too_many_arguments)]
+fn qp_inverse<'py>(
+    py: Python<'py>,
+    model: &SpModel,
+    [q, qd, qdd]: [&Bound<'py, PyAny>; 3],
+    contacts: &Bound<'py, PyAny>,
+    kind: Option<&Bound<'py, PyAny>>,
+    friction: f64,
+    soles: Option<&Bound<'py, PyAny>>,
+    on_infeasible: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    use rayon::prelude::*;
+    if let Some(k) = kind.filter(|k| !k.is_none()) {
+        let ok = k
+            .extract::<String>()
+            .map(|s| s == "6d" || s == "6D")
+            .unwrap_or(false);
+        if !ok {
+            return Err(PyValueError::new_err(
+                "kind: the \"qp\" distribution takes 6D sole contacts only (kind=\"6d\")",
+            ));
+        }
+    }
+    FloatingSoles::of(model).map_err(|e| {
+        PyValueError::new_err(format!(
+            "distribution=\"qp\": {}",
+            match e {
+                ContactError::Model(m) => m,
+                other => other.to_string(),
+            }
+        ))
+    })?;
+    let mut params = ContactParams {
+        friction,
+        ..ContactParams::default()
+    };
+    if !(friction.is_finite() && friction >= 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "friction: must be finite and >= 0, got {friction}"
+        )));
+    }
+    if let Some(s) = soles.filter(|s| !s.is_none()) {
+        let v: Vec<f64> = s.extract().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err("soles: expected (length, width) in m")
+        })?;
+        if v.len() != 2 || !v.iter().all(|x| x.is_finite() && *x > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "soles: expected (length, width), two finite sizes > 0 in m, got {v:?}"
+            )));
+        }
+        params.sole_half_extents = [v[0] / 2.0, v[1] / 2.0];
+    }
+    params.on_infeasible = match on_infeasible.filter(|o| !o.is_none()) {
+        None => OnInfeasible::Error,
+        Some(o) => match convert::str_arg(o, "on_infeasible")?.as_str() {
+            "error" => OnInfeasible::Error,
+            "relax" => OnInfeasible::Relax,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "on_infeasible: expected \"error\" or \"relax\", got {other:?}"
+                )))
+            }
+        },
+    };
+    let (sq, sv) = state_args(model, q, &[("qd", qd), ("qdd", qdd)])?;
+    let list = qp_contacts(contacts, sq.batch)?;
+    let weights = load_transfer_weights(&list);
+    let (nq, nv) = (model.nq(), model.nv());
+    let (qs, vs, as_) = (sq.slice(0), sv.slice(0), sv.slice(1));
+    let n = list.len();
+    let results: Vec<Result<FloatingDistribution, ContactError>> = py.detach(|| {
+        (0..n)
+            .into_par_iter()
+            .map_init(
+                || Data::new(model),
+                |d, i| {
+                    distribute_floating(
+                        model,
+                        d,
+                        &qs[i * nq..(i + 1) * nq],
+                        &vs[i * nv..(i + 1) * nv],
+                        &as_[i * nv..(i + 1) * nv],
+                        list[i],
+                        weights[i],
+                        &params,
+                    )
+                },
+            )
+            .collect()
+    });
+    let mut tau = Vec::with_capacity(n * nv);
+    let mut wrenches = Vec::with_capacity(n * 12);
+    let mut cop = Vec::with_capacity(n * 4);
+    let mut relaxed: Vec<Option<&'static str>> = Vec::with_capacity(n);
+    for (i, r) in results.into_iter().enumerate() {
+        let d = r.map_err(|e| {
+            let message = match sq.batch {
+                Some(_) => format!("sample {i}: {e}"),
+                None => e.to_string(),
+            };
+            match e {
+                ContactError::Infeasible { .. } | ContactError::Solver(_) => {
+                    crate::errors::no_zmp_error(py, message, sq.batch.map(|_| i))
+                }
+                _ => PyValueError::new_err(message),
+            }
+        })?;
+        tau.extend_from_slice(&d.tau);
+        for s in 0..2 {
+            wrenches.extend_from_slice(d.wrenches[s].to_vector().as_slice());
+            match d.centre_of_pressure(s) {
+                Some(c) => cop.extend_from_slice(&c),
+                None => cop.extend_from_slice(&[f64::NAN, f64::NAN]),
+            }
+        }
+        relaxed.push(d.relaxed.map(|c| c.name()));
+    }
+    if let Some(k) = crate::errors::first_non_finite(&tau) {
+        return Err(PyValueError::new_err(format!(
+            "the result is not finite at sample {} (the inputs are too large)",
+            k / nv.max(1)
+        )));
+    }
+    let tau = convert::rows_out(py, sq.batch, nv, tau)?;
+    let wrenches = convert::matrices_out(py, sq.batch, 2, 6, wrenches)?;
+    let cop = convert::matrices_out(py, sq.batch, 2, 2, cop)?;
+    let relaxed: Bound<'py, PyAny> = match sq.batch {
+        None => relaxed[0].into_pyobject(py)?.into_any(),
+        Some(_) => relaxed.into_pyobject(py)?.into_any(),
+    };
+    PyTuple::new(py, [tau, wrenches, cop, relaxed])
 }

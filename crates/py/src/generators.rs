@@ -66,7 +66,8 @@ fn put_trajectory(py: Python<'_>, out: &Bound<'_, PyDict>, t: JointTrajectory) -
     Ok(())
 }
 
-const WALK_PARAMS: [&str; 15] = [
+const WALK_PARAMS: [&str; 16] = [
+    "floating_base",
     "steps",
     "step_length",
     "step_width",
@@ -120,9 +121,11 @@ pub fn walk_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 pub fn walk_py<'py>(py: Python<'py>, params: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
     const W: &str = "walk";
     let mut p = GaitParams::default();
+    let mut floating_base = false;
     for (k, v) in params.iter() {
         let name: String = k.extract()?;
         match name.as_str() {
+            "floating_base" => floating_base = param(W, &name, &v)?,
             "steps" => p.steps = param(W, &name, &v)?,
             "step_length" => p.step_length = param(W, &name, &v)?,
             "step_width" => p.step_width = param(W, &name, &v)?,
@@ -172,6 +175,25 @@ pub fn walk_py<'py>(py: Python<'py>, params: &Bound<'py, PyDict>) -> PyResult<Bo
     let feet = Array3::from_shape_vec((d.feet.len(), 2, 3), feet)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     out.set_item("feet", feet.into_pyarray(py))?;
+    if floating_base {
+        // Every sample in hoap3-floating coordinates, with the exact rates.
+        let model = hoap3::models::hoap3_floating()
+            .map_err(|e| PyValueError::new_err(format!("walk: {e}")))?;
+        let fw = py
+            .detach(|| walk::floating_walk(&result, 1))
+            .map_err(|e| PyValueError::new_err(format!("walk: floating_base: {e}")))?;
+        out.set_item("time", PyArray1::from_vec(py, fw.time.clone()))?;
+        out.set_item("q", rows2(&fw.q, model.nq())?.into_pyarray(py))?;
+        out.set_item("qd", rows2(&fw.v, model.nv())?.into_pyarray(py))?;
+        out.set_item("qdd", rows2(&fw.qdd, model.nv())?.into_pyarray(py))?;
+        out.set_item("joint_names", hoap3::models::joint_order(&model))?;
+        out.set_item("configuration_names", model.configuration_names())?;
+        out.set_item("velocity_names", model.velocity_names())?;
+        let contacts: Vec<&str> = fw.contacts.iter().map(|c| c.field()).collect();
+        out.set_item("contacts", contacts)?;
+        out.set_item("root", py.None())?;
+        return Ok(out);
+    }
     put_trajectory(py, &out, result.trajectory)?;
     Ok(out)
 }

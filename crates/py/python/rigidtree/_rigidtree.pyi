@@ -214,6 +214,7 @@ class Model:
         kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
         damping: float = 0.0,
     ) -> tuple[_Array, _Array]: ...
+    @overload
     def contact_inverse_dynamics(
         self,
         q: _ArrayLike,
@@ -221,7 +222,35 @@ class Model:
         qdd: _ArrayLike,
         contacts: str | Sequence[str],
         kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
+        distribution: Optional[Literal["min_norm"]] = None,
     ) -> tuple[_Array, _Array]: ...
+    @overload
+    def contact_inverse_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        contacts: str | Sequence[str] | Sequence[str | Sequence[str]],
+        kind: Optional[Literal["6d"]] = "6d",
+        *,
+        distribution: Literal["qp"],
+        friction: float = 0.7,
+        soles: Optional[tuple[float, float] | Sequence[float]] = None,
+        on_infeasible: Optional[Literal["error", "relax"]] = "error",
+    ) -> tuple[_Array, _Array, _Array, Optional[str] | list[Optional[str]]]: ...
+    @overload
+    def contact_inverse_dynamics(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        contacts: str | Sequence[str] | Sequence[str | Sequence[str]],
+        kind: Optional[Literal["6d"]],
+        distribution: Literal["qp"],
+        friction: float = 0.7,
+        soles: Optional[tuple[float, float] | Sequence[float]] = None,
+        on_infeasible: Optional[Literal["error", "relax"]] = "error",
+    ) -> tuple[_Array, _Array, _Array, Optional[str] | list[Optional[str]]]: ...
     # centroidal dynamics (crates/py/src/centroidal.rs)
     def centroidal_momentum(self, q: _ArrayLike, qd: _ArrayLike) -> _Array: ...
     def centroidal_momentum_rate(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _Array: ...

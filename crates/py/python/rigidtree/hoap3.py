@@ -53,10 +53,25 @@ class Motion:
             (rad, rad/s, rad/s²).
         root: per sample, the link or frame the tree is fixed at (the walk's support sole,
             ``"R_FOOT"`` or ``"L_FOOT"``), or ``None``.
+        contacts: for ``walk(floating_base=True)``, per sample the soles on the ground
+            (``"R_FOOT"``, ``"L_FOOT"`` or ``"R_FOOT+L_FOOT"``); else ``None``. Then ``q`` has
+            the ``nq = 30`` coordinates of ``"hoap3-floating"`` (``configuration_names``) and
+            ``qd``, ``qdd`` its ``nv = 29`` (``velocity_names``).
         diagnostics: generator-specific arrays and numbers (see :func:`walk`, :func:`dance`).
     """
 
-    __slots__ = ("joint_names", "time", "q", "qd", "qdd", "root", "diagnostics")
+    __slots__ = (
+        "joint_names",
+        "time",
+        "q",
+        "qd",
+        "qdd",
+        "root",
+        "contacts",
+        "configuration_names",
+        "velocity_names",
+        "diagnostics",
+    )
 
     def __init__(self, raw: dict[str, _Any]) -> None:
         raw = dict(raw)
@@ -66,6 +81,9 @@ class Motion:
         self.qd: _np.ndarray = raw.pop("qd")
         self.qdd: _np.ndarray = raw.pop("qdd")
         self.root: _Optional[list[str]] = raw.pop("root")
+        self.contacts: _Optional[list[str]] = raw.pop("contacts", None)
+        self.configuration_names: list[str] = list(raw.pop("configuration_names", self.joint_names))
+        self.velocity_names: list[str] = list(raw.pop("velocity_names", self.joint_names))
         self.diagnostics: dict[str, _Any] = raw
 
     def __len__(self) -> int:
@@ -83,6 +101,15 @@ class Motion:
         if stride < 1:
             raise ValueError(f"stride: must be at least 1, got {stride}")
         s = slice(None, None, stride)
+        if self.contacts is not None:
+            # Floating base: q and its rates have different coordinate names.
+            columns = (
+                [f"q:{n}" for n in self.configuration_names]
+                + [f"qd:{n}" for n in self.velocity_names]
+                + [f"qdd:{n}" for n in self.velocity_names]
+            )
+            data = _np.hstack([self.q[s], self.qd[s], self.qdd[s]])
+            return Trajectory(columns, data, time=self.time[s])
         return Trajectory.from_quantities(
             self.joint_names,
             time=self.time[s],
@@ -109,6 +136,12 @@ def walk(**params: _Any) -> Motion:
     ``step_width``, ``com_height``, ``preview_time``, ``preview_r``, ``dt``, ``single_support``,
     ``double_support``, ``initial_stand``, ``final_stand``, ``swing_height``, ``first_swing``
     (``"left"`` or ``"right"``), ``arm_posture`` (4 angles, right arm), ``min_knee``.
+
+    ``floating_base=True`` gives the same gait for ``Model.builtin("hoap3-floating")``: ``q``
+    ``(N, 30)`` holds the WAIST pose in the world and the 23 joints, ``qd``, ``qdd`` ``(N, 29)``
+    the base's ``[ω; v]`` (WAIST frame) and the joint rates, all exact from the generator's own
+    kinematics (the soles on the ground do not move), and ``contacts`` the soles on the ground
+    per sample (as ``rigidtree generate walk --floating-base``, ``data/walk_floating.csv``).
 
     Diagnostics (world frame: x forward, y left, z up, ground z = 0), each ``(N, 3)`` unless
     said: ``zmp`` (multibody ZMP from the trajectory's q, q̇, q̈), ``zmp_reference``,
