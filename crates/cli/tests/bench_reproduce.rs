@@ -109,11 +109,31 @@ fn reproduce_writes_the_paper_outputs() {
         "fig10_walk_step_leg_torques.svg",
         "walk_zmp.svg",
         "walk_ground_reaction_forces.svg",
+        "walk_centres_of_pressure.svg",
+        "walk_double_support_leg_torques.svg",
         "summary.json",
         "report.md",
     ] {
         assert!(out_dir.join(f).exists(), "{f}");
     }
+    // Beyond the paper: the largest torque gap between the paper's method and the contact model
+    // (4.07 N·m, left knee at t = 1.900 s: docs/CONTACTS.md), and a peak-torque row per joint.
+    let report = fs::read_to_string(out_dir.join("report.md")).unwrap();
+    let gap: f64 = report
+        .split("Largest gap between the two methods: **")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|g| g.parse().ok())
+        .expect("the gap in report.md");
+    assert!((gap - 4.07).abs() < 0.01, "{gap}");
+    assert!(
+        report.contains("(L_LFE_L_KN_joint, t = 1.900 s)"),
+        "{report}"
+    );
+    assert!(
+        report.contains("| `R_LFE_R_KN_joint` | 2.836 | 2.940 | 4.454 |"),
+        "{report}"
+    );
     let v: serde_json::Value =
         serde_json::from_slice(&fs::read(out_dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v["pass"], true);

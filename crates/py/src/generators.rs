@@ -67,7 +67,6 @@ fn put_trajectory(py: Python<'_>, out: &Bound<'_, PyDict>, t: JointTrajectory) -
 }
 
 const WALK_PARAMS: [&str; 16] = [
-    "floating_base",
     "steps",
     "step_length",
     "step_width",
@@ -83,6 +82,7 @@ const WALK_PARAMS: [&str; 16] = [
     "first_swing",
     "arm_posture",
     "min_knee",
+    "floating_base",
 ];
 
 /// The default walk parameters as a dict.

@@ -415,6 +415,253 @@ fn ground_reaction_figure(
     Ok(gap)
 }
 
+/// The numbers of the "beyond the paper" comparison for `report.md`.
+struct Beyond {
+    /// Per joint (floating model order): name, peak |τ| in single support, in double support
+    /// (contact model), and in double support by the paper's method (N·m).
+    peaks: Vec<(String, f64, f64, f64)>,
+    /// Largest |τ_contact − τ_paper| over the walk: (N·m, joint, time).
+    gap: (f64, String, f64),
+    /// The double support of the torque figure (s).
+    window: (f64, f64),
+    /// Largest |global CoP − multibody ZMP| (m).
+    zmp: f64,
+}
+
+/// Beyond the paper: the walk in floating-base coordinates (`hoap3::walk::floating_walk`, exact
+/// rates) with the contact model (`hoap3::contacts::distribute_floating_trajectory`: the QP split
+/// in double support), against the paper's method (the RNEA of the model welded at the `root`
+/// sole, `hoap3-right` / `hoap3-left`, on the rows of `walk.csv`). Figures: the centres of
+/// pressure (top view of the footprints with the CoP paths and the ZMP; and within each sole),
+/// and the leg torques through one double support by both methods.
+fn beyond_the_paper(
+    walk: &WalkRun,
+    dir: &Path,
+    png: bool,
+    files: &mut Vec<String>,
+) -> Result<Beyond, CliError> {
+    use hoap3::contacts::distribute_floating_trajectory;
+    use hoap3::walk::{floating_walk, SOLE_HALF_EXTENTS};
+    let stride = walk.params.csv_stride;
+    let result = &walk.result;
+    let fail = |e: String| CliError::new(format!("walk contact model: {e}"));
+    let fw = floating_walk(result, stride).map_err(|e| fail(e.to_string()))?;
+    let fl = load("hoap3-floating")?;
+    let dist = distribute_floating_trajectory(
+        &fl,
+        &fw.time,
+        &fw.q,
+        &fw.v,
+        &fw.qdd,
+        &fw.contacts,
+        &hoap3::contacts::ContactParams::default(),
+    )
+    .map_err(|e| fail(e.to_string()))?;
+    // The paper's method on the same rows.
+    let rows = result.trajectory.decimate(stride);
+    let fixed = [load("hoap3-right")?, load("hoap3-left")?];
+    let mut data = [spatial::Data::new(&fixed[0]), spatial::Data::new(&fixed[1])];
+    let names: Vec<String> = fl.joint_names().map(String::from).collect();
+    let cols: [Vec<usize>; 2] = [0, 1].map(|s| {
+        fixed[s]
+            .joint_names()
+            .map(|n| rows.joint_index(n).unwrap_or(0))
+            .collect()
+    });
+    // paper[r][i]: torque of floating joint i by the paper's method.
+    let mut paper = Vec::with_capacity(rows.len());
+    for r in 0..rows.len() {
+        let s = match rows.root.as_ref().map(|x| x[r].as_str()) {
+            Some("L_FOOT") => 1,
+            _ => 0,
+        };
+        let pick = |v: &Vec<f64>| cols[s].iter().map(|&c| v[c]).collect::<Vec<f64>>();
+        let tau = spatial::rnea(
+            &fixed[s],
+            &mut data[s],
+            &pick(&rows.q[r]),
+            &pick(&rows.qd[r]),
+            &pick(&rows.qdd[r]),
+            None,
+        );
+        let by_name: Vec<f64> = names
+            .iter()
+            .map(|n| fixed[s].joint_index(n).map_or(0.0, |j| tau[j]))
+            .collect();
+        paper.push(by_name);
+    }
+    // Peaks and the largest gap.
+    let both = |r: usize| fw.contacts[r] == hoap3::contacts::Contacts::Both;
+    let mut peaks: Vec<(String, f64, f64, f64)> =
+        names.iter().map(|n| (n.clone(), 0.0, 0.0, 0.0)).collect();
+    let mut gap = (0.0f64, String::new(), 0.0);
+    for (r, d) in dist.iter().enumerate() {
+        for (i, &t) in d.joint_torques().iter().enumerate() {
+            let p = &mut peaks[i];
+            if both(r) {
+                p.2 = p.2.max(t.abs());
+                p.3 = p.3.max(paper[r][i].abs());
+            } else {
+                p.1 = p.1.max(t.abs());
+            }
+            let g = (t - paper[r][i]).abs();
+            if g > gap.0 {
+                gap = (g, names[i].clone(), fw.time[r]);
+            }
+        }
+    }
+    let mut zmp = 0.0f64;
+    for (r, d) in dist.iter().enumerate() {
+        if let Some(c) = d.centre_of_pressure_world(0.0) {
+            zmp = zmp.max((c - result.diagnostics.multibody_zmp[r * stride]).norm());
+        }
+    }
+
+    // Figure: centres of pressure.
+    let [a, b] = SOLE_HALF_EXTENTS;
+    let outline = |centres: &[nalgebra::Vector3<f64>]| -> (Vec<f64>, Vec<f64>) {
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for c in centres {
+            for (dx, dy) in [(-a, b), (a, b), (a, -b), (-a, -b), (-a, b)] {
+                x.push(c.x + dx);
+                y.push(c.y + dy);
+            }
+        }
+        (x, y)
+    };
+    let plan = &result.plan;
+    let mut holds: [Vec<nalgebra::Vector3<f64>>; 2] =
+        [vec![plan.initial[0]], vec![plan.initial[1]]];
+    for sw in &plan.swings {
+        holds[sw.foot.index()].push(sw.to);
+    }
+    let threshold = 0.05 * fl.total_mass() * 9.81; // CoPs of soles carrying > 5 % of the weight
+    let mut world = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+    let mut local = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+    for d in &dist {
+        for s in 0..2 {
+            if d.normal_force(s) > threshold {
+                if let Some([cx, cy]) = d.centre_of_pressure(s) {
+                    let p = d.sole_poses[s].transform_point(&nalgebra::Vector3::new(cx, cy, 0.0));
+                    world[s].0.push(p.x);
+                    world[s].1.push(p.y);
+                    local[s].0.push(cx * 1e3);
+                    local[s].1.push(cy * 1e3);
+                }
+            }
+        }
+    }
+    let zx: Vec<f64> = (0..fw.len())
+        .map(|r| result.diagnostics.multibody_zmp[r * stride].x)
+        .collect();
+    let zy: Vec<f64> = (0..fw.len())
+        .map(|r| result.diagnostics.multibody_zmp[r * stride].y)
+        .collect();
+    let (rx, ry) = outline(&holds[0]);
+    let (lx, ly) = outline(&holds[1]);
+    let [(wrx, wry), (wlx, wly)] = world;
+    let [(crx, cry), (clx, cly)] = local;
+    let sole = outline(&[nalgebra::Vector3::zeros()]);
+    let top = Panel {
+        title: "top view: footprints (91 × 71 mm), CoP of each sole (> 5 % of the weight), multibody ZMP".into(),
+        x_label: "x forward (m)".into(),
+        y_label: "y left (m)".into(),
+        series: vec![
+            Series::new("right footprints", rx, ry).color(0).stroke(Stroke::Wide),
+            Series::new("left footprints", lx, ly).color(1).stroke(Stroke::Wide),
+            Series::new("right sole CoP", wrx, wry).color(0),
+            Series::new("left sole CoP", wlx, wly).color(1),
+            Series::new("ZMP (global CoP)", zx, zy).color(3).stroke(Stroke::Dashed),
+        ],
+    };
+    let within = Panel {
+        title: "within the soles (sole frames)".into(),
+        x_label: "x forward (mm)".into(),
+        y_label: "y left (mm)".into(),
+        series: vec![
+            Series::new(
+                "sole edge",
+                sole.0.iter().map(|v| v * 1e3).collect(),
+                sole.1.iter().map(|v| v * 1e3).collect(),
+            )
+            .color(7)
+            .stroke(Stroke::Wide),
+            Series::new("right sole CoP", crx, cry).color(0),
+            Series::new("left sole CoP", clx, cly)
+                .color(1)
+                .stroke(Stroke::Dashed),
+        ],
+    };
+    let mut fig = Figure::new(
+        "Beyond the paper — walk: centres of pressure of the soles (contact model, QP split in double support)",
+        vec![top, within],
+    );
+    fig.columns = 1;
+    fig.row_height = 380;
+    save_figure(&fig, dir, "walk_centres_of_pressure", png, files)?;
+
+    // Figure: leg torques through the first double support between two swings.
+    let dt = plan.dt;
+    let window = match (plan.swings.first(), plan.swings.get(1)) {
+        (Some(s0), Some(s1)) => (s0.touch_down as f64 * dt, s1.lift_off as f64 * dt),
+        _ => (0.0, fw.time.last().copied().unwrap_or(1.0)),
+    };
+    let (t0, t1) = (window.0 - 0.1, window.1 + 0.1);
+    let keep: Vec<usize> = (0..fw.len())
+        .filter(|&r| fw.time[r] >= t0 && fw.time[r] <= t1)
+        .collect();
+    let tw: Vec<f64> = keep.iter().map(|&r| fw.time[r]).collect();
+    let mut panels = Vec::new();
+    for k in 0..6 {
+        for leg in [RIGHT_LEG, LEFT_LEG] {
+            let i = fl
+                .joint_index(leg[k])
+                .ok_or_else(|| fail(format!("no joint {}", leg[k])))?;
+            let contact: Vec<f64> = keep.iter().map(|&r| dist[r].joint_torques()[i]).collect();
+            let by_paper: Vec<f64> = keep.iter().map(|&r| paper[r][i]).collect();
+            let g = contact
+                .iter()
+                .zip(&by_paper)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            panels.push(Panel {
+                title: format!(
+                    "{} {} (largest gap {g:.2} N·m)",
+                    if leg == RIGHT_LEG { "right" } else { "left" },
+                    LEG_JOINT_NAMES[k]
+                ),
+                x_label: "time (s)".into(),
+                y_label: "torque (N·m)".into(),
+                series: vec![
+                    Series::new(
+                        "paper's method (welded at the root sole)",
+                        tw.clone(),
+                        by_paper,
+                    )
+                    .color(7)
+                    .stroke(Stroke::Wide),
+                    Series::new("contact model (both soles, QP)", tw.clone(), contact).color(0),
+                ],
+            });
+        }
+    }
+    let mut fig = Figure::new(
+        format!(
+            "Beyond the paper — walk: leg torques through a double support ({:.2}–{:.2} s), paper's method vs contact model",
+            window.0, window.1
+        ),
+        panels,
+    );
+    fig.columns = 2;
+    fig.row_height = 300;
+    save_figure(&fig, dir, "walk_double_support_leg_torques", png, files)?;
+    Ok(Beyond {
+        peaks,
+        gap,
+        window,
+        zmp,
+    })
+}
+
 /// Timing results: (model, dof, algorithm, µs per call, ns per sample in batch).
 type Timings = Vec<(&'static str, usize, Algo, f64, f64)>;
 
@@ -616,6 +863,8 @@ struct Outcome {
     zmp_gap: (f64, f64),
     /// Largest |f_z,right + f_z,left − m g| over the walk (N).
     grf_gap: f64,
+    /// The contact model against the paper's method.
+    beyond: Beyond,
     files: Vec<String>,
     tolerance: f64,
     pass: bool,
@@ -832,6 +1081,31 @@ fn report_md(o: &Outcome) -> String {
          constant).\n",
         o.grf_gap
     );
+    let bp = &o.beyond;
+    let _ = writeln!(
+        md,
+        "## Beyond the paper: the contact model against the paper's method\n\nThe walk in \
+         `hoap3-floating` coordinates (`rigidtree generate walk --floating-base`, \
+         `data/walk_floating.csv`: the WAIST pose and the exact rates of the generator's \
+         kinematics) with the sole wrenches of the contact model (`hoap3::contacts::distribute_floating`: \
+         the QP split with load-transfer weights in double support), against the paper's method \
+         (the RNEA of the model welded at the `root` sole, which carries the whole robot). Global \
+         CoP − the generator's multibody ZMP (from `walk.csv`'s spline rates): {:.1e} m. Largest gap between the two methods: **{:.2} N·m** \
+         ({}, t = {:.3} s). Peak |τ| per joint (N·m):\n",
+        bp.zmp, bp.gap.0, bp.gap.1, bp.gap.2
+    );
+    let _ = writeln!(
+        md,
+        "| joint | single support | double support (contact model) | double support (paper's method) |\n|---|---|---|---|"
+    );
+    for (n, ss, ds, dp) in &bp.peaks {
+        let _ = writeln!(md, "| `{n}` | {ss:.3} | {ds:.3} | {dp:.3} |");
+    }
+    let _ = writeln!(
+        md,
+        "\nThe torque figure shows the double support {:.2}–{:.2} s (± 0.1 s).\n",
+        bp.window.0, bp.window.1
+    );
     let _ = writeln!(md, "## Figures\n");
     for (f, what) in [
         (
@@ -854,6 +1128,14 @@ fn report_md(o: &Outcome) -> String {
         (
             "walk_ground_reaction_forces.svg",
             "Beyond the paper: vertical ground reaction force of each foot (hoap3::contacts)",
+        ),
+        (
+            "walk_centres_of_pressure.svg",
+            "Beyond the paper: centres of pressure of the soles (top view, and within each sole) and the ZMP",
+        ),
+        (
+            "walk_double_support_leg_torques.svg",
+            "Beyond the paper: leg torques through a double support, paper's method vs contact model",
         ),
     ] {
         let _ = writeln!(md, "- {what}: [{f}]({f})");
@@ -900,6 +1182,7 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         &mut files,
     )?;
     let grf_gap = ground_reaction_figure(&walk, dir, !args.svg_only, &mut files)?;
+    let beyond = beyond_the_paper(&walk, dir, !args.svg_only, &mut files)?;
     // The 3D pages of the walk and the dance (`rigidtree animate`).
     super::animate::reproduce_pages(dir, &mut files, global.quiet)?;
     say(global, "timing");
@@ -917,6 +1200,7 @@ pub fn run(args: &ReproduceArgs, global: &Global) -> CliResult {
         step,
         zmp_gap,
         grf_gap,
+        beyond,
         files,
         tolerance: args.tolerance,
         pass,
