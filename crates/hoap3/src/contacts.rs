@@ -59,6 +59,14 @@
 //! same on either model (each with the other sole's wrench as external force): the test
 //! `tests/contacts.rs` checks this to 1e-9.
 //!
+//! # Floating base
+//!
+//! [`distribute_floating`] does the same on `hoap3-floating` (free-flyer at WAIST) for one row
+//! `(q, v, q̈)`: the base's Newton–Euler equations (the first six rows of the RNEA) give the total
+//! ground wrench, the same QP splits it, and `τ = RNEA − Σ_s J_sᵀ w_s` leaves the base unloaded.
+//! [`distribute_floating_trajectory`] runs it over a walk with [`load_transfer_weights`];
+//! [`floating_state_on_sole`] turns a re-rooted model's row into floating-base coordinates.
+//!
 //! # Why in `hoap3`, not in the engine
 //!
 //! The distribution needs a QP solver that allocates (`clarabel`), a contact model of two flat
@@ -905,7 +913,7 @@ pub struct FloatingDistribution {
     pub sole_poses: [Pose; 2],
     /// The constraint family dropped to solve this row ([`OnInfeasible::Relax`]), if any.
     pub relaxed: Option<Constraint>,
-    /// `τ = RNEA(q, v, q̇) − Σ_s J_sᵀ w_s` (nv, the model's velocity order): the first six
+    /// `τ = RNEA(q, v, q̈) − Σ_s J_sᵀ w_s` (nv, the model's velocity order): the first six
     /// entries are the wrench left on the base (zero to rounding), then the joint torques (N·m).
     pub tau: Vec<f64>,
 }
@@ -953,17 +961,17 @@ impl FloatingDistribution {
 }
 
 /// The contact wrenches and joint torques of one row of a **floating-base** model
-/// (`hoap3-floating`: free-flyer at WAIST) for `(q, v, q̇)` (lengths nq, nv, nv; the model's
+/// (`hoap3-floating`: free-flyer at WAIST) for `(q, v, q̈)` (lengths nq, nv, nv; the model's
 /// conventions: `v = [ω; v]` of the base in the base frame), with the soles `contacts` on the
 /// ground.
 ///
 /// The base is unactuated, so the base's Newton–Euler equations (the first six rows of
-/// `RNEA(q, v, q̇)`) fix the total ground wrench `W` ([`support_wrench`]: world, about the
+/// `RNEA(q, v, q̈)`) fix the total ground wrench `W` ([`support_wrench`]: world, about the
 /// world origin). It is split between the soles by the same rule as [`distribute_weighted`]:
 /// all on the loaded sole in single support (checked against the contact constraints), the QP of
 /// the module overview with the sole weights `weights = [γ_right, γ_left]` in double support
 /// (the right sole's wrench eliminated by the balance, so `Σ_s X_sᵀ w_s = W` to rounding). The
-/// joint torques are `τ = RNEA(q, v, q̇, f_ext)` with each sole's wrench applied to its foot
+/// joint torques are `τ = RNEA(q, v, q̈, f_ext)` with each sole's wrench applied to its foot
 /// (`f_ext,b = X_bᵀ w_s`), i.e. `τ = RNEA − Σ_s J_sᵀ w_s`; its base entries are zero to
 /// rounding. With the sole of a single support fixed in the world, this is exactly the
 /// re-rooted model `hoap3-right` / `hoap3-left` (tests/floating_contacts.rs: 1e-9).
@@ -1107,10 +1115,13 @@ pub fn sole_motion(
     Ok(out)
 }
 
-/// The floating-base state `(q, v, q̇)` of `model` (`hoap3-floating`) for a joint state
+/// A floating-base state `(q, v, q̈)` (lengths nq, nv, nv).
+pub type FloatingState = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The floating-base state `(q, v, q̈)` of `model` (`hoap3-floating`) for a joint state
 /// `(q_j, q̇_j, q̈_j)` (model joint order, nv − 6 each) with the sole `sole` (0 right, 1 left)
 /// at rest at the world pose `sole_pose`: the base pose that puts the sole there, and the base
-/// velocity and acceleration with `J_s v = 0` and `J_s q̇ + J̇_s v = 0` (LOCAL; the base block
+/// velocity and acceleration with `J_s v = 0` and `J_s q̈ + J̇_s v = 0` (LOCAL; the base block
 /// of `J_s` is the invertible 6 × 6 `X_s←base`). This is a re-rooted model's row (the paper's
 /// method, `hoap3-right` / `hoap3-left` on `data/walk.csv`) in floating-base coordinates.
 pub fn floating_state_on_sole(
@@ -1119,7 +1130,7 @@ pub fn floating_state_on_sole(
     joints: [&[f64]; 3],
     sole: usize,
     sole_pose: &Pose,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), ContactError> {
+) -> Result<FloatingState, ContactError> {
     use spatial::model::configuration::rotation_to_quaternion;
     let soles = FloatingSoles::of(model)?;
     let nj = model.nv() - 6;

@@ -207,8 +207,8 @@ pub fn floating_walk(result: &WalkResult, stride: usize) -> Result<FloatingWalk,
         let feet = feet_motion(&result.plan, k);
         let target = |d: usize, com: Vector3<f64>| {
             let mut t = DVector::zeros(15);
-            for s in 0..2 {
-                t.fixed_rows_mut::<3>(6 * s + 3).copy_from(&feet[s][d]);
+            for (s, foot) in feet.iter().enumerate() {
+                t.fixed_rows_mut::<3>(6 * s + 3).copy_from(&foot[d]);
             }
             t.fixed_rows_mut::<3>(12).copy_from(&com);
             t
