@@ -190,9 +190,37 @@ fn distribution_on_the_floating_walk() {
         let fz = d.normal_force(0) + d.normal_force(1);
         worst_fz = worst_fz.max((fz - mg).abs());
     }
+    // Time per row: single support (no QP) against double support (one QP).
+    let weights = hoap3::contacts::load_transfer_weights(&fw.contacts);
+    let mut data = spatial::Data::new(&m);
+    let mut spent = [(0.0f64, 0usize); 2];
+    for r in 0..fw.len() {
+        let t = std::time::Instant::now();
+        hoap3::contacts::distribute_floating(
+            &m,
+            &mut data,
+            &fw.q[r],
+            &fw.v[r],
+            &fw.qdd[r],
+            fw.contacts[r],
+            weights[r],
+            &ContactParams::default(),
+        )
+        .unwrap();
+        let k = usize::from(fw.contacts[r] == Contacts::Both);
+        spent[k].0 += t.elapsed().as_secs_f64();
+        spent[k].1 += 1;
+    }
+    let per = spent.map(|(s, n)| s / n as f64);
+    let qp = spent[1].1 as f64 * (per[1] - per[0]);
     println!(
-        "{} rows distributed in {elapsed:.2?}; |Σ f_z − m g| ≤ {worst_fz:.1e} N (m g = {mg:.3} N)",
-        rows.len()
+        "{} rows distributed in {elapsed:.2?} (serial); per row {:.1} µs in single support, {:.1} µs \
+         in double support: the QPs take {:.0} % of the total; |Σ f_z − m g| ≤ {worst_fz:.1e} N \
+         (m g = {mg:.3} N)",
+        rows.len(),
+        per[0] * 1e6,
+        per[1] * 1e6,
+        100.0 * qp / (spent[0].0 + spent[1].0)
     );
     assert!(worst_fz < 1e-9 * mg, "{worst_fz:e}");
 }
