@@ -1,13 +1,103 @@
 //! `--model`, `--root`, `--lock`, `--gravity`: which tree a command works on.
 use crate::commands::MODEL;
 use crate::error::CliError;
-use clap::Args;
+use crate::pipeline::{ContactFrames, Contacts};
+use clap::{Args, ValueEnum};
 use hoap3::models::BUILTIN_NAMES;
 use nalgebra::Vector3;
 use spatial::model::urdf::{self, UrdfOptions};
 use spatial::model::{lock::lock, reroot::reroot};
-use spatial::Model;
+use spatial::{ContactKind, Model};
 use std::path::Path;
+
+/// The heading of the contact options in `--help`.
+pub const CONTACTS: &str = "Contacts";
+
+/// `--contact-kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum KindArg {
+    /// A flat contact (a sole): the frame's whole motion is held; force `[n; f]`.
+    #[value(name = "6d")]
+    SixD,
+    /// A point contact: the frame origin's linear motion is held; force `f`.
+    #[value(name = "3d")]
+    ThreeD,
+}
+
+/// `--contacts`, `--contact-kind`: contact constraints on a floating-base model.
+#[derive(Args, Clone, Debug)]
+pub struct ContactArgs {
+    /// Hold links or frames of a floating-base model by contacts: FRAME,FRAME,... (e.g.
+    /// R_FOOT,L_FOOT), or `auto`: per row the frames of the `contacts` column (joined by `+`,
+    /// empty for none). The contact forces follow the results: force:<frame>:nx,ny,nz,fx,fy,fz
+    /// (6D) or force:<frame>:fx,fy,fz (3D), in the contact frame, acting on the robot (0 for a
+    /// frame not in contact in that row).
+    #[arg(long, value_name = "FRAME,...|auto", help_heading = CONTACTS)]
+    pub contacts: Option<String>,
+    /// The kind of every contact: 6d (a flat sole: moment and force) or 3d (a point: force).
+    #[arg(long, value_enum, value_name = "KIND", default_value_t = KindArg::SixD, help_heading = CONTACTS)]
+    pub contact_kind: KindArg,
+}
+
+impl ContactArgs {
+    /// The contacts for the pipeline (`None` without `--contacts`), checked against the model.
+    pub fn resolve(&self, loaded: &LoadedModel) -> Result<Option<Contacts>, CliError> {
+        let Some(text) = &self.contacts else {
+            return Ok(None);
+        };
+        let model = &loaded.model;
+        if !model.is_floating() {
+            return Err(CliError::new(format!(
+                "--contacts: model \"{}\" has a fixed base: contacts need a floating base \
+                 (hoap3-floating, or --floating-base)",
+                loaded.name
+            )));
+        }
+        let kind = match self.contact_kind {
+            KindArg::SixD => ContactKind::SixD,
+            KindArg::ThreeD => ContactKind::ThreeD,
+        };
+        if text.trim() == "auto" {
+            return Ok(Some(Contacts {
+                frames: ContactFrames::Auto,
+                kind,
+            }));
+        }
+        let mut frames: Vec<String> = Vec::new();
+        for name in text.split(',').map(str::trim) {
+            if name.is_empty() {
+                return Err(CliError::new(format!(
+                    "--contacts: \"{text}\": empty frame name (expected FRAME,FRAME,... or auto)"
+                )));
+            }
+            if model.locate(name).is_none() {
+                return Err(CliError::new(format!(
+                    "--contacts: model \"{}\" has no link or frame \"{name}\"{}",
+                    loaded.name,
+                    frame_hint(model, name)
+                )));
+            }
+            if frames.iter().any(|f| f == name) {
+                return Err(CliError::new(format!(
+                    "--contacts: frame \"{name}\" given twice"
+                )));
+            }
+            frames.push(name.to_string());
+        }
+        Ok(Some(Contacts {
+            frames: ContactFrames::List(frames),
+            kind,
+        }))
+    }
+}
+
+/// `; did you mean "X"?` for a link or frame name of `model` close to `name`, or nothing.
+pub fn frame_hint(model: &Model, name: &str) -> String {
+    let names = std::iter::once(model.root_name())
+        .chain(model.bodies().iter().map(|b| b.name.as_str()))
+        .chain(model.frames().iter().map(|f| f.name.as_str()));
+    did_you_mean(&close_names(name, names))
+}
 
 /// The model options shared by every command that takes a model.
 #[derive(Args, Clone, Debug)]
@@ -87,10 +177,7 @@ impl ModelArgs {
         if let Some(root) = &self.root {
             let root = root.trim();
             if model.locate(root).is_none() {
-                let names = std::iter::once(model.root_name())
-                    .chain(model.bodies().iter().map(|b| b.name.as_str()))
-                    .chain(model.frames().iter().map(|f| f.name.as_str()));
-                let hint = did_you_mean(&close_names(root, names));
+                let hint = frame_hint(&model, root);
                 return Err(CliError::new(format!(
                     "--root: model \"{name}\" has no link or frame \"{root}\"{hint}"
                 )));

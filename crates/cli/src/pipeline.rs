@@ -11,6 +11,14 @@
 //! A `root` column names per row the link or frame the tree is fixed at: one re-rooted model
 //! is built per distinct name, once, and its joints are mapped to the base model's by name
 //! (outputs are always in the base model's joint order).
+//!
+//! A floating-base model (nq ≠ nv) reads `q:` with its nq configuration names (the free-flyer's
+//! `<fj>:x … <fj>:qw` first) and `qd:`, `qdd:`, `tau:` with its nv velocity or effort names
+//! (`<fj>:wx … vz`, `<fj>:nx … fz`); a base quaternion whose norm is off by more than
+//! [`QUATERNION_TOLERANCE`] stops the run at its row. With contacts ([`Contacts`], a floating
+//! base only) every row goes through `spatial::contact_dynamics` (forward) or
+//! `spatial::contact_inverse_dynamics` (inverse), one call per row, and the contact forces follow
+//! the results as `force:<frame>:<component>` columns.
 use crate::error::{CliError, CliResult};
 use crate::output::Output;
 use crate::progress::Progress;
@@ -20,8 +28,12 @@ use rigidtree_trajectory::{
     TrajectoryReader, TrajectoryWriter, Q, QD, QDD, TAU,
 };
 use spatial::batch::{self, Backend, ForwardMethod};
+use spatial::model::configuration::QUATERNION_TOLERANCE;
 use spatial::model::reroot::reroot;
-use spatial::{aba, forward_dynamics_crba, rnea, Data, DynamicsError, Model};
+use spatial::{
+    aba, contact_dynamics, contact_inverse_dynamics, forward_dynamics_crba, rnea, ContactKind,
+    ContactSet, Data, DynamicsError, Model,
+};
 use std::collections::{BTreeMap, HashMap};
 use std::io::{Read, Write};
 use std::path::Path;
@@ -80,6 +92,37 @@ pub struct Job<'a> {
     /// Rows per chunk (0: chosen from the row width).
     pub chunk_rows: usize,
 }
+
+/// Which frames the contacts hold.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ContactFrames {
+    /// The same links or frames in every row (`--contacts R_FOOT,L_FOOT`).
+    List(Vec<String>),
+    /// Per row, the frames named by the `contacts` column (`--contacts auto`).
+    Auto,
+}
+
+/// Contacts for `inverse` and `forward` on a floating-base model.
+#[derive(Clone, Debug)]
+pub struct Contacts {
+    /// The frames held.
+    pub frames: ContactFrames,
+    /// 6D (a flat sole: `[n; f]`) or 3D (a point: `f`).
+    pub kind: ContactKind,
+}
+
+impl Contacts {
+    /// The names of one contact's force components: `nx … fz` (6D) or `fx … fz` (3D).
+    pub fn components(kind: ContactKind) -> &'static [&'static str] {
+        match kind {
+            ContactKind::SixD => &["nx", "ny", "nz", "fx", "fy", "fz"],
+            ContactKind::ThreeD => &["fx", "fy", "fz"],
+        }
+    }
+}
+
+/// The quantity prefix of contact-force columns: `force:<frame>:<component>`.
+pub const FORCE: &str = "force";
 
 /// Per-joint statistics of |q̈_algorithm − q̈_input|.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -299,6 +342,10 @@ struct Worker {
     out: Vec<f64>,
     datas: Vec<Option<Data>>,
     gather: [Vec<f64>; 3],
+    /// The contact sets of the `contacts` fields seen (`auto`), or why a field is refused.
+    contact_sets: HashMap<String, Result<Arc<Resolved>, String>>,
+    /// The contact forces of the chunk's rows (`rows × force width`).
+    forces: Vec<f64>,
     /// Whole-chunk buffers of a re-rooted model (joint order of that model).
     gather_rows: [Vec<f64>; 3],
     result_rows: Vec<f64>,
@@ -309,10 +356,71 @@ struct Worker {
     format: Option<RowFormatter>,
 }
 
+/// A contact set for the frames of one `contacts` field, with where each contact's force goes
+/// in the row's force block.
+struct Resolved {
+    set: ContactSet,
+    /// Per contact of the set, the offset of its first component in the force block.
+    slots: Vec<usize>,
+}
+
+/// The contacts of a job, shared by the workers.
+struct SharedContacts {
+    kind: ContactKind,
+    /// The set of every row (`--contacts LIST`); `None` with `auto`.
+    fixed: Option<Arc<Resolved>>,
+    /// The frames with force columns, in column order.
+    frames: Vec<String>,
+}
+
+impl SharedContacts {
+    /// Values per row of the force block.
+    fn width(&self) -> usize {
+        self.frames.len() * self.kind.dim()
+    }
+
+    /// The contact set of a `contacts` field (`auto`).
+    fn resolve(&self, model: &Model, model_name: &str, field: &str) -> Result<Resolved, String> {
+        let names: Vec<&str> = tc::contact_frames(field).collect();
+        let mut slots = Vec::with_capacity(names.len());
+        for (k, name) in names.iter().enumerate() {
+            if name.is_empty() {
+                return Err(format!(
+                    "column \"contacts\": empty frame name in \"{field}\""
+                ));
+            }
+            if names[..k].contains(name) {
+                return Err(format!(
+                    "column \"contacts\": frame \"{name}\" listed twice in \"{field}\""
+                ));
+            }
+            if model.locate(name).is_none() {
+                return Err(format!(
+                    "column \"contacts\": model \"{model_name}\" has no link or frame \"{name}\""
+                ));
+            }
+            match self.frames.iter().position(|f| f == name) {
+                Some(i) => slots.push(i * self.kind.dim()),
+                None => return Err(format!("internal: frame \"{name}\" has no force columns")),
+            }
+        }
+        let set = ContactSet::new(model, &names, self.kind).map_err(|e| e.to_string())?;
+        Ok(Resolved { set, slots })
+    }
+}
+
 /// Everything a worker needs, shared read-only.
 struct Shared {
     op: Op,
+    /// nv: the width of q̇, q̈, τ (and of a fixed base's q).
     n: usize,
+    /// nq: the width of q.
+    nq: usize,
+    /// The free-flyer's joint name (a floating base: its quaternion is checked per row).
+    floating: Option<String>,
+    /// Contacts (a floating base only).
+    contacts: Option<SharedContacts>,
+    model_name: String,
     file: String,
     layout: Layout,
     /// Output columns after the results: the input state (and the root column).
@@ -325,13 +433,15 @@ struct Shared {
 }
 
 impl Worker {
-    fn new(layout: &Layout, n: usize, output: Option<&OutputLayout>) -> Worker {
+    fn new(layout: &Layout, nq: usize, n: usize, output: Option<&OutputLayout>) -> Worker {
         Worker {
             chunk: Chunk::new(layout, 0),
             variant_of: Vec::new(),
             out: Vec::new(),
             datas: Vec::new(),
-            gather: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            gather: [vec![0.0; nq], vec![0.0; n], vec![0.0; n]],
+            contact_sets: HashMap::new(),
+            forces: Vec::new(),
             gather_rows: [Vec::new(), Vec::new(), Vec::new()],
             result_rows: Vec::new(),
             groups: Vec::new(),
@@ -353,6 +463,9 @@ impl Worker {
             }
         };
         self.resolve(p, sh, roots);
+        if let Some(joint) = &sh.floating {
+            self.check_quaternions(p, sh, joint);
+        }
         self.compute(p, sh);
         self.format(p, sh);
     }
@@ -399,10 +512,37 @@ impl Worker {
         }
     }
 
+    /// A floating base: the first row whose base quaternion is not of unit norm (within
+    /// [`QUATERNION_TOLERANCE`]) cuts `rows`.
+    fn check_quaternions(&mut self, p: &mut Packet, sh: &Shared, joint: &str) {
+        let q = self.chunk.values(0);
+        for r in 0..p.rows {
+            let x = &q[r * sh.nq + 3..r * sh.nq + 7];
+            let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > QUATERNION_TOLERANCE || norm.is_nan() {
+                p.rows = r;
+                p.error = Some(CliError::new(format!(
+                    "{}:{}: columns \"q:{joint}:qx\" … \"q:{joint}:qw\": the base quaternion \
+                     ({}, {}, {}, {}) has norm {norm}, not 1 (within {QUATERNION_TOLERANCE:e}); \
+                     normalise it",
+                    sh.file,
+                    self.chunk.line(r),
+                    x[0],
+                    x[1],
+                    x[2],
+                    x[3]
+                )));
+                return;
+            }
+        }
+    }
+
     fn compute(&mut self, p: &mut Packet, sh: &Shared) {
         p.crba.reset();
         p.aba.reset();
-        if sh.op == Op::Validate {
+        if let Some(contacts) = &sh.contacts {
+            self.contact_rows(p, sh, contacts);
+        } else if sh.op == Op::Validate {
             self.validate_rows(p, sh);
         } else {
             self.out.clear();
@@ -417,7 +557,7 @@ impl Worker {
     /// and by ABA from that τ, compared with the input q̈.
     #[allow(clippy::needless_range_loop)] // rows index several buffers at once
     fn validate_rows(&mut self, p: &mut Packet, sh: &Shared) {
-        let n = sh.n;
+        let (n, nq) = (sh.n, sh.nq);
         let rows = p.rows;
         let roots = self.chunk.root_indices();
         for r in 0..rows {
@@ -432,7 +572,7 @@ impl Worker {
             }
             let data = self.datas[vi].get_or_insert_with(|| Data::new(&var.model));
             let x = [
-                &self.chunk.values(0)[r * n..(r + 1) * n],
+                &self.chunk.values(0)[r * nq..(r + 1) * nq],
                 &self.chunk.values(1)[r * n..(r + 1) * n],
                 &self.chunk.values(2)[r * n..(r + 1) * n],
             ];
@@ -504,7 +644,7 @@ impl Worker {
     /// parallel, SIMD-lane path), one call per model used in the chunk (rows gathered into that
     /// model's joint order and scattered back).
     fn compute_batch(&mut self, p: &mut Packet, sh: &Shared) {
-        let n = sh.n;
+        let (n, nq) = (sh.n, sh.nq);
         let rows = p.rows;
         // The models used, with their rows.
         self.groups.clear();
@@ -542,8 +682,9 @@ impl Worker {
                 self.result_rows.resize(len, 0.0);
             }
             let inputs: [&[f64]; 3] = if direct {
+                // Only the base model is direct: q is nq wide (a floating base; else nq = n).
                 [
-                    &self.chunk.values(0)[..len],
+                    &self.chunk.values(0)[..count * nq],
                     &self.chunk.values(1)[..len],
                     &self.chunk.values(2)[..len],
                 ]
@@ -626,41 +767,143 @@ impl Worker {
         let Some(format) = &mut self.format else {
             return;
         };
-        let n = sh.n;
+        let (n, nq) = (sh.n, sh.nq);
+        let m = sh.contacts.as_ref().map_or(0, SharedContacts::width);
         let chunk = &self.chunk;
         let time = chunk.time();
-        // The result columns come after `time` and `root`.
-        let first_result = usize::from(time.is_some()) + usize::from(format.layout().has_root());
+        let with_contacts = format.layout().has_contacts();
+        let mut values: [&[f64]; 5] = [&[]; 5];
         for r in 0..p.rows {
-            let rows = r * n..(r + 1) * n;
-            let result = &self.out[rows.clone()];
-            let state;
-            let values: &[&[f64]] = if sh.with_state {
-                state = [
-                    result,
-                    &chunk.values(0)[rows.clone()],
-                    &chunk.values(1)[rows.clone()],
-                    &chunk.values(2)[rows],
-                ];
-                &state
+            let mut k = 0;
+            values[k] = &self.out[r * n..(r + 1) * n];
+            k += 1;
+            if sh.contacts.is_some() {
+                values[k] = &self.forces[r * m..(r + 1) * m];
+                k += 1;
+            }
+            if sh.with_state {
+                values[k] = &chunk.values(0)[r * nq..(r + 1) * nq];
+                values[k + 1] = &chunk.values(1)[r * n..(r + 1) * n];
+                values[k + 2] = &chunk.values(2)[r * n..(r + 1) * n];
+                k += 3;
+            }
+            let contacts = if with_contacts {
+                chunk.contacts(r)
             } else {
-                std::slice::from_ref(&result)
+                None
             };
-            let written = format.format_row(&mut p.text, time.map(|t| t[r]), chunk.root(r), values);
+            let written = format.format_row_with_contacts(
+                &mut p.text,
+                time.map(|t| t[r]),
+                chunk.root(r),
+                contacts,
+                &values[..k],
+            );
             if let Err(bad) = written {
                 // Only results can be non-finite: the reader refuses non-finite inputs.
-                let j = bad.column.saturating_sub(first_result) % n.max(1);
+                let column = format
+                    .layout()
+                    .header()
+                    .get(bad.column)
+                    .map_or_else(String::new, |c| (*c).to_string());
                 p.rows = r;
                 p.error = Some(CliError::new(format!(
                     "{}:{}: the result {:?} is not finite ({})",
                     sh.file,
                     chunk.line(r),
-                    sh.columns[j],
+                    column,
                     bad.value
                 )));
                 return;
             }
         }
+    }
+
+    /// `--contacts`: row by row, `contact_dynamics` (forward) or `contact_inverse_dynamics`
+    /// (inverse) with the set of the row; the forces go to their frames' columns (zero for a
+    /// frame not in contact in that row).
+    fn contact_rows(&mut self, p: &mut Packet, sh: &Shared, contacts: &SharedContacts) {
+        let (n, nq) = (sh.n, sh.nq);
+        let m = contacts.width();
+        let rows = p.rows;
+        self.out.clear();
+        self.out.resize(rows * n, 0.0);
+        self.forces.clear();
+        self.forces.resize(rows * m, 0.0);
+        if self.datas.is_empty() {
+            self.datas.push(None);
+        }
+        let model = &sh.base.model;
+        let data = self.datas[0].get_or_insert_with(|| Data::new(model));
+        for r in 0..rows {
+            let resolved = match &contacts.fixed {
+                Some(set) => Arc::clone(set),
+                None => {
+                    let field = self.chunk.contacts(r).unwrap_or("");
+                    let entry = self
+                        .contact_sets
+                        .entry(field.to_string())
+                        .or_insert_with(|| {
+                            contacts.resolve(model, &sh.model_name, field).map(Arc::new)
+                        });
+                    match entry {
+                        Ok(set) => Arc::clone(set),
+                        Err(message) => {
+                            p.rows = r;
+                            p.error = Some(CliError::new(format!(
+                                "{}:{}: {message}",
+                                sh.file,
+                                self.chunk.line(r)
+                            )));
+                            return;
+                        }
+                    }
+                }
+            };
+            let q = &self.chunk.values(0)[r * nq..(r + 1) * nq];
+            let qd = &self.chunk.values(1)[r * n..(r + 1) * n];
+            let third = &self.chunk.values(2)[r * n..(r + 1) * n];
+            let outcome = match sh.op {
+                Op::Forward(_) => contact_dynamics(model, data, q, qd, third, &resolved.set),
+                _ => contact_inverse_dynamics(model, data, q, qd, third, &resolved.set),
+            };
+            match outcome {
+                Ok((result, lambda)) => {
+                    self.out[r * n..(r + 1) * n].copy_from_slice(result);
+                    let row = &mut self.forces[r * m..(r + 1) * m];
+                    let dim = contacts.kind.dim();
+                    for (c, &slot) in resolved.slots.iter().enumerate() {
+                        row[slot..slot + dim].copy_from_slice(&lambda[c * dim..(c + 1) * dim]);
+                    }
+                }
+                Err(e) => {
+                    p.rows = r;
+                    p.error = Some(CliError::new(format!(
+                        "{}:{}: {}",
+                        sh.file,
+                        self.chunk.line(r),
+                        contact_message(&e, &resolved.set)
+                    )));
+                    return;
+                }
+            }
+        }
+    }
+}
+
+/// A contact call's error for the user: the residual of an inconsistent motion and the contact
+/// set's frames where the engine's message does not name them.
+fn contact_message(e: &DynamicsError, set: &ContactSet) -> String {
+    let names: Vec<String> = set
+        .contacts()
+        .iter()
+        .map(|c| format!("\"{}\"", c.name))
+        .collect();
+    match e {
+        DynamicsError::UnbalancedBase { .. } => {
+            format!("contacts [{}]: {e}", names.join(", "))
+        }
+        _ => e.to_string(),
     }
 }
 
@@ -693,10 +936,18 @@ type Input = Counting<Box<dyn Read + Send>>;
 
 /// Runs a job: a reader thread, worker threads, and this thread writing in order.
 pub fn run(job: &Job) -> CliResult<Report> {
+    run_with(job, None)
+}
+
+/// [`run`] with contacts (`inverse` and `forward` on a floating-base model): the results are
+/// followed by the contact forces, `force:<frame>:<component>` for every frame that is in
+/// contact in some row (`auto`: the frames of the `contacts` column in order of first
+/// appearance, found by a first pass over the input; standard input is then read whole first).
+pub fn run_with(job: &Job, contacts: Option<&Contacts>) -> CliResult<Report> {
     let started = Instant::now();
     let model = job.model;
-    let n = model.dof();
-    let joints: Vec<String> = model.joint_names().map(String::from).collect();
+    let (n, nq) = (model.nv(), model.nq());
+    let joints: Vec<String> = model.velocity_names();
     let inputs = job.op.inputs();
     let input_names = inputs.map(|quantity| coordinate_names(model, quantity));
     let groups: Vec<(&str, &[String])> = inputs
@@ -706,9 +957,25 @@ pub fn run(job: &Job) -> CliResult<Report> {
         .collect();
     let request = Request::with_names(&groups).strict(job.strict);
     let count = Arc::new(AtomicU64::new(0));
-    let (reader, total) = open_input(job, &request, &count)?;
+    // `--contacts auto` reads standard input whole, for the first pass.
+    let buffered = match contacts {
+        Some(c) if c.frames == ContactFrames::Auto && job.input == Path::new("-") => {
+            let mut all = Vec::new();
+            std::io::stdin()
+                .lock()
+                .read_to_end(&mut all)
+                .map_err(|e| crate::error::io_error("<stdin>", "read error", e))?;
+            Some(all)
+        }
+        _ => None,
+    };
+    let (reader, total) = open_input(job, &request, &count, buffered.clone())?;
     let layout = reader.layout().clone();
-    let (out_layout, mut output) = create_output(job, &layout)?;
+    let shared_contacts = match contacts {
+        Some(c) => Some(prepare_contacts(job, c, &layout, buffered)?),
+        None => None,
+    };
+    let (out_layout, mut output) = create_output(job, &layout, shared_contacts.as_ref())?;
 
     let fields = layout.field_count().max(1);
     let rows_per_chunk = if job.chunk_rows > 0 {
@@ -729,6 +996,10 @@ pub fn run(job: &Job) -> CliResult<Report> {
     let shared = Arc::new(Shared {
         op: job.op,
         n,
+        nq,
+        floating: model.floating_joint_name().map(String::from),
+        contacts: shared_contacts,
+        model_name: job.model_name.to_string(),
         file: layout.file().to_string(),
         layout,
         with_state: job.with_state,
@@ -802,9 +1073,13 @@ fn open_input(
     job: &Job,
     request: &Request,
     count: &Arc<AtomicU64>,
+    buffered: Option<Vec<u8>>,
 ) -> CliResult<(TrajectoryReader<Input>, Option<u64>)> {
     let name = input_display_name(job.input);
-    let (input, total): (Box<dyn Read + Send>, Option<u64>) = if job.input == Path::new("-") {
+    let (input, total): (Box<dyn Read + Send>, Option<u64>) = if let Some(all) = buffered {
+        let total = all.len() as u64;
+        (Box::new(std::io::Cursor::new(all)), Some(total))
+    } else if job.input == Path::new("-") {
         (Box::new(std::io::stdin()), None)
     } else {
         let file = std::fs::File::open(job.input).map_err(|e| {
@@ -830,18 +1105,29 @@ fn open_input(
 fn create_output(
     job: &Job,
     layout: &Layout,
+    contacts: Option<&SharedContacts>,
 ) -> CliResult<(Option<OutputLayout>, Option<(Output, String)>)> {
     let Some(path) = job.output else {
         return Ok((None, None));
     };
     let mut quantities = vec![job.op.output()];
-    if job.with_state {
-        quantities.extend(job.op.inputs());
+    let mut names: Vec<Vec<String>> = vec![coordinate_names(job.model, job.op.output())];
+    if let Some(c) = contacts {
+        quantities.push(FORCE);
+        let components = Contacts::components(c.kind);
+        names.push(
+            c.frames
+                .iter()
+                .flat_map(|f| components.iter().map(move |x| format!("{f}:{x}")))
+                .collect(),
+        );
     }
-    let names: Vec<Vec<String>> = quantities
-        .iter()
-        .map(|q| coordinate_names(job.model, q))
-        .collect();
+    if job.with_state {
+        for q in job.op.inputs() {
+            quantities.push(q);
+            names.push(coordinate_names(job.model, q));
+        }
+    }
     let groups: Vec<(&str, &[String])> = quantities
         .iter()
         .zip(&names)
@@ -849,7 +1135,8 @@ fn create_output(
         .collect();
     let out_layout = OutputLayout::with_names(&groups)
         .with_time(layout.has_time())
-        .with_root(job.with_state && layout.has_root());
+        .with_root(job.with_state && layout.has_root())
+        .with_contacts(job.with_state && contacts.is_some() && layout.has_contacts());
     let out = Output::create(path)?;
     let out_name = out.name();
     let writer = TrajectoryWriter::new(out, &out_name, out_layout.clone())?;
@@ -866,6 +1153,88 @@ fn coordinate_names(model: &Model, quantity: &str) -> Vec<String> {
         TAU => model.effort_names(),
         other => unreachable!("no coordinates for quantity {other:?}"),
     }
+}
+
+/// The contacts of a job: the set of `--contacts LIST`, or with `auto` the frames of the
+/// `contacts` column (a first pass over the input, which also refuses an unknown frame at its
+/// line before anything is written).
+fn prepare_contacts(
+    job: &Job,
+    contacts: &Contacts,
+    layout: &Layout,
+    buffered: Option<Vec<u8>>,
+) -> CliResult<SharedContacts> {
+    let model = job.model;
+    let frames = match &contacts.frames {
+        ContactFrames::List(frames) => {
+            let names: Vec<&str> = frames.iter().map(String::as_str).collect();
+            let set = ContactSet::new(model, &names, contacts.kind)
+                .map_err(|e| CliError::new(format!("--contacts: {e}")))?;
+            let dim = contacts.kind.dim();
+            let slots = (0..frames.len()).map(|k| k * dim).collect();
+            return Ok(SharedContacts {
+                kind: contacts.kind,
+                fixed: Some(Arc::new(Resolved { set, slots })),
+                frames: frames.clone(),
+            });
+        }
+        ContactFrames::Auto => {
+            if !layout.has_contacts() {
+                return Err(CliError::new(format!(
+                    "--contacts auto: {} has no \"{}\" column (name the frames instead: \
+                     --contacts FRAME,FRAME)",
+                    layout.file(),
+                    tc::CONTACTS
+                )));
+            }
+            let name = input_display_name(job.input);
+            let input: Box<dyn Read + Send> = match buffered {
+                Some(all) => Box::new(std::io::Cursor::new(all)),
+                None => Box::new(std::fs::File::open(job.input).map_err(|e| {
+                    CliError::from(tc::Error::Io {
+                        file: name.clone(),
+                        action: "cannot open",
+                        source: e,
+                    })
+                })?),
+            };
+            let none: [(&str, &[&str]); 0] = [];
+            let mut reader =
+                TrajectoryReader::from_reader(input, &name, &Request::with_names(&none))?;
+            let mut chunk = reader.new_chunk(4096);
+            let mut frames: Vec<String> = Vec::new();
+            let mut seen: HashMap<String, ()> = HashMap::new();
+            while reader.read_chunk(4096, &mut chunk)? > 0 {
+                for r in 0..chunk.rows() {
+                    let field = chunk.contacts(r).unwrap_or("");
+                    if seen.contains_key(field) {
+                        continue;
+                    }
+                    seen.insert(field.to_string(), ());
+                    for frame in tc::contact_frames(field) {
+                        if model.locate(frame).is_none() {
+                            let hint = crate::model_args::frame_hint(model, frame);
+                            return Err(CliError::new(format!(
+                                "{name}:{}: column \"contacts\": model \"{}\" has no link or \
+                                 frame \"{frame}\"{hint}",
+                                chunk.line(r),
+                                job.model_name
+                            )));
+                        }
+                        if !frame.is_empty() && !frames.iter().any(|f| f == frame) {
+                            frames.push(frame.to_string());
+                        }
+                    }
+                }
+            }
+            frames
+        }
+    };
+    Ok(SharedContacts {
+        kind: contacts.kind,
+        fixed: None,
+        frames,
+    })
 }
 
 fn spawn_error(e: std::io::Error) -> CliError {
@@ -924,7 +1293,8 @@ fn spawn_worker(
     std::thread::Builder::new()
         .name(format!("worker-{k}"))
         .spawn(move || {
-            let mut worker = Worker::new(&shared.layout, shared.n, shared.output.as_ref());
+            let mut worker =
+                Worker::new(&shared.layout, shared.nq, shared.n, shared.output.as_ref());
             loop {
                 let next = match work_rx.lock() {
                     Ok(rx) => rx.recv(),

@@ -1,7 +1,7 @@
 //! `rigidtree forward`: q̈ = FD(q, q̇, τ) per row, by ABA or CRBA + LᵀDL.
 use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::CliResult;
-use crate::model_args::{require_dof, require_fixed_base, ModelArgs};
+use crate::model_args::{require_dof, ContactArgs, ModelArgs};
 use crate::pipeline::{self, Job, Op};
 use clap::{Args, ValueEnum};
 use spatial::batch::ForwardMethod;
@@ -31,7 +31,10 @@ impl Algo {
 /// Reads `q:<joint>`, `qd:<joint>`, `tau:<joint>` for every joint of the model (any column
 /// order; `time` is passed through; a `root` column fixes the tree per row at that link or
 /// frame) and writes `time` then `qdd:<joint>` in model joint order. A singular joint-space
-/// inertia is an error naming the joint and the row.
+/// inertia is an error naming the joint and the row. A floating base adds its coordinates in
+/// front (`q:<fj>:x … qw`, `qd:`/`qdd:<fj>:wx … vz`, `tau:<fj>:nx … fz`). With `--contacts` (a
+/// floating base) q̈ is that of constrained forward dynamics (`--algo` does not apply), followed
+/// by the contact forces `force:<frame>:…`; a singular contact set is an error naming the row.
 #[derive(Args, Debug)]
 pub struct ForwardArgs {
     #[command(flatten)]
@@ -39,6 +42,8 @@ pub struct ForwardArgs {
     /// Algorithm.
     #[arg(long, value_enum, default_value_t = Algo::Aba)]
     pub algo: Algo,
+    #[command(flatten)]
+    pub contacts: ContactArgs,
     #[command(flatten)]
     pub stream: StreamArgs,
     #[command(flatten)]
@@ -57,17 +62,20 @@ pub fn run(args: &ForwardArgs, global: &Global) -> CliResult {
     let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
-    require_fixed_base(&loaded, "forward")?;
-    pipeline::run(&Job {
-        model: &loaded.model,
-        model_name: &loaded.name,
-        input,
-        output: Some(&args.output),
-        op: Op::Forward(args.algo.method()),
-        strict: args.stream.strict,
-        with_state: args.with_state,
-        quiet: global.quiet,
-        chunk_rows: args.stream.chunk_rows,
-    })?;
+    let contacts = args.contacts.resolve(&loaded)?;
+    pipeline::run_with(
+        &Job {
+            model: &loaded.model,
+            model_name: &loaded.name,
+            input,
+            output: Some(&args.output),
+            op: Op::Forward(args.algo.method()),
+            strict: args.stream.strict,
+            with_state: args.with_state,
+            quiet: global.quiet,
+            chunk_rows: args.stream.chunk_rows,
+        },
+        contacts.as_ref(),
+    )?;
     Ok(0)
 }

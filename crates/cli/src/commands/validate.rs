@@ -2,7 +2,7 @@
 //! LᵀDL and by ABA from that τ; per joint, the largest and RMS difference to the input q̈.
 use super::{Global, StreamArgs, ThreadArgs};
 use crate::error::{CliError, CliResult, EXIT_FAILED};
-use crate::model_args::{require_dof, require_fixed_base, ModelArgs};
+use crate::model_args::{require_dof, ModelArgs};
 use crate::pipeline::{self, Job, Op, Report};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
@@ -46,7 +46,6 @@ pub fn run(args: &ValidateArgs, global: &Global) -> CliResult {
     let input = args.stream.input()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
-    require_fixed_base(&loaded, "validate")?;
     let report = pipeline::run(&Job {
         model: &loaded.model,
         model_name: &loaded.name,
