@@ -37,6 +37,10 @@ pub struct ContactArgs {
     /// The kind of every contact: 6d (a flat sole: moment and force) or 3d (a point: force).
     #[arg(long, value_enum, value_name = "KIND", default_value_t = KindArg::SixD, help_heading = CONTACTS)]
     pub contact_kind: KindArg,
+    /// `inverse --contacts`: the largest acceleration of a contact frame (m/s², rad/s²) the
+    /// input motion may have before the row is refused as one the contacts cannot explain.
+    #[arg(long, value_name = "A", default_value_t = 1e-8, allow_negative_numbers = true, help_heading = CONTACTS)]
+    pub contact_tolerance: f64,
 }
 
 impl ContactArgs {
@@ -53,6 +57,13 @@ impl ContactArgs {
                 loaded.name
             )));
         }
+        if !(self.contact_tolerance.is_finite() && self.contact_tolerance >= 0.0) {
+            return Err(CliError::new(format!(
+                "--contact-tolerance: {} is not a finite number >= 0",
+                self.contact_tolerance
+            )));
+        }
+        let tolerance = self.contact_tolerance;
         let kind = match self.contact_kind {
             KindArg::SixD => ContactKind::SixD,
             KindArg::ThreeD => ContactKind::ThreeD,
@@ -61,6 +72,8 @@ impl ContactArgs {
             return Ok(Some(Contacts {
                 frames: ContactFrames::Auto,
                 kind,
+                tolerance,
+                qp: None,
             }));
         }
         let mut frames: Vec<String> = Vec::new();
@@ -87,6 +100,8 @@ impl ContactArgs {
         Ok(Some(Contacts {
             frames: ContactFrames::List(frames),
             kind,
+            tolerance,
+            qp: None,
         }))
     }
 }

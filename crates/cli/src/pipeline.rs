@@ -109,7 +109,29 @@ pub struct Contacts {
     pub frames: ContactFrames,
     /// 6D (a flat sole: `[n; f]`) or 3D (a point: `f`).
     pub kind: ContactKind,
+    /// `inverse`: the largest contact-frame acceleration (m/s², rad/s²) accepted in the input
+    /// motion (`ContactSet::with_tolerance`).
+    pub tolerance: f64,
+    /// `inverse --distribution qp`: the HOAP-3 soles' wrenches by the quadratic program of
+    /// `hoap3::contacts` (`None`: the minimum-norm forces of `contact_inverse_dynamics`).
+    pub qp: Option<QpParams>,
 }
+
+/// The sole-wrench distribution of `inverse --distribution qp` (`hoap3-floating` only).
+#[derive(Clone, Debug)]
+pub struct QpParams {
+    /// Friction, pyramid, sole rectangle, weights, and whether an infeasible row is relaxed.
+    pub params: hoap3::contacts::ContactParams,
+}
+
+/// The soles of the QP distribution, in column order (`[right, left]`).
+const SOLES: [&str; 2] = ["R_FOOT", "L_FOOT"];
+/// The constraint families a relaxed row may drop, in the order of the `relaxed:` columns.
+const RELAXED: [hoap3::contacts::Constraint; 3] = [
+    hoap3::contacts::Constraint::Unilateral,
+    hoap3::contacts::Constraint::Friction,
+    hoap3::contacts::Constraint::CentreOfPressure,
+];
 
 impl Contacts {
     /// The names of one contact's force components: `nx … fz` (6D) or `fx … fz` (3D).
@@ -364,19 +386,97 @@ struct Resolved {
     slots: Vec<usize>,
 }
 
+/// The QP distribution of a job: per input row (by line) the soles on the ground and their
+/// load-transfer weights (which depend on the whole contact sequence).
+struct SharedQp {
+    params: hoap3::contacts::ContactParams,
+    /// The largest sole acceleration accepted (m/s², rad/s²).
+    tolerance: f64,
+    /// The 1-based input line of every row (increasing), to find a row's index.
+    lines: Vec<u64>,
+    soles: Vec<hoap3::contacts::Contacts>,
+    weights: Vec<[f64; 2]>,
+    /// `--contacts LIST`: the same soles and unit weights in every row.
+    fixed: Option<hoap3::contacts::Contacts>,
+}
+
+impl SharedQp {
+    /// The soles and weights of the row at input line `line`.
+    fn row(&self, line: u64) -> Option<(hoap3::contacts::Contacts, [f64; 2])> {
+        if let Some(soles) = self.fixed {
+            return Some((soles, [1.0, 1.0]));
+        }
+        let k = self.lines.binary_search(&line).ok()?;
+        Some((self.soles[k], self.weights[k]))
+    }
+
+    /// Whether infeasible rows are relaxed (and flagged in `relaxed:` columns).
+    fn relax(&self) -> bool {
+        self.params.on_infeasible == hoap3::contacts::OnInfeasible::Relax
+    }
+}
+
 /// The contacts of a job, shared by the workers.
 struct SharedContacts {
     kind: ContactKind,
+    /// The consistency tolerance of `contact_inverse_dynamics`.
+    tolerance: f64,
     /// The set of every row (`--contacts LIST`); `None` with `auto`.
     fixed: Option<Arc<Resolved>>,
     /// The frames with force columns, in column order.
     frames: Vec<String>,
+    /// `--distribution qp`.
+    qp: Option<SharedQp>,
+    /// The output groups after the results: `force` (and with the QP `normal`, `cop`,
+    /// `relaxed`), with their coordinate names.
+    groups: Vec<(&'static str, Vec<String>)>,
 }
 
 impl SharedContacts {
-    /// Values per row of the force block.
+    /// Values per row of the block after the results (every group of [`Self::groups`]).
     fn width(&self) -> usize {
-        self.frames.len() * self.kind.dim()
+        self.groups.iter().map(|(_, names)| names.len()).sum()
+    }
+
+    fn new(
+        kind: ContactKind,
+        tolerance: f64,
+        fixed: Option<Arc<Resolved>>,
+        frames: Vec<String>,
+        qp: Option<SharedQp>,
+    ) -> SharedContacts {
+        let components = Contacts::components(kind);
+        let mut groups = vec![(
+            FORCE,
+            frames
+                .iter()
+                .flat_map(|f| components.iter().map(move |x| format!("{f}:{x}")))
+                .collect::<Vec<String>>(),
+        )];
+        if let Some(qp) = &qp {
+            groups.push(("normal", SOLES.iter().map(|s| s.to_string()).collect()));
+            groups.push((
+                "cop",
+                SOLES
+                    .iter()
+                    .flat_map(|s| [format!("{s}:x"), format!("{s}:y")])
+                    .collect(),
+            ));
+            if qp.relax() {
+                groups.push((
+                    "relaxed",
+                    RELAXED.iter().map(|c| c.name().to_string()).collect(),
+                ));
+            }
+        }
+        SharedContacts {
+            kind,
+            tolerance,
+            fixed,
+            frames,
+            qp,
+            groups,
+        }
     }
 
     /// The contact set of a `contacts` field (`auto`).
@@ -404,7 +504,9 @@ impl SharedContacts {
                 None => return Err(format!("internal: frame \"{name}\" has no force columns")),
             }
         }
-        let set = ContactSet::new(model, &names, self.kind).map_err(|e| e.to_string())?;
+        let set = ContactSet::new(model, &names, self.kind)
+            .map_err(|e| e.to_string())?
+            .with_tolerance(self.tolerance);
         Ok(Resolved { set, slots })
     }
 }
@@ -772,14 +874,19 @@ impl Worker {
         let chunk = &self.chunk;
         let time = chunk.time();
         let with_contacts = format.layout().has_contacts();
-        let mut values: [&[f64]; 5] = [&[]; 5];
+        let mut values: [&[f64]; 8] = [&[]; 8];
         for r in 0..p.rows {
             let mut k = 0;
             values[k] = &self.out[r * n..(r + 1) * n];
             k += 1;
-            if sh.contacts.is_some() {
-                values[k] = &self.forces[r * m..(r + 1) * m];
-                k += 1;
+            if let Some(contacts) = &sh.contacts {
+                let mut rest = &self.forces[r * m..(r + 1) * m];
+                for (_, names) in &contacts.groups {
+                    let (group, tail) = rest.split_at(names.len());
+                    values[k] = group;
+                    k += 1;
+                    rest = tail;
+                }
             }
             if sh.with_state {
                 values[k] = &chunk.values(0)[r * nq..(r + 1) * nq];
@@ -835,6 +942,34 @@ impl Worker {
         }
         let model = &sh.base.model;
         let data = self.datas[0].get_or_insert_with(|| Data::new(model));
+        if let Some(qp) = &contacts.qp {
+            for r in 0..rows {
+                let line = self.chunk.line(r);
+                let q = &self.chunk.values(0)[r * nq..(r + 1) * nq];
+                let qd = &self.chunk.values(1)[r * n..(r + 1) * n];
+                let qdd = &self.chunk.values(2)[r * n..(r + 1) * n];
+                let time = self.chunk.time().map(|t| t[r]);
+                let outcome = qp_row(
+                    model,
+                    data,
+                    qp,
+                    line,
+                    [q, qd, qdd],
+                    &mut self.out[r * n..(r + 1) * n],
+                    &mut self.forces[r * m..(r + 1) * m],
+                );
+                if let Err(message) = outcome {
+                    let at = match time {
+                        Some(t) => format!(" (t = {t} s)"),
+                        None => String::new(),
+                    };
+                    p.rows = r;
+                    p.error = Some(CliError::new(format!("{}:{line}{at}: {message}", sh.file)));
+                    return;
+                }
+            }
+            return;
+        }
         for r in 0..rows {
             let resolved = match &contacts.fixed {
                 Some(set) => Arc::clone(set),
@@ -889,6 +1024,55 @@ impl Worker {
             }
         }
     }
+}
+
+/// One row of `inverse --distribution qp`: `hoap3::contacts::distribute_floating` with the
+/// row's soles and weights; writes τ (nv) and the block `force` (12), `normal` (2), `cop` (4),
+/// `relaxed` (3, with `--relax`). A sole without load has its centre of pressure written as 0.
+fn qp_row(
+    model: &Model,
+    data: &mut Data,
+    qp: &SharedQp,
+    line: u64,
+    x: [&[f64]; 3],
+    tau: &mut [f64],
+    block: &mut [f64],
+) -> Result<(), String> {
+    use hoap3::contacts::{distribute_floating, sole_motion};
+    let (soles, weights) = qp
+        .row(line)
+        .ok_or_else(|| format!("internal: no contacts for line {line}"))?;
+    let (_, acceleration) =
+        sole_motion(model, data, x[0], x[1], x[2], soles).map_err(|e| e.to_string())?;
+    if acceleration.is_nan() || acceleration > qp.tolerance {
+        return Err(format!(
+            "contacts \"{}\": the motion moves a sole on the ground (acceleration {acceleration:e}, \
+             tolerance {:e}; see --contact-tolerance)",
+            soles.field(),
+            qp.tolerance
+        ));
+    }
+    let dist = distribute_floating(model, data, x[0], x[1], x[2], soles, weights, &qp.params)
+        .map_err(|e| match e {
+            hoap3::contacts::ContactError::Infeasible { .. } if !qp.relax() => {
+                format!("{e} (with --relax the row is solved without it and flagged)")
+            }
+            e => e.to_string(),
+        })?;
+    tau.copy_from_slice(&dist.tau);
+    for s in 0..2 {
+        let w = dist.wrenches[s].to_vector();
+        block[s * 6..(s + 1) * 6].copy_from_slice(w.as_slice());
+        block[12 + s] = dist.normal_force(s);
+        let cop = dist.centre_of_pressure(s).unwrap_or([0.0, 0.0]);
+        block[14 + 2 * s..16 + 2 * s].copy_from_slice(&cop);
+    }
+    if qp.relax() {
+        for (k, c) in RELAXED.iter().enumerate() {
+            block[18 + k] = f64::from(u8::from(dist.relaxed == Some(*c)));
+        }
+    }
+    Ok(())
 }
 
 /// A contact call's error for the user: the residual of an inconsistent motion and the contact
@@ -1113,14 +1297,10 @@ fn create_output(
     let mut quantities = vec![job.op.output()];
     let mut names: Vec<Vec<String>> = vec![coordinate_names(job.model, job.op.output())];
     if let Some(c) = contacts {
-        quantities.push(FORCE);
-        let components = Contacts::components(c.kind);
-        names.push(
-            c.frames
-                .iter()
-                .flat_map(|f| components.iter().map(move |x| format!("{f}:{x}")))
-                .collect(),
-        );
+        for (quantity, group) in &c.groups {
+            quantities.push(quantity);
+            names.push(group.clone());
+        }
     }
     if job.with_state {
         for q in job.op.inputs() {
@@ -1157,84 +1337,129 @@ fn coordinate_names(model: &Model, quantity: &str) -> Vec<String> {
 
 /// The contacts of a job: the set of `--contacts LIST`, or with `auto` the frames of the
 /// `contacts` column (a first pass over the input, which also refuses an unknown frame at its
-/// line before anything is written).
+/// line before anything is written); with the QP, the soles and load-transfer weights of every
+/// row.
 fn prepare_contacts(
     job: &Job,
     contacts: &Contacts,
     layout: &Layout,
     buffered: Option<Vec<u8>>,
 ) -> CliResult<SharedContacts> {
+    use hoap3::contacts::{load_transfer_weights, Contacts as Soles};
     let model = job.model;
-    let frames = match &contacts.frames {
-        ContactFrames::List(frames) => {
-            let names: Vec<&str> = frames.iter().map(String::as_str).collect();
-            let set = ContactSet::new(model, &names, contacts.kind)
+    if let ContactFrames::List(frames) = &contacts.frames {
+        let names: Vec<&str> = frames.iter().map(String::as_str).collect();
+        if let Some(qp) = &contacts.qp {
+            let soles = Soles::parse(&tc::contacts_field(&names))
                 .map_err(|e| CliError::new(format!("--contacts: {e}")))?;
-            let dim = contacts.kind.dim();
-            let slots = (0..frames.len()).map(|k| k * dim).collect();
-            return Ok(SharedContacts {
-                kind: contacts.kind,
-                fixed: Some(Arc::new(Resolved { set, slots })),
-                frames: frames.clone(),
-            });
-        }
-        ContactFrames::Auto => {
-            if !layout.has_contacts() {
-                return Err(CliError::new(format!(
-                    "--contacts auto: {} has no \"{}\" column (name the frames instead: \
-                     --contacts FRAME,FRAME)",
-                    layout.file(),
-                    tc::CONTACTS
-                )));
-            }
-            let name = input_display_name(job.input);
-            let input: Box<dyn Read + Send> = match buffered {
-                Some(all) => Box::new(std::io::Cursor::new(all)),
-                None => Box::new(std::fs::File::open(job.input).map_err(|e| {
-                    CliError::from(tc::Error::Io {
-                        file: name.clone(),
-                        action: "cannot open",
-                        source: e,
-                    })
-                })?),
+            let qp = SharedQp {
+                params: qp.params,
+                tolerance: contacts.tolerance,
+                lines: Vec::new(),
+                soles: Vec::new(),
+                weights: Vec::new(),
+                fixed: Some(soles),
             };
-            let none: [(&str, &[&str]); 0] = [];
-            let mut reader =
-                TrajectoryReader::from_reader(input, &name, &Request::with_names(&none))?;
-            let mut chunk = reader.new_chunk(4096);
-            let mut frames: Vec<String> = Vec::new();
-            let mut seen: HashMap<String, ()> = HashMap::new();
-            while reader.read_chunk(4096, &mut chunk)? > 0 {
-                for r in 0..chunk.rows() {
-                    let field = chunk.contacts(r).unwrap_or("");
-                    if seen.contains_key(field) {
-                        continue;
+            let frames = SOLES.iter().map(|s| s.to_string()).collect();
+            return Ok(SharedContacts::new(
+                contacts.kind,
+                contacts.tolerance,
+                None,
+                frames,
+                Some(qp),
+            ));
+        }
+        let set = ContactSet::new(model, &names, contacts.kind)
+            .map_err(|e| CliError::new(format!("--contacts: {e}")))?
+            .with_tolerance(contacts.tolerance);
+        let dim = contacts.kind.dim();
+        let slots = (0..frames.len()).map(|k| k * dim).collect();
+        return Ok(SharedContacts::new(
+            contacts.kind,
+            contacts.tolerance,
+            Some(Arc::new(Resolved { set, slots })),
+            frames.clone(),
+            None,
+        ));
+    }
+    if !layout.has_contacts() {
+        return Err(CliError::new(format!(
+            "--contacts auto: {} has no \"{}\" column (name the frames instead: \
+             --contacts FRAME,FRAME)",
+            layout.file(),
+            tc::CONTACTS
+        )));
+    }
+    let name = input_display_name(job.input);
+    let input: Box<dyn Read + Send> = match buffered {
+        Some(all) => Box::new(std::io::Cursor::new(all)),
+        None => Box::new(std::fs::File::open(job.input).map_err(|e| {
+            CliError::from(tc::Error::Io {
+                file: name.clone(),
+                action: "cannot open",
+                source: e,
+            })
+        })?),
+    };
+    let none: [(&str, &[&str]); 0] = [];
+    let mut reader = TrajectoryReader::from_reader(input, &name, &Request::with_names(&none))?;
+    let mut chunk = reader.new_chunk(4096);
+    let mut frames: Vec<String> = Vec::new();
+    let mut seen: HashMap<String, Option<Soles>> = HashMap::new();
+    let (mut lines, mut soles) = (Vec::new(), Vec::new());
+    while reader.read_chunk(4096, &mut chunk)? > 0 {
+        for r in 0..chunk.rows() {
+            let field = chunk.contacts(r).unwrap_or("");
+            let at = |message: String| {
+                CliError::new(format!(
+                    "{name}:{}: column \"{}\": {message}",
+                    chunk.line(r),
+                    tc::CONTACTS
+                ))
+            };
+            if !seen.contains_key(field) {
+                for frame in tc::contact_frames(field) {
+                    if model.locate(frame).is_none() {
+                        let hint = crate::model_args::frame_hint(model, frame);
+                        return Err(at(format!(
+                            "model \"{}\" has no link or frame \"{frame}\"{hint}",
+                            job.model_name
+                        )));
                     }
-                    seen.insert(field.to_string(), ());
-                    for frame in tc::contact_frames(field) {
-                        if model.locate(frame).is_none() {
-                            let hint = crate::model_args::frame_hint(model, frame);
-                            return Err(CliError::new(format!(
-                                "{name}:{}: column \"contacts\": model \"{}\" has no link or \
-                                 frame \"{frame}\"{hint}",
-                                chunk.line(r),
-                                job.model_name
-                            )));
-                        }
-                        if !frame.is_empty() && !frames.iter().any(|f| f == frame) {
-                            frames.push(frame.to_string());
-                        }
+                    if !frame.is_empty() && !frames.iter().any(|f| f == frame) {
+                        frames.push(frame.to_string());
                     }
                 }
+                let parsed = match &contacts.qp {
+                    Some(_) => Some(Soles::parse(field).map_err(|e| at(e.to_string()))?),
+                    None => None,
+                };
+                seen.insert(field.to_string(), parsed);
             }
-            frames
+            if let Some(Some(s)) = seen.get(field) {
+                lines.push(chunk.line(r));
+                soles.push(*s);
+            }
         }
-    };
-    Ok(SharedContacts {
-        kind: contacts.kind,
+    }
+    let qp = contacts.qp.as_ref().map(|qp| SharedQp {
+        params: qp.params,
+        tolerance: contacts.tolerance,
+        weights: load_transfer_weights(&soles),
+        lines,
+        soles,
         fixed: None,
+    });
+    if qp.is_some() {
+        frames = SOLES.iter().map(|s| s.to_string()).collect();
+    }
+    Ok(SharedContacts::new(
+        contacts.kind,
+        contacts.tolerance,
+        None,
         frames,
-    })
+        qp,
+    ))
 }
 
 fn spawn_error(e: std::io::Error) -> CliError {

@@ -566,3 +566,212 @@ fn contact_errors_are_one_line_and_write_nothing() {
     }
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// The walk of `hoap3::walk` in `hoap3-floating` coordinates (each row with its support sole at
+/// rest at its foothold, as in hoap3's tests), with its `contacts` column, written to `path`;
+/// returns the rows' states and soles.
+#[allow(clippy::type_complexity)]
+fn floating_walk(path: &Path) -> (Vec<[Vec<f64>; 3]>, Vec<hoap3::contacts::Contacts>, Vec<f64>) {
+    use hoap3::contacts::{floating_state_on_sole, Contacts};
+    use hoap3::walk::{walk, GaitParams};
+    let params = GaitParams::default();
+    let full = walk(&params).expect("default walk");
+    let stride = params.csv_stride;
+    let tr = full.trajectory.decimate(stride);
+    let fl = builtin("hoap3-floating");
+    let cols: Vec<usize> = fl
+        .joint_names()
+        .map(|n| tr.joint_names.iter().position(|c| c == n).unwrap())
+        .collect();
+    let mut data = Data::new(&fl);
+    let (mut states, mut soles) = (Vec::new(), Vec::new());
+    for r in 0..tr.len() {
+        let k = r * stride;
+        let root = usize::from(tr.root.as_ref().unwrap()[r] != "R_FOOT");
+        let pick = |v: &Vec<f64>| cols.iter().map(|&j| v[j]).collect::<Vec<f64>>();
+        let (q, qd, qdd) = (pick(&tr.q[r]), pick(&tr.qd[r]), pick(&tr.qdd[r]));
+        let pose = spatial::Pose::new(
+            nalgebra::Matrix3::identity(),
+            full.diagnostics.feet[k][root],
+        );
+        let (q, v, a) =
+            floating_state_on_sole(&fl, &mut data, [&q, &qd, &qdd], root, &pose).unwrap();
+        states.push([q, v, a]);
+        soles.push(Contacts::from(full.diagnostics.phase[k]));
+    }
+    let rows = states.len();
+    let flat = |i: usize| {
+        states
+            .iter()
+            .flat_map(|s| s[i].clone())
+            .collect::<Vec<f64>>()
+    };
+    let (q, v, a) = (flat(0), flat(1), flat(2));
+    let mut t = floating_trajectory(
+        &fl,
+        &[("q", &q), ("qd", &v), ("qdd", &a)],
+        rows,
+        Some(soles.iter().map(|c| c.field().to_string()).collect()),
+    );
+    t.time = Some(tr.time.clone());
+    write_trajectory(path, &t).unwrap();
+    (states, soles, tr.time.clone())
+}
+
+/// `inverse --contacts auto --distribution qp` on the floating walk (built here from the
+/// re-rooted walk, whose non-support sole in double support is at rest only to about 1e-5 m/s²:
+/// hence `--contact-tolerance 1e-3`): per row the torques, sole
+/// wrenches, normal forces and centres of pressure of `hoap3::contacts::distribute_floating`
+/// with the load-transfer weights of the whole contact sequence; the base needs no wrench; an
+/// impossible friction coefficient is an error naming the row and time, or with `--relax` a
+/// flagged row.
+#[test]
+fn qp_distribution_on_the_floating_walk() {
+    use hoap3::contacts::{distribute_floating, load_transfer_weights, ContactParams};
+    let dir = temp_dir("floating-qp");
+    let input = dir.join("walk_floating.csv");
+    let (states, soles, time) = floating_walk(&input);
+    let model = builtin("hoap3-floating");
+    let nv = model.nv();
+    let out = dir.join("out.csv");
+    let started = Instant::now();
+    assert_ok(&run(&[
+        "inverse",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "auto",
+        "--distribution",
+        "qp",
+        "--contact-tolerance",
+        "1e-3",
+        "-i",
+        s(&input),
+        "-o",
+        s(&out),
+        "--quiet",
+    ]));
+    println!(
+        "{} rows in {:.3?} (debug build)",
+        states.len(),
+        started.elapsed()
+    );
+    let t = read_trajectory(&out).unwrap();
+    assert_eq!(t.rows(), states.len());
+    let sole_names: Vec<String> = ["R_FOOT", "L_FOOT"]
+        .iter()
+        .flat_map(|f| ["nx", "ny", "nz", "fx", "fy", "fz"].map(|c| format!("{f}:{c}")))
+        .collect();
+    let tau = block(&t, "tau", &model.effort_names());
+    let force = block(&t, "force", &sole_names);
+    let normal = block(&t, "normal", &["R_FOOT".into(), "L_FOOT".into()]);
+    let cop = block(
+        &t,
+        "cop",
+        &[
+            "R_FOOT:x".into(),
+            "R_FOOT:y".into(),
+            "L_FOOT:x".into(),
+            "L_FOOT:y".into(),
+        ],
+    );
+    assert!(
+        t.column("relaxed:cop").is_none(),
+        "no relaxed columns without --relax"
+    );
+    let weights = load_transfer_weights(&soles);
+    let mut data = Data::new(&model);
+    let params = ContactParams::default();
+    let mut double = 0;
+    for (r, [q, v, a]) in states.iter().enumerate() {
+        let d =
+            distribute_floating(&model, &mut data, q, v, a, soles[r], weights[r], &params).unwrap();
+        assert_eq!(&tau[r * nv..(r + 1) * nv], &d.tau[..], "row {r}");
+        for s in 0..2 {
+            assert_eq!(
+                &force[r * 12 + 6 * s..r * 12 + 6 * s + 6],
+                d.wrenches[s].to_vector().as_slice()
+            );
+            assert_eq!(normal[r * 2 + s], d.normal_force(s));
+            assert!(normal[r * 2 + s] >= 0.0);
+            let c = d.centre_of_pressure(s).unwrap_or([0.0, 0.0]);
+            assert_eq!(&cop[r * 4 + 2 * s..r * 4 + 2 * s + 2], &c);
+            assert!(c[0].abs() <= 0.0455 + 1e-9 && c[1].abs() <= 0.0355 + 1e-9);
+        }
+        let base = tau[r * nv..r * nv + 6]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(base < 1e-9, "row {r}: base wrench {base:e}");
+        // The weight is carried: total normal force ≈ m g (8.8026 kg) within the CoM's vertical
+        // acceleration of the walk.
+        let total = normal[r * 2] + normal[r * 2 + 1];
+        assert!(
+            (total - 8.8026 * 9.81).abs() < 0.2 * 8.8026 * 9.81,
+            "row {r}: {total}"
+        );
+        if normal[r * 2] > 1.0 && normal[r * 2 + 1] > 1.0 {
+            double += 1;
+        }
+    }
+    assert!(double > 100, "both soles loaded in {double} rows only");
+
+    // μ = 0.05: some tangential forces of the walk are not admissible.
+    let r = run(&[
+        "inverse",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "auto",
+        "--distribution",
+        "qp",
+        "--contact-tolerance",
+        "1e-3",
+        "--friction",
+        "0.05",
+        "-i",
+        s(&input),
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = stderr(&r);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with(&format!("error: {}:", s(&input))), "{err}");
+    assert!(err.contains(" s): no admissible contact wrenches: the friction constraint cannot be met (with --relax"), "{err}");
+    let line: usize = err[format!("error: {}:", s(&input)).len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        err.contains(&format!("(t = {} s)", time[line - 2])),
+        "{err}"
+    );
+    let kept = fs::read(&out).unwrap();
+    assert_ok(&run(&[
+        "inverse",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "auto",
+        "--distribution",
+        "qp",
+        "--contact-tolerance",
+        "1e-3",
+        "--friction",
+        "0.05",
+        "--relax",
+        "-i",
+        s(&input),
+        "-o",
+        s(&out),
+    ]));
+    assert_ne!(kept, fs::read(&out).unwrap());
+    let t = read_trajectory(&out).unwrap();
+    let flagged = column(&t, "relaxed:friction");
+    assert!(flagged.iter().all(|x| *x == 0.0 || *x == 1.0));
+    assert!(flagged.iter().filter(|x| **x == 1.0).count() > 0);
+    assert_eq!(flagged[line - 2], 1.0);
+    let _ = fs::remove_dir_all(&dir);
+}
