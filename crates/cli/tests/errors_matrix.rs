@@ -342,6 +342,24 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-lock-unknown-joint", nothing),
         ("cli-floating-trajectory", nothing),
         ("cli-floating-twice", nothing),
+        ("cli-floating-inverse", nothing),
+        ("cli-floating-quaternion", nothing),
+        ("cli-contacts-forward", nothing),
+        ("cli-contacts-unknown-frame", nothing),
+        ("cli-contacts-twice", nothing),
+        ("cli-contacts-empty-name", nothing),
+        ("cli-contacts-fixed-base", nothing),
+        ("cli-contacts-auto-unknown-frame", nothing),
+        ("cli-contacts-auto-no-column", nothing),
+        ("cli-contacts-singular", nothing),
+        ("cli-contacts-inconsistent", nothing),
+        ("cli-contact-tolerance-negative", nothing),
+        ("cli-qp-not-hoap3", nothing),
+        ("cli-qp-without-contacts", nothing),
+        ("cli-qp-options-without-qp", nothing),
+        ("cli-qp-3d", nothing),
+        ("cli-qp-friction-negative", nothing),
+        ("cli-qp-not-a-sole", nothing),
         ("cli-bench-floating-derivatives", nothing),
         ("cli-lock-syntax", nothing),
         ("cli-lock-not-a-number", nothing),
@@ -440,6 +458,34 @@ fn check_accepted(id: &str, dir: &Path) -> Result<(), String> {
     };
     let out = fs::read_to_string(dir.join(target)).map_err(|e| format!("{target}: {e}"))?;
     let lines: Vec<&str> = out.lines().collect();
+    // The floating hopper: its header, and two rows of numbers.
+    let hopper = match id {
+        "cli-floating-inverse" => Some(
+            "time,tau:root_joint:nx,tau:root_joint:ny,tau:root_joint:nz,tau:root_joint:fx,\
+             tau:root_joint:fy,tau:root_joint:fz,tau:hip",
+        ),
+        "cli-contacts-forward" => Some(
+            "time,qdd:root_joint:wx,qdd:root_joint:wy,qdd:root_joint:wz,qdd:root_joint:vx,\
+             qdd:root_joint:vy,qdd:root_joint:vz,qdd:hip,force:foot:nx,force:foot:ny,\
+             force:foot:nz,force:foot:fx,force:foot:fy,force:foot:fz",
+        ),
+        _ => None,
+    };
+    if let Some(header) = hopper {
+        let fields = header.split(',').count();
+        let numeric = |line: &&str| {
+            line.split(',').count() == fields
+                && line
+                    .split(',')
+                    .all(|x| x.parse::<f64>().is_ok_and(f64::is_finite))
+        };
+        if lines.first() != Some(&header) || lines.len() != 3 || !lines[1..].iter().all(numeric) {
+            return Err(format!(
+                "{id}: expected the header {header:?} and 2 rows, got {out:?}"
+            ));
+        }
+        return Ok(());
+    }
     let header = "time,tau:CHEST_R_SFE_joint,tau:R_SFE_R_SAA_joint,tau:R_SAA_R_SHR_joint,\
                   tau:R_SHR_R_EB_joint,tau:CHEST_L_SFE_joint,tau:L_SFE_L_SAA_joint,\
                   tau:L_SAA_L_SHR_joint,tau:L_SHR_L_EB_joint";

@@ -93,6 +93,10 @@ pub fn run(args: &InverseArgs, global: &Global) -> CliResult {
         hoap3::contacts::FloatingSoles::of(&loaded.model).map_err(|e| {
             CliError::new(format!("--distribution qp: model \"{}\": {e}", loaded.name))
         })?;
+        if let pipeline::ContactFrames::List(frames) = &c.frames {
+            hoap3::contacts::Contacts::parse(&rigidtree_trajectory::contacts_field(frames))
+                .map_err(|e| CliError::new(format!("--contacts: {e}")))?;
+        }
         c.qp = Some(QpParams {
             params: ContactParams {
                 friction,
