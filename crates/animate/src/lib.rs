@@ -108,11 +108,18 @@ impl Table<'_> {
         }
     }
 
-    /// The column index of `quantity:joint` for every joint, or the missing-columns error.
+    /// The column index of `quantity:<coordinate>` for every coordinate of the quantity (the
+    /// joints; with a floating base also the free-flyer's, `q:<fj>:x … qw`, `qd:<fj>:wx … vz`,
+    /// `tau:<fj>:nx … fz`), or the missing-columns error.
     fn quantity(&self, model: &Model, quantity: &str) -> Result<Vec<usize>, Vec<String>> {
-        let mut found = Vec::with_capacity(model.dof());
+        let names = match quantity {
+            "q" => model.configuration_names(),
+            "tau" => model.effort_names(),
+            _ => model.velocity_names(),
+        };
+        let mut found = Vec::with_capacity(names.len());
         let mut missing = Vec::new();
-        for joint in model.joint_names() {
+        for joint in &names {
             let name = format!("{quantity}:{joint}");
             match self.columns.iter().position(|c| *c == name) {
                 Some(k) => found.push(k),
@@ -258,7 +265,11 @@ pub fn build(
             options.fps
         )));
     }
-    let n = model.dof();
+    let (nq, n) = (model.nq(), model.nv());
+    // A floating base is drawn from its pose in q: the scene, the soles and the page are those
+    // of the same tree fixed at the base (the free-flyer's six entries left out of the torques).
+    let fixed = model.with_fixed_base();
+    let base_nv = model.base_nv();
     let rows = trajectory.rows();
     let q_cols = trajectory
         .quantity(model, "q")
@@ -362,11 +373,11 @@ pub fn build(
     let walk = dynamics.is_some()
         && (trajectory.root.is_some() || sole_rectangle(model.root_name()).is_some());
 
-    let scene = Scene::with_visuals(model, &options.visuals);
+    let scene = Scene::with_visuals(&fixed, &options.visuals);
     let shown = sample(&time, options.fps);
     let mut walker = Walker::new(model);
     let (mut q, mut qd, mut qdd, mut tau_row) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        (vec![0.0; nq], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     // Sole-like frames for the support polygon: the known soles and every root named.
     let mut soles: Vec<String> = model
         .frames()
@@ -384,7 +395,7 @@ pub fn build(
             }
         }
     }
-    let sole_poses = SolePoses::new(model, &soles);
+    let sole_poses = SolePoses::new(&fixed, &soles);
 
     let mut frames = Frames::default();
     let mut next = 0;
@@ -406,7 +417,8 @@ pub fn build(
                     Some(&tau_row[..])
                 }
                 None => row.tau.as_deref(),
-            };
+            }
+            .map(|t| &t[base_nv..]);
             let support = if walk {
                 sole_poses.support(&row.links, walker.ground)
             } else {
@@ -420,7 +432,7 @@ pub fn build(
         .title
         .clone()
         .unwrap_or_else(|| format!("{} — {} (rigidtree)", trajectory.name, options.model_name));
-    let json = frames.to_json(model, &scene, &title, torques, walk, rows);
+    let json = frames.to_json(&fixed, &scene, &title, torques, walk, rows);
     Ok(Page {
         html: assemble(&title, &json),
         rows,

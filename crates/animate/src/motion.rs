@@ -24,6 +24,8 @@ struct Variant {
     to_base: Vec<usize>,
     /// Where each drawn link of the base model is in this model.
     links: Vec<Location>,
+    /// The base model itself: rows are copied as they are (a floating base's q has nq values).
+    identity: bool,
     /// Joint-order buffers of this model.
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -31,20 +33,21 @@ struct Variant {
 }
 
 impl Variant {
-    fn new(base: &Model, model: Model, root: &str) -> Result<Variant, String> {
+    fn new(base: &Model, model: Model, root: &str, identity: bool) -> Result<Variant, String> {
         let mut to_base = Vec::with_capacity(model.dof());
         for joint in model.joint_names() {
             to_base.push(base.joint_index(joint).ok_or_else(|| {
                 format!("re-rooting at \"{root}\" changed the joints (\"{joint}\")")
             })?);
         }
-        if to_base.len() != base.dof() {
+        if to_base.len() != base.bodies().len() {
             return Err(format!(
                 "re-rooting at \"{root}\" changed the number of joints"
             ));
         }
-        let mut links = Vec::with_capacity(base.dof() + 1);
-        for k in 0..=base.dof() {
+        let drawn = base.bodies().len() + 1;
+        let mut links = Vec::with_capacity(drawn);
+        for k in 0..drawn {
             let name = match location(k) {
                 Location::Body(i) => base.bodies()[i].name.as_str(),
                 _ => base.root_name(),
@@ -55,20 +58,25 @@ impl Variant {
                     .ok_or_else(|| format!("re-rooting at \"{root}\" lost the link \"{name}\""))?,
             );
         }
-        let n = model.dof();
+        let (nq, n) = (model.nq(), model.nv());
         Ok(Variant {
             data: Data::new(&model),
             model,
             to_base,
             links,
-            q: vec![0.0; n],
+            identity,
+            q: vec![0.0; nq],
             qd: vec![0.0; n],
             qdd: vec![0.0; n],
         })
     }
 
-    /// Gathers a base-order row into this model's joint order.
-    fn gather(to_base: &[usize], row: &[f64], out: &mut [f64]) {
+    /// Gathers a base-order row into this model's joint order (a copy for the base model).
+    fn gather(identity: bool, to_base: &[usize], row: &[f64], out: &mut [f64]) {
+        if identity {
+            out.copy_from_slice(row);
+            return;
+        }
         for (k, &i) in to_base.iter().enumerate() {
             out[k] = row[i];
         }
@@ -105,7 +113,7 @@ pub struct Walker<'m> {
 impl<'m> Walker<'m> {
     /// A walker over rows of `base`.
     pub fn new(base: &'m Model) -> Walker<'m> {
-        let variant = Variant::new(base, base.clone(), base.root_name())
+        let variant = Variant::new(base, base.clone(), base.root_name(), true)
             .expect("the base model maps onto itself");
         Walker {
             base,
@@ -132,7 +140,8 @@ impl<'m> Walker<'m> {
         }
         let model =
             reroot(self.base, name).map_err(|e| format!("re-rooting at \"{name}\": {e}"))?;
-        self.variants.push(Variant::new(self.base, model, name)?);
+        self.variants
+            .push(Variant::new(self.base, model, name, false)?);
         let v = self.variants.len() - 1;
         self.by_name.insert(name.to_string(), v);
         Ok(v)
@@ -143,7 +152,7 @@ impl<'m> Walker<'m> {
     fn carry(&mut self, v: usize, q: &[f64]) -> Pose {
         let new_root = self.variants[v].model.root_name().to_string();
         let cur = &mut self.variants[self.current];
-        Variant::gather(&cur.to_base, q, &mut cur.q);
+        Variant::gather(cur.identity, &cur.to_base, q, &mut cur.q);
         forward_kinematics(&cur.model, &mut cur.data, &cur.q);
         let at = cur
             .model
@@ -170,7 +179,7 @@ impl<'m> Walker<'m> {
         let world = self.world;
         let ground = self.ground;
         let var = &mut self.variants[v];
-        Variant::gather(&var.to_base, q, &mut var.q);
+        Variant::gather(var.identity, &var.to_base, q, &mut var.q);
         forward_kinematics(&var.model, &mut var.data, &var.q);
         let links = var
             .links
@@ -180,8 +189,8 @@ impl<'m> Walker<'m> {
         let com = world.transform_point(&center_of_mass_from_poses(&var.model, &var.data));
         let (mut zmp, mut tau) = (None, None);
         if let Some((qd, qdd)) = qd_qdd {
-            Variant::gather(&var.to_base, qd, &mut var.qd);
-            Variant::gather(&var.to_base, qdd, &mut var.qdd);
+            Variant::gather(var.identity, &var.to_base, qd, &mut var.qd);
+            Variant::gather(var.identity, &var.to_base, qdd, &mut var.qdd);
             let w = support_wrench(&var.model, &mut var.data, &var.q, &var.qd, &var.qdd);
             // The ground plane z = ground in the root's coordinates.
             let up = world.rotation.transpose() * Vector3::z();
@@ -191,9 +200,13 @@ impl<'m> Walker<'m> {
             zmp = zmp_of_wrench(&w, &origin, &up)
                 .ok()
                 .map(|p| world.transform_point(&p));
-            let mut t = vec![0.0; q.len()];
-            for (k, &i) in var.to_base.iter().enumerate() {
-                t[i] = var.data.tau()[k];
+            let mut t = vec![0.0; qd.len()];
+            if var.identity {
+                t.copy_from_slice(var.data.tau());
+            } else {
+                for (k, &i) in var.to_base.iter().enumerate() {
+                    t[i] = var.data.tau()[k];
+                }
             }
             tau = Some(t);
         }

@@ -375,21 +375,6 @@ pub fn require_dof(loaded: &LoadedModel) -> Result<(), CliError> {
     }
 }
 
-/// The trajectory commands (inverse, forward, validate, animate) read and write the joint
-/// columns of fixed-base models; a floating base is refused with a clear error until their
-/// pipeline handles nq ≠ nv (the engine, `info`, `bench` and Python handle floating bases).
-pub fn require_fixed_base(loaded: &LoadedModel, command: &str) -> Result<(), CliError> {
-    match loaded.model.floating_joint_name() {
-        Some(joint) => Err(CliError::new(format!(
-            "{command}: model \"{}\" has a floating base (joint \"{joint}\"): trajectories of \
-             floating-base models are not supported by the command line yet (use the Python \
-             package, or a fixed-base model: without --floating-base, or with --root)",
-            loaded.name
-        ))),
-        None => Ok(()),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

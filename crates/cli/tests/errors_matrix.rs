@@ -340,7 +340,6 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-empty-root", nothing),
         ("cli-lock-typo", nothing),
         ("cli-lock-unknown-joint", nothing),
-        ("cli-floating-trajectory", nothing),
         ("cli-floating-twice", nothing),
         ("cli-floating-inverse", nothing),
         ("cli-floating-quaternion", nothing),

@@ -775,3 +775,114 @@ fn qp_distribution_on_the_floating_walk() {
     assert_eq!(flagged[line - 2], 1.0);
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// The JSON data element of an `animate` page.
+fn page_data(html: &str) -> serde_json::Value {
+    let start = html
+        .find(r#"<script id="rt-data" type="application/json">"#)
+        .expect("the data element");
+    let rest = &html[start..];
+    let open = rest.find('>').unwrap() + 1;
+    let close = rest.find("</script>").unwrap();
+    serde_json::from_str(&rest[open..close]).expect("the data is JSON")
+}
+
+fn unbase64(s: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {c}"),
+    };
+    let mut out = Vec::new();
+    for chunk in s.as_bytes().chunks(4) {
+        let pad = chunk.iter().filter(|&&c| c == b'=').count();
+        let n = chunk
+            .iter()
+            .map(|&c| if c == b'=' { 0 } else { u32::from(value(c)) })
+            .fold(0u32, |n, v| (n << 6) | v);
+        let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
+        out.extend_from_slice(&bytes[..3 - pad]);
+    }
+    out
+}
+
+/// `animate` on the floating walk: the robot is placed by the base pose of each row (the pelvis
+/// walks forward, the supporting sole stays on the ground), and with `--contacts auto
+/// --distribution qp` the soles' forces are drawn as arrows that carry the robot's weight.
+#[test]
+fn animate_draws_a_floating_base_and_its_contact_forces() {
+    let dir = temp_dir("floating-animate");
+    let input = dir.join("walk_floating.csv");
+    let (states, soles, _) = floating_walk(&input);
+    let page = dir.join("walk.html");
+    assert_ok(&run(&[
+        "animate",
+        "-m",
+        "hoap3-floating",
+        "-i",
+        s(&input),
+        "-o",
+        s(&page),
+        "--contacts",
+        "auto",
+        "--distribution",
+        "qp",
+        "--quiet",
+    ]));
+    let html = fs::read_to_string(&page).unwrap();
+    assert!(html.len() < 5_000_000);
+    let d = page_data(&html);
+    assert_eq!(d["rows"], states.len());
+    let frames = d["frames"].as_u64().unwrap() as usize;
+    let links = d["links"].as_array().unwrap().len();
+    assert_eq!(links, 24, "the pelvis and the 23 moving links");
+    let scale = d["posScale"].as_f64().unwrap();
+    let position: Vec<f64> = unbase64(d["position"].as_str().unwrap())
+        .chunks(2)
+        .map(|b| f64::from(i16::from_le_bytes([b[0], b[1]])) * scale)
+        .collect();
+    assert_eq!(position.len(), frames * links * 3);
+    // The pelvis (link 0) is where q puts it in every frame: first and last rows.
+    let base = |f: usize| &position[f * links * 3..f * links * 3 + 3];
+    let q0 = &states[0][0];
+    let q1 = &states[states.len() - 1][0];
+    for (got, want) in [(base(0), q0), (base(frames - 1), q1)] {
+        for k in 0..3 {
+            assert!(
+                (got[k] - want[k]).abs() < 2.0 * scale,
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
+    assert!(
+        base(frames - 1)[0] - base(0)[0] > 0.8,
+        "the pelvis walks ~1 m forward"
+    );
+    // The arrows: one per sole on the ground, together the weight (8.8026 kg) within the
+    // vertical accelerations of the walk.
+    let arrows: Vec<f32> = unbase64(d["arrows"].as_str().unwrap())
+        .chunks(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    let stride = 1 + 6 * 8;
+    assert_eq!(arrows.len(), frames * stride);
+    let weight = 8.8026 * 9.81;
+    for f in 0..frames {
+        let count = arrows[f * stride] as usize;
+        assert!(count == 1 || count == 2, "frame {f}: {count} arrows");
+        let fz: f64 = (0..count)
+            .map(|a| f64::from(arrows[f * stride + 1 + 6 * a + 5]))
+            .sum();
+        assert!((fz - weight).abs() < 0.2 * weight, "frame {f}: {fz} N");
+        // Each arrow starts on the ground (its sole's centre of pressure).
+        for a in 0..count {
+            let z = f64::from(arrows[f * stride + 1 + 6 * a + 2]);
+            assert!(z.abs() < 1e-3, "frame {f}: arrow at z = {z}");
+        }
+    }
+    assert!(soles.iter().any(|c| *c == hoap3::contacts::Contacts::Both));
+    let _ = fs::remove_dir_all(&dir);
+}
