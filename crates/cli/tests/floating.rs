@@ -883,6 +883,6 @@ fn animate_draws_a_floating_base_and_its_contact_forces() {
             assert!(z.abs() < 1e-3, "frame {f}: arrow at z = {z}");
         }
     }
-    assert!(soles.iter().any(|c| *c == hoap3::contacts::Contacts::Both));
+    assert!(soles.contains(&hoap3::contacts::Contacts::Both));
     let _ = fs::remove_dir_all(&dir);
 }
