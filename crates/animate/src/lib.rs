@@ -370,8 +370,6 @@ pub fn build(
         (None, Some(_)) => Torques::Rnea,
         (None, None) => Torques::None,
     };
-    let walk = dynamics.is_some()
-        && (trajectory.root.is_some() || sole_rectangle(model.root_name()).is_some());
 
     let scene = Scene::with_visuals(&fixed, &options.visuals);
     let shown = sample(&time, options.fps);
@@ -395,6 +393,12 @@ pub fn build(
             }
         }
     }
+    // A walk: the ZMP and the support polygon are shown when q̇ and q̈ are given and the model
+    // stands on a sole (its root, a `root` column, or a floating base with sole frames).
+    let walk = dynamics.is_some()
+        && (trajectory.root.is_some()
+            || sole_rectangle(model.root_name()).is_some()
+            || (model.is_floating() && !soles.is_empty()));
     let sole_poses = SolePoses::new(&fixed, &soles);
 
     let mut frames = Frames::default();

@@ -839,6 +839,17 @@ fn animate_draws_a_floating_base_and_its_contact_forces() {
     let frames = d["frames"].as_u64().unwrap() as usize;
     let links = d["links"].as_array().unwrap().len();
     assert_eq!(links, 24, "the pelvis and the 23 moving links");
+    // The ZMP and the support polygon of a walk on the soles.
+    assert_eq!(d["walk"], true);
+    let zmp: Vec<i16> = unbase64(d["zmp"].as_str().unwrap())
+        .chunks(2)
+        .map(|b| i16::from_le_bytes([b[0], b[1]]))
+        .collect();
+    assert_eq!(zmp.len(), 3 * frames);
+    assert!(
+        (0..frames).all(|f| zmp[3 * f] != i16::MIN),
+        "the ZMP is defined in every frame"
+    );
     let scale = d["posScale"].as_f64().unwrap();
     let position: Vec<f64> = unbase64(d["position"].as_str().unwrap())
         .chunks(2)
