@@ -715,6 +715,67 @@ fn qp_distribution_on_the_floating_walk() {
     }
     assert!(double > 100, "both soles loaded in {double} rows only");
 
+    // `--contacts R_FOOT,L_FOOT`: both soles in every row, unit weights; on the initial double
+    // stance (the leading rows of the walk).
+    let lead = soles
+        .iter()
+        .take_while(|c| **c == hoap3::contacts::Contacts::Both)
+        .count()
+        .min(60);
+    assert!(lead >= 20, "{lead} leading double-support rows");
+    let t_all = read_trajectory(&input).unwrap();
+    let width = t_all.columns.len();
+    let stance = Trajectory {
+        time: t_all.time.as_ref().map(|t| t[..lead].to_vec()),
+        root: None,
+        contacts: None,
+        columns: t_all.columns.clone(),
+        data: t_all.data[..lead * width].to_vec(),
+    };
+    let stance_in = dir.join("stance.csv");
+    write_trajectory(&stance_in, &stance).unwrap();
+    let stance_out = dir.join("stance_out.csv");
+    assert_ok(&run(&[
+        "inverse",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "R_FOOT,L_FOOT",
+        "--distribution",
+        "qp",
+        "--contact-tolerance",
+        "1e-3",
+        "-i",
+        s(&stance_in),
+        "-o",
+        s(&stance_out),
+    ]));
+    let t = read_trajectory(&stance_out).unwrap();
+    let tau_fixed = block(&t, "tau", &model.effort_names());
+    let force_fixed = block(&t, "force", &sole_names);
+    for (r, [q, v, a]) in states[..lead].iter().enumerate() {
+        let d = distribute_floating(
+            &model,
+            &mut data,
+            q,
+            v,
+            a,
+            hoap3::contacts::Contacts::Both,
+            [1.0, 1.0],
+            &params,
+        )
+        .unwrap();
+        assert_eq!(&tau_fixed[r * nv..(r + 1) * nv], &d.tau[..], "row {r}");
+        assert_eq!(
+            &force_fixed[r * 12..r * 12 + 6],
+            d.wrenches[0].to_vector().as_slice()
+        );
+        assert_eq!(
+            &force_fixed[r * 12 + 6..r * 12 + 12],
+            d.wrenches[1].to_vector().as_slice()
+        );
+    }
+
     // μ = 0.05: some tangential forces of the walk are not admissible.
     let r = run(&[
         "inverse",
