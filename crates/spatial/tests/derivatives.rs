@@ -314,3 +314,109 @@ fn batches_equal_single_calls_bit_for_bit() {
         }
     }
 }
+
+/// Floating random trees, the floating humanoid tree and HOAP-3 with a free-flyer at the waist.
+fn floating_models() -> Vec<(String, Model)> {
+    let mut out: Vec<(String, Model)> = [0usize, 1, 3, 8, 21]
+        .iter()
+        .enumerate()
+        .map(|(k, &n)| {
+            let options = TreeOptions {
+                prismatic_probability: 0.25,
+                ..TreeOptions::default()
+            };
+            let m = random_tree(300 + k as u64, n, &options);
+            (
+                format!("floating random_tree({n})"),
+                m.with_floating_base().unwrap(),
+            )
+        })
+        .collect();
+    out.push((
+        "floating humanoid_tree(3)".into(),
+        humanoid_tree(3).with_floating_base().unwrap(),
+    ));
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
+    let hoap3 = urdf::from_file(path).unwrap();
+    out.push(("floating hoap3".into(), hoap3.with_floating_base().unwrap()));
+    out
+}
+
+/// `jacobian_fd` in the tangent space: column c differences `f(q ⊕ ±h e_c)` (⊕ = integrate).
+fn tangent_fd(
+    model: &Model,
+    q: &[f64],
+    m: usize,
+    mut f: impl FnMut(&[f64]) -> Vec<f64>,
+) -> DMatrix<f64> {
+    let nv = model.nv();
+    let zero = vec![0.0; nv];
+    jacobian_fd(&zero, m, |d| f(&model.integrate(q, d, 1.0)))
+}
+
+#[test]
+fn floating_base_derivatives_match_finite_differences_through_integrate() {
+    let mut worst = (0.0f64, String::new());
+    for (k, (name, model)) in floating_models().into_iter().enumerate() {
+        let nv = model.nv();
+        let mut rng = Rng::new(41 + k as u64);
+        let (q, qd, qdd) = spatial::random::random_model_state(&model, &mut rng);
+        let forces = random_forces(&mut rng, model.bodies().len() + 1);
+        for fe in [None, Some(&forces[..])] {
+            let label = format!("{name}{}", if fe.is_some() { " + f_ext" } else { "" });
+            let mut data = Data::new(&model);
+            let (dq, dqd, h) = rnea_derivatives(&model, &mut data, &q, &qd, &qdd, fe);
+            let (dq, dqd, h) = (dq.clone(), dqd.clone(), h.clone());
+            let tau = data.tau().to_vec();
+            let mut fd = Data::new(&model);
+            let reference = rnea(&model, &mut fd, &q, &qd, &qdd, fe).to_vec();
+            assert!(common::rel_err(&tau, &reference) < 1e-12, "{label}: τ");
+            let e = rel_err_mat(&h, &crba(&model, &mut fd, &q).clone());
+            assert!(e <= 1e-11, "{label}: H off by {e:e}");
+            let num_q = tangent_fd(&model, &q, nv, |x| {
+                rnea(&model, &mut fd, x, &qd, &qdd, fe).to_vec()
+            });
+            let num_qd = jacobian_fd(&qd, nv, |x| rnea(&model, &mut fd, &q, x, &qdd, fe).to_vec());
+            // The ABA at τ gives back q̈; its derivatives against the same differences.
+            let mut ad = Data::new(&model);
+            let (aq, aqd, minv) = aba_derivatives(&model, &mut ad, &q, &qd, &tau, fe).unwrap();
+            let (aq, aqd, minv) = (aq.clone(), aqd.clone(), minv.clone());
+            let acc = ad.qdd().to_vec();
+            // A round trip through τ (HOAP-3's light hands make H ill-conditioned: 7e-7 with
+            // the random forces), not a check of the derivatives.
+            let e = common::rel_err(&acc, &qdd);
+            assert!(e < 1e-5, "{label}: ABA q̈ off by {e:e}");
+            let fq = tangent_fd(&model, &q, nv, |x| {
+                aba(&model, &mut fd, x, &qd, &tau, fe).unwrap().to_vec()
+            });
+            let fqd = jacobian_fd(&qd, nv, |x| {
+                aba(&model, &mut fd, &q, x, &tau, fe).unwrap().to_vec()
+            });
+            let ftau = jacobian_fd(&tau, nv, |x| {
+                aba(&model, &mut fd, &q, &qd, x, fe).unwrap().to_vec()
+            });
+            for (what, a, b) in [
+                ("∂τ/∂q", &dq, &num_q),
+                ("∂τ/∂q̇", &dqd, &num_qd),
+                ("∂q̈/∂q", &aq, &fq),
+                ("∂q̈/∂q̇", &aqd, &fqd),
+                ("∂q̈/∂τ", &minv, &ftau),
+            ] {
+                let e = rel_err_mat(a, b);
+                assert!(e <= 1e-7, "{label}: {what} relative error {e:e}");
+                if e > worst.0 {
+                    worst = (e, format!("{label} {what}"));
+                }
+            }
+            let lu = h.clone().lu();
+            let e = rel_err_mat(&aq, &-lu.solve(&ad.dtau_dq().clone()).unwrap());
+            assert!(e <= 1e-11, "{label}: ∂q̈/∂q = −H⁻¹ ∂τ/∂q off by {e:e}");
+            let e = rel_err_mat(&minv, &lu.try_inverse().unwrap());
+            assert!(e <= 1e-11, "{label}: H⁻¹ off by {e:e}");
+        }
+    }
+    eprintln!(
+        "floating base, worst relative error against finite differences: {:e} ({})",
+        worst.0, worst.1
+    );
+}

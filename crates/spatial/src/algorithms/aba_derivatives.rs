@@ -10,8 +10,9 @@
 //!
 //! so the algorithm is: q̈ by the ABA (O(n)); `∂τ/∂q`, `∂τ/∂q̇` and `H` at that q̈ by
 //! [`rnea_derivatives`](crate::rnea_derivatives) (one pass, H included); the tree-sparse
-//! factorisation `H = LᵀDL` ([`ltdl`](crate::ltdl), O(Σ depth²)); then 3·nv sparse solves
-//! (O(Σ depth) each) for the columns of `−∂τ/∂q`, `−∂τ/∂q̇` and the identity. That is exact (the
+//! factorisation `H = LᵀDL` ([`ltdl`](crate::ltdl), O(Σ depth²)); then one sparse solve with
+//! all 3·nv right-hand sides `[−∂τ/∂q  −∂τ/∂q̇  1]` at once, stored row by row so that each of its
+//! O(Σ depth) steps is a contiguous 3·nv-long row operation (vectorised). That is exact (the
 //! solves are backward stable; nothing is differenced) and costs O(n·Σ depth), the same order as
 //! writing the dense results; it reuses the engine's factorisation instead of a second,
 //! ABA-shaped recursion for `H⁻¹`.
@@ -21,9 +22,9 @@
 //! (`J_k` the body-k Jacobian in body-k coordinates): `Data::dqdd_dtau` times a Jacobian
 //! transpose.
 use super::{
-    check_len,
+    check_len, check_q,
     ltdl::ltdl,
-    ltdl::ltdl_solve,
+    multiversion,
     rnea_derivatives::{rnea_derivatives_dispatch, DerivativeMatrices, OwnedDerivativeMatrices},
     DynamicsError,
 };
@@ -38,7 +39,9 @@ use crate::model::Model;
 /// [`Data::qdd`], H in [`Data::mass_matrix`] and `∂τ/∂q`, `∂τ/∂q̇` at that q̈. Allocates
 /// nothing. Fails, naming the joint, when H is singular.
 ///
-/// Fixed-base models only for now (panics on a floating base).
+/// Floating-base models too: `q` has nq entries and `∂q̈/∂q` is taken in the tangent space
+/// (nv columns, q ⊕ δ by [`Model::integrate`](crate::Model::integrate)), as in
+/// [`rnea_derivatives`](crate::rnea_derivatives).
 pub fn aba_derivatives<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -48,44 +51,87 @@ pub fn aba_derivatives<'d>(
     f_ext: Option<&[Force]>,
 ) -> Result<DerivativeMatrices<'d>, DynamicsError> {
     data.check(model, "aba_derivatives");
-    check_len(model, "q", q.len());
+    check_q(model, q);
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
-    assert!(
-        !model.is_floating(),
-        "aba_derivatives: floating-base models are not supported yet"
-    );
     aba(model, data, q, qd, tau, f_ext)?;
     let mut qdd = core::mem::take(&mut data.derivatives.qdd);
     qdd.copy_from_slice(&data.qdd);
     rnea_derivatives_dispatch(model, data, q, qd, &qdd, f_ext);
     data.derivatives.qdd = qdd;
     ltdl(model, data)?;
-    let nv = model.nv();
-    let ws = &mut data.derivatives;
-    let (mut dq, mut dqd, mut minv) = (
-        core::mem::take(&mut ws.dqdd_dq),
-        core::mem::take(&mut ws.dqdd_dqd),
-        core::mem::take(&mut ws.minv),
-    );
-    dq.copy_from(&ws.dtau_dq);
-    dqd.copy_from(&ws.dtau_dqd);
-    minv.fill_with_identity();
-    for c in 0..nv {
-        let (a, b, e) = (
-            &mut dq.as_mut_slice()[c * nv..(c + 1) * nv],
-            &mut dqd.as_mut_slice()[c * nv..(c + 1) * nv],
-            &mut minv.as_mut_slice()[c * nv..(c + 1) * nv],
-        );
-        a.iter_mut().for_each(|x| *x = -*x);
-        b.iter_mut().for_each(|x| *x = -*x);
-        ltdl_solve(model, data, a);
-        ltdl_solve(model, data, b);
-        ltdl_solve(model, data, e);
-    }
-    let ws = &mut data.derivatives;
-    (ws.dqdd_dq, ws.dqdd_dqd, ws.minv) = (dq, dqd, minv);
+    solve_all(model, data);
+    let ws = &data.derivatives;
     Ok((&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv))
+}
+
+multiversion! {
+    /// `X = H⁻¹ [−∂τ/∂q  −∂τ/∂q̇  1]` with the factors of the last [`ltdl`], all 3·nv
+    /// right-hand sides at once: the rows of B are stored contiguously, so that every step of
+    /// the sparse solve (`x_i −= L_ki x_k`, `x_k /= D_k`) is one 3·nv-long row operation.
+    fn solve_all(model: &Model, data: &mut Data) {
+        let nv = model.nv();
+        let m = 3 * nv;
+        let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
+        let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
+        let ws = &mut data.derivatives;
+        let x = &mut ws.rhs[..];
+        assert!(x.len() == m * nv && off.len() == nv + 1 && d.len() == nv);
+        assert!(l.len() == anc.len() && off[nv] == anc.len());
+        let (tq, tqd) = (ws.dtau_dq.as_slice(), ws.dtau_dqd.as_slice());
+        for k in 0..nv {
+            let row = &mut x[k * m..(k + 1) * m];
+            for c in 0..nv {
+                row[c] = -tq[c * nv + k];
+                row[nv + c] = -tqd[c * nv + k];
+                row[2 * nv + c] = 0.0;
+            }
+            row[2 * nv + k] = 1.0;
+        }
+        // SAFETY: anc entries are < nv, offsets ≤ anc.len() = l.len() (asserted), and every
+        // row is m long inside x (m·nv entries); rows i ≠ k never overlap.
+        unsafe {
+            let xp = x.as_mut_ptr();
+            let axpy = |dst: usize, src: usize, a: f64| {
+                let (y, z) = (xp.add(dst * m), xp.add(src * m));
+                for t in 0..m {
+                    *y.add(t) -= a * *z.add(t);
+                }
+            };
+            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves.
+            for k in (0..nv).rev() {
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    axpy(*anc.get_unchecked(u), k, *l.get_unchecked(u));
+                }
+            }
+            for k in 0..nv {
+                let inv = 1.0 / *d.get_unchecked(k);
+                let y = xp.add(k * m);
+                for t in 0..m {
+                    *y.add(t) *= inv;
+                }
+            }
+            // L X = Z: row k −= L_ki row i over the ancestors i of k, k from the root.
+            for k in 0..nv {
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    axpy(k, *anc.get_unchecked(u), *l.get_unchecked(u));
+                }
+            }
+        }
+        let (dq, dqd, minv) = (
+            ws.dqdd_dq.as_mut_slice(),
+            ws.dqdd_dqd.as_mut_slice(),
+            ws.minv.as_mut_slice(),
+        );
+        for k in 0..nv {
+            let row = &x[k * m..(k + 1) * m];
+            for c in 0..nv {
+                dq[c * nv + k] = row[c];
+                dqd[c * nv + k] = row[nv + c];
+                minv[c * nv + k] = row[2 * nv + c];
+            }
+        }
+    }
 }
 
 /// Allocating convenience form of [`aba_derivatives`] without external forces:

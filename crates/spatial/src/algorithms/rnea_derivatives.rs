@@ -2,7 +2,8 @@
 //! forward and one backward pass over the tree (the world-frame recursion of Carpentier &
 //! Mansard, RSS 2018, derived here in Featherstone's notation).
 //!
-//! `τ = ID(q, q̇, q̈, f_ext)`; the three results are nv × nv (n × n for a fixed base), row r the
+//! `τ = ID(q, q̇, q̈, f_ext)`; the three results are nv × nv (n × n for a fixed base, 6 + n
+//! with a floating one), row r the
 //! torque of coordinate r, column c the coordinate differentiated, both in model order (body
 //! i's joint at `v_index(i)`).
 //!
@@ -37,19 +38,39 @@
 //! with `P_i = I^C_i S_i` and `Q_i = B^C_iᵀ S_i`; all other entries (joints on different
 //! branches) are zero. The backward pass visits i once, when `I^C_i`, `B^C_i` and `F_i` are
 //! complete, and writes row i over i's ancestors and column i over the same rows: O(Σ depth)
-//! 6-vector dot products after O(n) 6 × 6 work.
+//! 6-vector dot products after O(n) structured work.
+//!
+//! **No 6 × 6 matrix is formed.** With the world inertia `I = [Ī [h]×; [h]×ᵀ m1]`, `v = [w; u]`
+//! and the momentum `p = I v = [p_n; p_f]`, the blocks of `B` multiply out to
+//!
+//! ```text
+//! B = [ Σ − [p_n]×   0 ]      Σ = [w]× Ī + ([w]× Ī)ᵀ − (u hᵀ + h uᵀ) + 2 (u·h) 1   (symmetric)
+//!     [ −2 [p_f]×    0 ]
+//! ```
+//!
+//! (the two right blocks cancel because `p_f = m u + w × h`), so `B^C_i` is the symmetric 3 × 3
+//! `Σ^C_i = Σ_k Σ_k` and the subtree momentum `p^C_i = Σ_k p_k`, `I^C_i` the structured
+//! `(m, h, Ī)` sum, and `Q_i` has a zero linear part: `Q_i,ω = Σ^C s_ω + p^C_n × s_ω + 2 p^C_f × s_v`.
+//!
+//! **Floating base.** The free-flyer is one six-column joint on the world: q ⊕ δ moves the base
+//! by `exp(δ)` in its own frame (`Model::integrate`), so its world subspace is `S_base = Ad(pose)`
+//! (columns `[R e_l; p × R e_l]` and `[0; R e_l]`), with `Ψ̇ = 0` and `Ψ̈ = −a_g × S` (its parent
+//! is the world at rest). Within that joint `∂S_l/∂δ_k = S_k × S_l`, which is the rigid-motion rule
+//! above, so the same two formulas give the 6 × 6 base block and the base rows and columns of
+//! every joint: the derivative with respect to q in the tangent space (nv columns), as Pinocchio
+//! defines it. Rows and columns are `[ω; v]` for the base (Pinocchio orders them `[v; ω]`).
 //!
 //! `∂τ/∂q̈ = H` is computed by the same pass (no separate CRBA) and written to the mass matrix
 //! of `Data`. The derivative with respect to the external forces needs no algorithm:
 //! `τ` is affine in them, `∂τ/∂f_ext,k = −J_kᵀ` with `J_k` the 6 × n Jacobian of body k in
 //! body-k coordinates (`f_ext,k` is given in body k's frame; world-frame
 //! [`frame_jacobian`](crate::frame_jacobian) columns rotated by body k's pose).
-use super::{check_len, multiversion, update_transforms};
-use crate::algebra::{Force, Motion};
+use super::rnea::motion_of;
+use super::{check_f_ext, check_len, check_q, multiversion, split_f_ext, update_transforms};
+use crate::algebra::{skew, Force, Inertia, Motion};
 use crate::data::Data;
 use crate::model::{Model, NO_PARENT};
-use crate::workspaces::derivatives::DerivativeWorkspace;
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Three nv × nv results borrowed from a [`Data`]: `(∂τ/∂q, ∂τ/∂q̇, H)` or
 /// `(∂q̈/∂q, ∂q̈/∂q̇, H⁻¹)`.
@@ -87,53 +108,14 @@ impl Data {
     }
 }
 
-/// `m × ·` as a 6 × 6 matrix: `[[ω]× 0; [v]× [ω]×]`.
-#[inline(always)]
-fn motion_cross_matrix(m: &Motion) -> Matrix6<f64> {
-    let (w, v) = (skew3(&m.angular), skew3(&m.linear));
-    let mut x = Matrix6::zeros();
-    x.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    x.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    x.fixed_view_mut::<3, 3>(3, 0).copy_from(&v);
-    x
-}
-
-#[inline(always)]
-fn skew3(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
-#[inline(always)]
-fn motion(v: &Vector6<f64>) -> Motion {
-    Motion::from_vector(v)
-}
-
-/// `B = (v ×*) I − I (v ×) + (m ↦ m ×* (I v))`, with `I` the 6 × 6 inertia.
-#[inline(always)]
-fn b_matrix(v: &Motion, i: &Matrix6<f64>) -> Matrix6<f64> {
-    let vx = motion_cross_matrix(v);
-    // (v ×*) = −(v ×)ᵀ.
-    let mut b = -(vx.transpose() * i) - i * vx;
-    // m ×* h = [m_ω × h_n + m_v × h_f; m_ω × h_f] = [−[h_n]× m_ω − [h_f]× m_v; −[h_f]× m_ω].
-    let h = i * v.to_vector();
-    let hn = skew3(&Vector3::new(h[0], h[1], h[2]));
-    let hf = skew3(&Vector3::new(h[3], h[4], h[5]));
-    let mut top_left = b.fixed_view_mut::<3, 3>(0, 0);
-    top_left -= hn;
-    let mut top_right = b.fixed_view_mut::<3, 3>(0, 3);
-    top_right -= hf;
-    let mut bottom_left = b.fixed_view_mut::<3, 3>(3, 0);
-    bottom_left -= hf;
-    b
-}
-
 /// The derivatives of inverse dynamics at `(q, q̇, q̈)` with optional external forces (one per
 /// body, body coordinates, as for [`rnea`](crate::rnea)): returns `(∂τ/∂q, ∂τ/∂q̇, H)`, each
 /// nv × nv (`∂τ/∂q̈ = H`), kept in `data` (also [`Data::dtau_dq`], [`Data::dtau_dqd`],
 /// [`Data::mass_matrix`]); `data.tau()` holds `τ` itself. Allocates nothing.
 ///
-/// For a floating-base model the derivative with respect to q is meant in the tangent space
-/// (nv columns); this version handles fixed-base models (it panics on a floating base).
+/// For a floating-base model `q` has nq entries and the derivative with respect to q is taken
+/// in the tangent space: column c is `d τ(q ⊕ ε e_c)/dε` at 0 (⊕ = [`Model::integrate`]), nv
+/// columns, the base's `[ω; v]` first. `f_ext` then has the base's force first, as for the RNEA.
 pub fn rnea_derivatives<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -143,21 +125,10 @@ pub fn rnea_derivatives<'d>(
     f_ext: Option<&[Force]>,
 ) -> DerivativeMatrices<'d> {
     data.check(model, "rnea_derivatives");
-    check_len(model, "q", q.len());
+    check_q(model, q);
     check_len(model, "qd", qd.len());
     check_len(model, "qdd", qdd.len());
-    if let Some(f) = f_ext {
-        assert!(
-            f.len() == model.bodies().len(),
-            "f_ext has length {}, the model has {} bodies",
-            f.len(),
-            model.bodies().len()
-        );
-    }
-    assert!(
-        !model.is_floating(),
-        "rnea_derivatives: floating-base models are not supported yet"
-    );
+    check_f_ext(model, f_ext);
     rnea_derivatives_dispatch(model, data, q, qd, qdd, f_ext);
     (
         &data.derivatives.dtau_dq,
@@ -179,6 +150,59 @@ pub fn inverse_dynamics_derivatives(
     (a.clone(), b.clone(), c.clone())
 }
 
+/// `B^C m` for the structured `B^C = [[Σ − [p_n]×, 0]; [−2 [p_f]×, 0]]` (see the module
+/// documentation): only the angular part of `m` enters.
+#[inline(always)]
+fn b_mul(sigma: &Matrix3<f64>, p: &Force, m: &Motion) -> Force {
+    let w = &m.angular;
+    Force::new(sigma * w - p.angular.cross(w), p.linear.cross(w) * -2.0)
+}
+
+/// The angular part of `B^Cᵀ m` (its linear part is zero): `Σ m_ω + p_n × m_ω + 2 p_f × m_v`.
+#[inline(always)]
+fn bt_mul(sigma: &Matrix3<f64>, p: &Force, m: &Motion) -> Vector3<f64> {
+    sigma * m.angular + p.angular.cross(&m.angular) + p.linear.cross(&m.linear) * 2.0
+}
+
+/// The symmetric part `Σ` of one body's `B = (v ×*) I − I (v ×) + (· ×* I v)` for a world
+/// inertia `(m, h, Ī)` and velocity `v = [w; u]`: `[w]× Ī + ([w]× Ī)ᵀ − (u hᵀ + h uᵀ) + 2 (u·h) 1`.
+#[inline(always)]
+fn b_sigma(inertia: &Inertia, v: &Motion) -> Matrix3<f64> {
+    let (w, u, h) = (&v.angular, &v.linear, &inertia.first_moment);
+    let wi = skew(w) * inertia.rotational;
+    let d = 2.0 * u.dot(h);
+    let mut s = wi + wi.transpose() - (u * h.transpose() + h * u.transpose());
+    s[(0, 0)] += d;
+    s[(1, 1)] += d;
+    s[(2, 2)] += d;
+    s
+}
+
+/// One column's contribution to a row: `(∂τ_r/∂q_c, ∂τ_r/∂q̇_c, H_rc)` for the row's
+/// `P = I^C S`, `Q_ω` and the column's `S`, `Ψ̇`, `Ψ̈`.
+#[inline(always)]
+fn row_entry(
+    p: &Force,
+    q_w: &Vector3<f64>,
+    s: &Motion,
+    psi_d: &Motion,
+    psi_dd: &Motion,
+) -> (f64, f64, f64) {
+    (
+        psi_dd.dot(p) + q_w.dot(&psi_d.angular),
+        2.0 * psi_d.dot(p) + q_w.dot(&s.angular),
+        s.dot(p),
+    )
+}
+
+/// Writes `value` at `(r, c)` of the column-major nv × nv matrix `m`.
+#[inline(always)]
+fn put(m: &mut [f64], nv: usize, r: usize, c: usize, value: f64) {
+    debug_assert!(r < nv && c < nv);
+    // SAFETY: r, c < nv and m has nv² entries (checked once by the caller).
+    unsafe { *m.get_unchecked_mut(c * nv + r) = value };
+}
+
 multiversion! {
     /// The two passes; the caller has checked the lengths and that `data` is for `model`.
     pub(crate) fn rnea_derivatives_dispatch(
@@ -190,83 +214,146 @@ multiversion! {
         f_ext: Option<&[Force]>,
     ) {
         let n = model.bodies().len();
+        let nv = model.nv();
+        let nv0 = model.base_nv();
         update_transforms(model, data, q);
-        let a0 = Motion::new(Vector3::zeros(), -model.gravity);
+        let (fe0, fe) = split_f_ext(model, f_ext);
+        let (qd0, qdd0) = (&qd[..nv0], &qdd[..nv0]);
+        let (qd, qdd) = (&qd[nv0..], &qdd[nv0..]);
+        let g = Motion::new(Vector3::zeros(), -model.gravity);
         let ws = &mut data.derivatives;
+        // The root: a fixed base (world, v = 0, a = −a_g), or the floating base, a six-column
+        // joint on the world whose world subspace is Ad(pose) (Ψ̇ = 0, Ψ̈ = −a_g × S).
+        let base_pose = data.base_pose;
+        let (v0, a0) = if nv0 > 0 {
+            let x = base_pose.to_transform();
+            let vb = x.inverse_apply_motion(&motion_of(qd0));
+            let ab = x.inverse_apply_motion(&motion_of(qdd0));
+            let r = &base_pose.rotation;
+            for l in 0..3 {
+                let e = r.column(l).into_owned();
+                ws.base_s[l] = Motion::new(e, base_pose.translation.cross(&e));
+                ws.base_s[l + 3] = Motion::new(Vector3::zeros(), e);
+            }
+            for l in 0..6 {
+                ws.base_psi_dd[l] = g.cross_motion(&ws.base_s[l]);
+                ws.base_psi_v[l] = vb.cross_motion(&ws.base_s[l]);
+            }
+            let inertia = model.root_inertia.transform_to_parent(&x);
+            let (v, a) = (vb, ab + g);
+            let h = inertia.mul_motion(&v);
+            ws.base_f = inertia.mul_motion(&a) + v.cross_force(&h)
+                - x.transpose_apply_force(&fe0);
+            ws.base_sigma = b_sigma(&inertia, &v);
+            ws.base_p = h;
+            ws.base_ic = inertia;
+            (v, a)
+        } else {
+            (Motion::ZERO, g)
+        };
         for (i, body) in model.bodies.iter().enumerate() {
             let p = model.parents[i];
-            let x = &data.x_up[i];
-            let local = x.to_pose();
+            let local = data.x_up[i].to_pose();
             let (pose, vp, ap) = if p != NO_PARENT {
                 (ws.pose[p].compose(&local), ws.v[p], ws.a[p])
             } else {
-                (local, Motion::ZERO, a0)
+                (base_pose.compose(&local), v0, a0)
             };
-            let joint = &body.joint;
-            let s = joint.subspace_at(&pose);
+            let s = body.joint.subspace_at(&pose);
             let v = vp + s * qd[i];
             let psi_d = vp.cross_motion(&s);
             let psi_dd = ap.cross_motion(&s) + vp.cross_motion(&psi_d);
             let a = ap + s * qdd[i] + psi_d * qd[i];
-            // World inertia: X_up chain gives the world → body transform of `pose`.
-            let inertia = body.inertia.transform_to_parent(&pose.to_transform());
-            let im = inertia.to_matrix();
-            let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
-            if let Some(fe) = f_ext {
-                f -= pose.to_transform().transpose_apply_force(&fe[i]);
+            let x = pose.to_transform();
+            let inertia = body.inertia.transform_to_parent(&x);
+            let h = inertia.mul_motion(&v);
+            let mut f = inertia.mul_motion(&a) + v.cross_force(&h);
+            if let Some(fe) = fe {
+                f -= x.transpose_apply_force(&fe[i]);
             }
             ws.pose[i] = pose;
             ws.v[i] = v;
             ws.a[i] = a;
             ws.f[i] = f;
-            ws.s[i] = s.to_vector();
-            ws.psi_d[i] = psi_d.to_vector();
-            ws.psi_dd[i] = psi_dd.to_vector();
-            ws.bc[i] = b_matrix(&v, &im);
-            ws.ic[i] = im;
+            ws.s[i] = s;
+            ws.psi_d[i] = psi_d;
+            ws.psi_dd[i] = psi_dd;
+            ws.sigma[i] = b_sigma(&inertia, &v);
+            ws.p[i] = h;
+            ws.ic[i] = inertia;
         }
         let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
-        let h = &mut data.mass_matrix;
+        let (dq, dqd) = (ws.dtau_dq.as_mut_slice(), ws.dtau_dqd.as_mut_slice());
+        let h = data.mass_matrix.as_mut_slice();
+        assert!(dq.len() == nv * nv && dqd.len() == nv * nv && h.len() == nv * nv);
         // Joints on different branches do not interact: those entries stay zero.
-        ws.dtau_dq.fill(0.0);
-        ws.dtau_dqd.fill(0.0);
+        dq.fill(0.0);
+        dqd.fill(0.0);
         h.fill(0.0);
         for i in (0..n).rev() {
-            let r = model.v_index(i);
-            let s_i = ws.s[i];
-            let p_i = ws.ic[i] * s_i;
-            let q_i = ws.bc[i].tr_mul(&s_i);
-            let f_i = ws.f[i];
-            data.tau[r] = s_i.dot(&f_i.to_vector());
+            let r = i + nv0;
+            let (s_i, ic, sigma, p_i, f_i) = (ws.s[i], ws.ic[i], ws.sigma[i], ws.p[i], ws.f[i]);
+            let pf = ic.mul_motion(&s_i);
+            let q_w = bt_mul(&sigma, &p_i, &s_i);
+            data.tau[r] = s_i.dot(&f_i);
             // Column i below its ancestors (i a descendant of each row j).
-            let g = motion(&s_i).cross_force(&f_i).to_vector()
-                + ws.ic[i] * ws.psi_dd[i]
-                + ws.bc[i] * ws.psi_d[i];
-            let k = ws.ic[i] * ws.psi_d[i] * 2.0 + ws.bc[i] * s_i;
+            let gc = s_i.cross_force(&f_i)
+                + ic.mul_motion(&ws.psi_dd[i])
+                + b_mul(&sigma, &p_i, &ws.psi_d[i]);
+            let kc = ic.mul_motion(&ws.psi_d[i]) * 2.0 + b_mul(&sigma, &p_i, &s_i);
             // Row i over i and its ancestors j.
-            let row = |j: usize, ws: &mut DerivativeWorkspace, h: &mut DMatrix<f64>| {
-                let c = model.v_index(j);
-                let (s_j, pd, pdd) = (ws.s[j], ws.psi_d[j], ws.psi_dd[j]);
-                ws.dtau_dq[(r, c)] = p_i.dot(&pdd) + q_i.dot(&pd);
-                ws.dtau_dqd[(r, c)] = 2.0 * p_i.dot(&pd) + q_i.dot(&s_j);
-                let hij = p_i.dot(&s_j);
-                h[(r, c)] = hij;
-                h[(c, r)] = hij;
-            };
-            row(i, ws, h);
+            let (a, b, c) = row_entry(&pf, &q_w, &s_i, &ws.psi_d[i], &ws.psi_dd[i]);
+            put(dq, nv, r, r, a);
+            put(dqd, nv, r, r, b);
+            put(h, nv, r, r, c);
             for &j in &anc[off[i]..off[i + 1]] {
-                row(j, ws, h);
-                let c = model.v_index(j);
-                let s_j = ws.s[j];
-                ws.dtau_dq[(c, r)] = s_j.dot(&g);
-                ws.dtau_dqd[(c, r)] = s_j.dot(&k);
+                let cj = j + nv0;
+                let s_j = &ws.s[j];
+                let (a, b, c) = row_entry(&pf, &q_w, s_j, &ws.psi_d[j], &ws.psi_dd[j]);
+                put(dq, nv, r, cj, a);
+                put(dqd, nv, r, cj, b);
+                put(h, nv, r, cj, c);
+                put(h, nv, cj, r, c);
+                put(dq, nv, cj, r, s_j.dot(&gc));
+                put(dqd, nv, cj, r, s_j.dot(&kc));
+            }
+            // The floating base is an ancestor of every joint.
+            for l in 0..nv0 {
+                let s_l = &ws.base_s[l];
+                put(dq, nv, r, l, ws.base_psi_dd[l].dot(&pf));
+                put(dqd, nv, r, l, ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular));
+                let c = s_l.dot(&pf);
+                put(h, nv, r, l, c);
+                put(h, nv, l, r, c);
+                put(dq, nv, l, r, s_l.dot(&gc));
+                put(dqd, nv, l, r, s_l.dot(&kc));
             }
             let p = model.parents[i];
             if p != NO_PARENT {
-                let (ic, bc) = (ws.ic[i], ws.bc[i]);
                 ws.ic[p] += ic;
-                ws.bc[p] += bc;
+                ws.sigma[p] += sigma;
+                ws.p[p] += p_i;
                 ws.f[p] += f_i;
+            } else if nv0 > 0 {
+                ws.base_ic += ic;
+                ws.base_sigma += sigma;
+                ws.base_p += p_i;
+                ws.base_f += f_i;
+            }
+        }
+        if nv0 > 0 {
+            let (ic, sigma, p_b, f_b) = (ws.base_ic, ws.base_sigma, ws.base_p, ws.base_f);
+            for l in 0..6 {
+                let s_l = ws.base_s[l];
+                let pf = ic.mul_motion(&s_l);
+                let q_w = bt_mul(&sigma, &p_b, &s_l);
+                data.tau[l] = s_l.dot(&f_b);
+                for k in 0..6 {
+                    let s_k = &ws.base_s[k];
+                    put(dq, nv, l, k, ws.base_psi_dd[k].dot(&pf));
+                    put(dqd, nv, l, k, ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular));
+                    put(h, nv, l, k, s_k.dot(&pf));
+                }
             }
         }
     }

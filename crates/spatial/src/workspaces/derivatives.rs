@@ -1,10 +1,10 @@
 //! The buffers of the derivatives of the dynamics (`algorithms::rnea_derivatives`,
 //! `algorithms::aba_derivatives`).
-use crate::algebra::{Force, Motion, Pose};
+use crate::algebra::{Force, Inertia, Motion, Pose};
 use crate::model::Model;
 use alloc::vec;
 use alloc::vec::Vec;
-use nalgebra::{DMatrix, Matrix6, Vector6};
+use nalgebra::{DMatrix, Matrix3};
 
 /// The buffers of `rnea_derivatives` and `aba_derivatives`, one
 /// per model, inside `Data`.
@@ -22,19 +22,34 @@ pub(crate) struct DerivativeWorkspace {
     pub(crate) minv: DMatrix<f64>,
     /// The acceleration the last `aba_derivatives` linearised at.
     pub(crate) qdd: Vec<f64>,
-    /// Per body, world coordinates: `Sᵢ`, `Ψ̇ᵢ`, `Ψ̈ᵢ`, `vᵢ`, `aᵢ` as 6-vectors.
-    pub(crate) s: Vec<Vector6<f64>>,
-    pub(crate) psi_d: Vec<Vector6<f64>>,
-    pub(crate) psi_dd: Vec<Vector6<f64>>,
+    /// Per body, world coordinates: `Sᵢ`, `Ψ̇ᵢ`, `Ψ̈ᵢ`, `vᵢ`, `aᵢ`.
+    pub(crate) s: Vec<Motion>,
+    pub(crate) psi_d: Vec<Motion>,
+    pub(crate) psi_dd: Vec<Motion>,
     pub(crate) v: Vec<Motion>,
     pub(crate) a: Vec<Motion>,
     /// `Fᵢ` (subtree sums after the backward pass).
     pub(crate) f: Vec<Force>,
-    /// `I^C_i`, `B^C_i` (world, 6 × 6).
-    pub(crate) ic: Vec<Matrix6<f64>>,
-    pub(crate) bc: Vec<Matrix6<f64>>,
+    /// `I^C_i` (world, structured), and `B^C_i` as its symmetric 3 × 3 part `Σ^C_i` and the
+    /// subtree momentum `p^C_i = Σ I_k v_k` (world).
+    pub(crate) ic: Vec<Inertia>,
+    pub(crate) sigma: Vec<Matrix3<f64>>,
+    pub(crate) p: Vec<Force>,
     /// World poses of the bodies.
     pub(crate) pose: Vec<Pose>,
+    /// A floating base (unused for a fixed one): its six world subspace columns `Ad(pose) e_l`,
+    /// their `Ψ̈ = −a_g × S`, and its subtree sums (the whole model).
+    pub(crate) base_s: [Motion; 6],
+    pub(crate) base_psi_dd: [Motion; 6],
+    /// `v_base × S_l` (world): the base's own columns of `∂a/∂q̇` are `v_base × S_l − v_k × S_l`.
+    pub(crate) base_psi_v: [Motion; 6],
+    pub(crate) base_ic: Inertia,
+    pub(crate) base_sigma: Matrix3<f64>,
+    pub(crate) base_p: Force,
+    pub(crate) base_f: Force,
+    /// `aba_derivatives`' right-hand sides, row by row: row k of `[−∂τ/∂q  −∂τ/∂q̇  1]`
+    /// (3·nv values) at `3·nv·k` (nv × 3·nv, row-major), solved in place by `H X = B`.
+    pub(crate) rhs: Vec<f64>,
 }
 
 impl DerivativeWorkspace {
@@ -47,15 +62,24 @@ impl DerivativeWorkspace {
             dqdd_dqd: DMatrix::zeros(nv, nv),
             minv: DMatrix::zeros(nv, nv),
             qdd: vec![0.0; nv],
-            s: vec![Vector6::zeros(); n],
-            psi_d: vec![Vector6::zeros(); n],
-            psi_dd: vec![Vector6::zeros(); n],
+            s: vec![Motion::ZERO; n],
+            psi_d: vec![Motion::ZERO; n],
+            psi_dd: vec![Motion::ZERO; n],
             v: vec![Motion::ZERO; n],
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
-            ic: vec![Matrix6::zeros(); n],
-            bc: vec![Matrix6::zeros(); n],
+            ic: vec![Inertia::ZERO; n],
+            sigma: vec![Matrix3::zeros(); n],
+            p: vec![Force::ZERO; n],
             pose: vec![Pose::IDENTITY; n],
+            base_s: [Motion::ZERO; 6],
+            base_psi_dd: [Motion::ZERO; 6],
+            base_psi_v: [Motion::ZERO; 6],
+            base_ic: Inertia::ZERO,
+            base_sigma: Matrix3::zeros(),
+            base_p: Force::ZERO,
+            base_f: Force::ZERO,
+            rhs: vec![0.0; 3 * nv * nv],
         }
     }
 }
