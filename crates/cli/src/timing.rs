@@ -202,6 +202,8 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
         _ => n,
     };
     let rows = ..samples * n;
+    // q has nq values per sample (nv + 1 with a floating base).
+    let q_rows = ..samples * s.nq;
     let mut out = vec![0.0; samples * width];
     let run = |out: &mut [f64]| -> Result<(), CliError> {
         match algo {
@@ -232,7 +234,7 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
             Algo::RneaDerivatives => batch::rnea_derivatives_batch(
                 model,
                 Backend::Auto,
-                &s.q[rows],
+                &s.q[q_rows],
                 &s.qd[rows],
                 &s.qdd[rows],
                 out,
@@ -240,7 +242,7 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
             Algo::AbaDerivatives => batch::aba_derivatives_batch(
                 model,
                 Backend::Auto,
-                &s.q[rows],
+                &s.q[q_rows],
                 &s.qd[rows],
                 &s.tau[rows],
                 out,

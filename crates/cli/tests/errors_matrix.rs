@@ -342,7 +342,6 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-lock-unknown-joint", nothing),
         ("cli-floating-trajectory", nothing),
         ("cli-floating-twice", nothing),
-        ("cli-bench-floating-derivatives", nothing),
         ("cli-lock-syntax", nothing),
         ("cli-lock-not-a-number", nothing),
         ("cli-lock-nan", nothing),

@@ -219,3 +219,109 @@ def test_readme_lqr_example_stabilises_the_upper_body():
     # The perturbation of 0.05 rad has decayed by more than 100× after 10 s.
     assert env["error"] < 5e-4, env["error"]
     assert np.abs(env["qd"]).max() < 1e-2
+
+
+# ---------------------------------------------------------------------------------------------
+# Floating base: the free-flyer of test_floating.Pair (models/hoap3.urdf and example-robot-data's
+# Solo-12, ANYmal B, TALOS, Iris). Pinocchio's free-flyer velocity is [v; ω], rigidtree's
+# [ω; v]: rows and columns of every derivative are permuted by Pair.pv. Both take the derivative
+# with respect to q in the tangent space, q ⊕ δ = q · exp(δ) (the base moved in its own frame).
+from test_floating import Pair, urdfs  # noqa: E402
+
+
+@pytest.fixture(scope="module", params=urdfs())
+def floating(request):
+    np.random.seed(2)  # pin.randomConfiguration draws from numpy's global generator
+    return Pair(request.param)
+
+
+def test_floating_base_against_pinocchio(floating):
+    p = floating
+    rt, pm, pd = p.rt, p.pm, p.pd
+    q, v, a = p.states(4, 12)
+    tau = rt.rnea(q, v, a)
+    batch_r = rt.rnea_derivatives(q, v, a)
+    batch_a = rt.aba_derivatives(q, v, tau)
+    perm = np.ix_(p.pv, p.pv)
+    for k in range(len(q)):
+        pq, pv, pa = p.q_to_pin(q[k]), p.v_to_pin(v[k]), p.v_to_pin(a[k])
+        pin.computeRNEADerivatives(pm, pd, pq, pv, pa)
+        want = (pd.dtau_dq.copy()[perm], pd.dtau_dv.copy()[perm], sym_upper(pd.M)[perm])
+        got = rt.rnea_derivatives(q[k], v[k], a[k])
+        assert got[0].shape == (rt.nv, rt.nv)
+        for what, x, y, c in zip(("dtau_dq", "dtau_dqd", "M"), got, want, batch_r):
+            close(x, y, what=f"floating {what}")
+            np.testing.assert_array_equal(c[k], x)
+        pin.computeABADerivatives(pm, pd, pq, pv, p.v_to_pin(tau[k]))
+        want = (pd.ddq_dq.copy()[perm], pd.ddq_dv.copy()[perm], sym_upper(pd.Minv)[perm])
+        got = rt.aba_derivatives(q[k], v[k], tau[k])
+        for what, x, y, c in zip(("dqdd_dq", "dqdd_dqd", "Minv"), got, want, batch_a):
+            close(x, y, what=f"floating {what}")
+            np.testing.assert_array_equal(c[k], x)
+
+
+def test_floating_base_derivatives_match_differences_through_integrate():
+    rt = rigidtree.Model.builtin("hoap3-floating")
+    pair_states = np.random.default_rng(4)
+    q = rt.integrate(rt.neutral(), pair_states.uniform(-0.5, 0.5, rt.nv))
+    v, a = pair_states.uniform(-1, 1, rt.nv), pair_states.uniform(-1, 1, rt.nv)
+    dq, dqd, _ = rt.rnea_derivatives(q, v, a)
+    h = 1e-5
+    eye = np.eye(rt.nv)
+    num_q = np.column_stack([
+        (rt.rnea(rt.integrate(q, h * e), v, a) - rt.rnea(rt.integrate(q, -h * e), v, a)) / (2 * h)
+        for e in eye])
+    num_v = np.column_stack([(rt.rnea(q, v + h * e, a) - rt.rnea(q, v - h * e, a)) / (2 * h) for e in eye])
+    close(dq, num_q, rtol=1e-7, what="dtau_dq")
+    close(dqd, num_v, rtol=1e-7, what="dtau_dqd")
+
+
+def test_floating_linearize_is_the_step_on_the_tangent_space():
+    """A, B against central differences of x⁺ = f(x, u) with x = (δq, qd), q = q0 ⊕ δq."""
+    rt = rigidtree.Model.builtin("hoap3-floating")
+    n, dt = rt.nv, 0.01
+    rng = np.random.default_rng(6)
+    q0 = rt.integrate(rt.neutral(), rng.uniform(-0.5, 0.5, n))
+    v0, a0 = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n)
+    # A fast base, so that the SE(3) Jacobians of the step differ from the identity.
+    v0[:6] *= 5
+    tau0 = rt.rnea(q0, v0, a0)
+    v_next = v0 + dt * rt.aba(q0, v0, tau0)
+    q_next = rt.integrate(q0, v_next, dt)
+
+    def step(x, u):
+        q = rt.integrate(q0, x[:n])
+        v = x[n:] + dt * rt.aba(q, x[n:], u)
+        return np.r_[rt.difference(q_next, rt.integrate(q, v, dt)), v]
+
+    A, B = rt.linearize(q0, v0, tau0, dt)
+    assert A.shape == (2 * n, 2 * n) and B.shape == (2 * n, n)
+    x = np.r_[np.zeros(n), v0]
+    h = 1e-6
+    num_a = np.column_stack([(step(x + h * e, tau0) - step(x - h * e, tau0)) / (2 * h) for e in np.eye(2 * n)])
+    num_b = np.column_stack([(step(x, tau0 + h * e) - step(x, tau0 - h * e)) / (2 * h) for e in np.eye(n)])
+    close(A, num_a, rtol=1e-6, what="A")
+    close(B, num_b, rtol=1e-6, what="B")
+    # The base block differs from the fixed-base form (identity Jacobians) by much more.
+    fq, fv, minv = rt.aba_derivatives(q0, v0, tau0)
+    naive = np.eye(n) + dt * dt * fq
+    assert np.abs(A[:6, :6] - naive[:6, :6]).max() > 1e-3
+
+
+@pytest.mark.parametrize("spec", ["hoap3-right", "hoap3-floating"])
+def test_dtau_dfext_is_minus_the_local_jacobian_transpose(spec):
+    """τ is affine in f_ext: ∂τ/∂f_ext,k = −J_kᵀ with J_k = frame_jacobian(q, link k, "local")
+    (the rnea_derivatives docstring says so); checked column by column with unit forces."""
+    rt = rigidtree.Model.builtin(spec)
+    rng = np.random.default_rng(8)
+    q = rt.integrate(rt.neutral(), rng.uniform(-0.5, 0.5, rt.nv))
+    v, a = rng.uniform(-1, 1, rt.nv), rng.uniform(-1, 1, rt.nv)
+    links = rt.link_names if rt.is_floating else rt.link_names[1:]
+    zero = np.zeros((len(links), 6))
+    base = rt.rnea(q, v, a, zero)
+    for k in [0, len(links) // 2, len(links) - 1]:
+        jac = rt.frame_jacobian(q, links[k], reference="local")
+        for c in range(6):
+            f = zero.copy()
+            f[k, c] = 1.0
+            close(rt.rnea(q, v, a, f) - base, -jac[c], rtol=1e-12, what=f"{links[k]} column {c}")

@@ -240,7 +240,6 @@ CASES: Dict[str, Setup] = {
     "py-quaternion-norm": None,
     "py-floating-velocity-shape": None,
     "py-floating-twice": None,
-    "py-floating-derivatives": None,
     "py-3d": None,
     "py-scalar": None,
     "py-empty": None,

@@ -343,6 +343,25 @@ fn floating_base_algorithms_do_not_allocate() {
             }),
         ),
         (
+            "rnea_derivatives",
+            count(|| {
+                std::hint::black_box(rnea_derivatives(
+                    &model,
+                    &mut data,
+                    &q,
+                    &qd,
+                    &qdd,
+                    Some(&f_ext),
+                ));
+            }),
+        ),
+        (
+            "aba_derivatives",
+            count(|| {
+                aba_derivatives(&model, &mut data, &q, &qd, &tau, Some(&f_ext)).unwrap();
+            }),
+        ),
+        (
             "aba",
             count(|| {
                 aba(&model, &mut data, &q, &qd, &tau, Some(&f_ext)).unwrap();

@@ -90,17 +90,6 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
     if algos.is_empty() {
         return Err(CliError::new("--algo: no algorithm given"));
     }
-    if loaded.model.is_floating() {
-        if let Some(a) = algos
-            .iter()
-            .find(|a| matches!(a, Algo::RneaDerivatives | Algo::AbaDerivatives))
-        {
-            return Err(CliError::new(format!(
-                "--algo: {} is not available for floating-base models yet",
-                a.name()
-            )));
-        }
-    }
     let model = &loaded.model;
     let plan = Plan {
         rounds: args.rounds.max(1),
