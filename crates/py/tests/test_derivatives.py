@@ -21,6 +21,8 @@ import rigidtree
 from conftest import REPO, random_states
 
 pin = pytest.importorskip("pinocchio")
+# TALOS's grippers have <mimic> joints (test_floating.Pair): loaded as independent joints.
+pytestmark = pytest.mark.filterwarnings("ignore:.*<mimic> is not supported")
 
 RTOL = 1e-10
 
@@ -99,7 +101,9 @@ class Pin:
 def cases():
     out = [("models/hoap3.urdf", str(REPO / "models/hoap3.urdf"))]
     for name in rigidtree.Model.builtin_names():
-        out.append((f"builtin {name}", name))
+        # hoap3-floating: test_floating_base_against_pinocchio (a free-flyer on both sides).
+        if not rigidtree.Model.builtin(name).is_floating:
+            out.append((f"builtin {name}", name))
     for path in OTHER_URDFS:
         out.append((str(path.relative_to(REPO)), str(path)))
     return out
@@ -316,7 +320,8 @@ def test_dtau_dfext_is_minus_the_local_jacobian_transpose(spec):
     rng = np.random.default_rng(8)
     q = rt.integrate(rt.neutral(), rng.uniform(-0.5, 0.5, rt.nv))
     v, a = rng.uniform(-1, 1, rt.nv), rng.uniform(-1, 1, rt.nv)
-    links = rt.link_names if rt.is_floating else rt.link_names[1:]
+    # f_ext: one force per moving body, the floating base (the root link) first.
+    links = ([rt.root] if rt.is_floating else []) + rt.link_names
     zero = np.zeros((len(links), 6))
     base = rt.rnea(q, v, a, zero)
     for k in [0, len(links) // 2, len(links) - 1]:
