@@ -65,6 +65,14 @@ pub fn aba_derivatives<'d>(
     Ok((&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv))
 }
 
+/// `y −= a z` (distinct rows of the right-hand sides).
+#[inline(always)]
+fn sub_scaled(y: &mut [f64], z: &[f64], a: f64) {
+    for (y, z) in y.iter_mut().zip(z) {
+        *y -= a * z;
+    }
+}
+
 multiversion! {
     /// `X = H⁻¹ [−∂τ/∂q  −∂τ/∂q̇  1]` with the factors of the last [`ltdl`], all 3·nv
     /// right-hand sides at once: the rows of B are stored contiguously, so that every step of
@@ -73,6 +81,8 @@ multiversion! {
         let nv = model.nv();
         let m = 3 * nv;
         let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
+        let (nv0, subtree_end) = (model.base_nv(), &model.subtree_end[..]);
+        assert!(subtree_end.len() + nv0 == nv && subtree_end.iter().all(|&e| e + nv0 <= nv));
         let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
         let ws = &mut data.derivatives;
         let x = &mut ws.rhs[..];
@@ -92,16 +102,21 @@ multiversion! {
         // row is m long inside x (m·nv entries); rows i ≠ k never overlap.
         unsafe {
             let xp = x.as_mut_ptr();
-            let axpy = |dst: usize, src: usize, a: f64| {
-                let (y, z) = (xp.add(dst * m), xp.add(src * m));
-                for t in 0..m {
-                    *y.add(t) -= a * *z.add(t);
-                }
+            let axpy = |dst: usize, src: usize, a: f64, range: core::ops::Range<usize>| {
+                let len = range.end - range.start;
+                let y = core::slice::from_raw_parts_mut(xp.add(dst * m + range.start), len);
+                let z = core::slice::from_raw_parts(xp.add(src * m + range.start), len);
+                sub_scaled(y, z, a);
             };
-            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves.
+            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves. In the
+            // identity block row k is non-zero only over k's subtree (columns k..end_k in model
+            // order): it starts as e_k and only k's descendants have been added to it.
             for k in (0..nv).rev() {
+                let end = if k < nv0 { nv } else { nv0 + *subtree_end.get_unchecked(k - nv0) };
                 for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                    axpy(*anc.get_unchecked(u), k, *l.get_unchecked(u));
+                    let (i, a) = (*anc.get_unchecked(u), *l.get_unchecked(u));
+                    axpy(i, k, a, 0..2 * nv);
+                    axpy(i, k, a, 2 * nv + k..2 * nv + end);
                 }
             }
             for k in 0..nv {
@@ -114,7 +129,7 @@ multiversion! {
             // L X = Z: row k −= L_ki row i over the ancestors i of k, k from the root.
             for k in 0..nv {
                 for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                    axpy(k, *anc.get_unchecked(u), *l.get_unchecked(u));
+                    axpy(k, *anc.get_unchecked(u), *l.get_unchecked(u), 0..m);
                 }
             }
         }
