@@ -8,29 +8,29 @@
 //! ⇒  ∂q̈/∂q = −H⁻¹ ∂τ/∂q,   ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇,   ∂q̈/∂τ = H⁻¹         (nv × nv each)
 //! ```
 //!
-//! so the algorithm is: q̈ by the ABA (O(n)); `∂τ/∂q`, `∂τ/∂q̇` and `H` at that q̈ by
-//! [`rnea_derivatives`](crate::rnea_derivatives) (one pass, H included); the tree-sparse
-//! factorisation `H = LᵀDL` ([`ltdl`](crate::ltdl), O(Σ depth²)); then one sparse solve with
+//! so the algorithm is: q̈ through the tree-sparse factorisation `H = LᵀDL`
+//! ([`forward_dynamics_crba`](crate::forward_dynamics_crba): C by the RNEA, H by the CRBA,
+//! [`ltdl`](crate::ltdl) in O(Σ depth²), one solve; measured cheaper than the ABA, and its
+//! factors are the ones needed next); `∂τ/∂q`, `∂τ/∂q̇` (and H again) at that q̈ by
+//! [`rnea_derivatives`](crate::rnea_derivatives) (one pass); then one sparse solve with
 //! all 3·nv right-hand sides `[−∂τ/∂q  −∂τ/∂q̇  1]` at once, stored row by row so that each of its
 //! O(Σ depth) steps is a contiguous 3·nv-long row operation (vectorised). That is exact (the
 //! solves are backward stable; nothing is differenced) and costs O(n·Σ depth), the same order as
 //! writing the dense results; it reuses the engine's factorisation instead of a second,
 //! ABA-shaped recursion for `H⁻¹`.
 //!
-//! External forces (`f_ext`, body coordinates, one per body) enter both the ABA and the RNEA
+//! External forces (`f_ext`, body coordinates, one per body) enter both q̈ and the RNEA
 //! derivatives, so the results are those of the forced dynamics. `∂q̈/∂f_ext,k = H⁻¹ J_kᵀ`
 //! (`J_k` the body-k Jacobian in body-k coordinates): `Data::dqdd_dtau` times a Jacobian
 //! transpose.
 use super::{
-    check_len, check_q,
-    ltdl::ltdl,
-    multiversion,
+    check_len, check_q, multiversion,
     rnea_derivatives::{rnea_derivatives_dispatch, DerivativeMatrices, OwnedDerivativeMatrices},
     DynamicsError,
 };
-use crate::aba;
 use crate::algebra::Force;
 use crate::data::Data;
+use crate::forward_dynamics_crba;
 use crate::model::Model;
 
 /// The derivatives of forward dynamics at `(q, q̇, τ)` with optional external forces (one per
@@ -54,12 +54,13 @@ pub fn aba_derivatives<'d>(
     check_q(model, q);
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
-    aba(model, data, q, qd, tau, f_ext)?;
+    // q̈ through the factorisation (RNEA for C, CRBA, LᵀDL, one solve): cheaper than the ABA,
+    // and the LᵀDL factors are those the solves below need.
+    forward_dynamics_crba(model, data, q, qd, tau, f_ext)?;
     let mut qdd = core::mem::take(&mut data.derivatives.qdd);
     qdd.copy_from_slice(&data.qdd);
     rnea_derivatives_dispatch(model, data, q, qd, &qdd, f_ext);
     data.derivatives.qdd = qdd;
-    ltdl(model, data)?;
     solve_all(model, data);
     let ws = &data.derivatives;
     Ok((&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv))
@@ -108,14 +109,17 @@ multiversion! {
                 let z = core::slice::from_raw_parts(xp.add(src * m + range.start), len);
                 sub_scaled(y, z, a);
             };
-            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves. In the
-            // identity block row k is non-zero only over k's subtree (columns k..end_k in model
-            // order): it starts as e_k and only k's descendants have been added to it.
+            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves. Row k
+            // has only received its descendants' rows, so in the identity block it is non-zero
+            // only over k's subtree (columns k..end_k in model order, starting from e_k), and in
+            // the ∂τ/∂q, ∂τ/∂q̇ blocks only over columns 0..end_k (∂τ_k/∂q_c vanishes unless c is
+            // an ancestor or a descendant of k, and so do its descendants' rows).
             for k in (0..nv).rev() {
                 let end = if k < nv0 { nv } else { nv0 + *subtree_end.get_unchecked(k - nv0) };
                 for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
                     let (i, a) = (*anc.get_unchecked(u), *l.get_unchecked(u));
-                    axpy(i, k, a, 0..2 * nv);
+                    axpy(i, k, a, 0..end);
+                    axpy(i, k, a, nv..nv + end);
                     axpy(i, k, a, 2 * nv + k..2 * nv + end);
                 }
             }
