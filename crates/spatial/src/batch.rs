@@ -332,9 +332,11 @@ pub fn forward_dynamics_batch(
 fn write_row_major(ms: [&nalgebra::DMatrix<f64>; 3], out: &mut [f64]) {
     let n = ms[0].nrows();
     for (m, block) in ms.iter().zip(out.chunks_exact_mut(n * n)) {
+        // Row r of the result is every n-th entry of the column-major storage from r.
+        let src = m.as_slice();
         for (r, row) in block.chunks_exact_mut(n).enumerate() {
-            for (c, x) in row.iter_mut().enumerate() {
-                *x = m[(r, c)];
+            for (x, y) in row.iter_mut().zip(src[r..].iter().step_by(n)) {
+                *x = *y;
             }
         }
     }

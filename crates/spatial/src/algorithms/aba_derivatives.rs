@@ -130,10 +130,14 @@ multiversion! {
                     *y.add(t) *= inv;
                 }
             }
-            // L X = Z: row k −= L_ki row i over the ancestors i of k, k from the root.
+            // L X = Z: row k −= L_ki row i over the ancestors i of k, k from the root. H⁻¹ is
+            // symmetric: its block is computed over columns k..nv only (the ancestors i < k
+            // have theirs there already) and mirrored below.
             for k in 0..nv {
                 for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                    axpy(k, *anc.get_unchecked(u), *l.get_unchecked(u), 0..m);
+                    let (i, a) = (*anc.get_unchecked(u), *l.get_unchecked(u));
+                    axpy(k, i, a, 0..2 * nv);
+                    axpy(k, i, a, 2 * nv + k..m);
                 }
             }
         }
@@ -147,7 +151,13 @@ multiversion! {
             for c in 0..nv {
                 dq[c * nv + k] = row[c];
                 dqd[c * nv + k] = row[nv + c];
-                minv[c * nv + k] = row[2 * nv + c];
+            }
+            // Row k of H⁻¹ over c ≥ k: column k of the column-major result (contiguous), and
+            // its mirror.
+            for c in k..nv {
+                let v = row[2 * nv + c];
+                minv[k * nv + c] = v;
+                minv[c * nv + k] = v;
             }
         }
     }
