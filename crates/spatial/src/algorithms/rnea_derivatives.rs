@@ -81,7 +81,7 @@ pub type OwnedDerivativeMatrices = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
 
 impl Data {
     /// `∂τ/∂q` of the last [`rnea_derivatives`] (nv × nv; row = torque, column = coordinate).
-    /// [`aba_derivatives`](crate::aba_derivatives) leaves it at the ABA acceleration.
+    /// [`aba_derivatives`](crate::aba_derivatives) leaves it at the forward-dynamics acceleration.
     pub fn dtau_dq(&self) -> &DMatrix<f64> {
         &self.derivatives.dtau_dq
     }

@@ -132,7 +132,7 @@ fn main() {
         let r = row(k);
         spatial::rnea_derivatives(&model, &mut data, &q[r.clone()], &qd[r.clone()], &qdd[r], None).0[(0, 0)]
     });
-    let mut run_rnea = |out: &mut [f64]| batch::rnea_derivatives_batch(&model, Backend::Auto, &q, &qd, &qdd, out);
+    let run_rnea = |out: &mut [f64]| batch::rnea_derivatives_batch(&model, Backend::Auto, &q, &qd, &qdd, out);
     let (b1, b1_cpu) = time_batch_cpu(&o, s.n, || one_thread.install(|| run_rnea(&mut out)));
     let ball = common::time_batch(&o, s.n, || run_rnea(&mut out));
     // batch_twin carries the one-thread batch's process CPU time (see derivatives.py).
@@ -142,7 +142,7 @@ fn main() {
         let r = row(k);
         spatial::aba_derivatives(&model, &mut data, &q[r.clone()], &qd[r.clone()], &tau[r], None).expect("regular").0[(0, 0)]
     });
-    let mut run_aba = |out: &mut [f64]| batch::aba_derivatives_batch(&model, Backend::Auto, &q, &qd, &tau, out).expect("regular");
+    let run_aba = |out: &mut [f64]| batch::aba_derivatives_batch(&model, Backend::Auto, &q, &qd, &tau, out).expect("regular");
     let (b1, b1_cpu) = time_batch_cpu(&o, s.n, || one_thread.install(|| run_aba(&mut out)));
     let ball = common::time_batch(&o, s.n, || run_aba(&mut out));
     timings.push(Timing { name: "aba-derivatives", single: Some(ns), single_cpu: Some(cpu), batch_all: Some(ball), batch_1: Some(b1), batch_twin: Some(b1_cpu) });
