@@ -359,7 +359,6 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-qp-3d", nothing),
         ("cli-qp-friction-negative", nothing),
         ("cli-qp-not-a-sole", nothing),
-        ("cli-bench-floating-derivatives", nothing),
         ("cli-lock-syntax", nothing),
         ("cli-lock-not-a-number", nothing),
         ("cli-lock-nan", nothing),

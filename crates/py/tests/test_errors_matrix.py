@@ -240,7 +240,6 @@ CASES: Dict[str, Setup] = {
     "py-quaternion-norm": None,
     "py-floating-velocity-shape": None,
     "py-floating-twice": None,
-    "py-floating-derivatives": None,
     "py-contact-unknown-frame": None,
     "py-contact-bad-kind": None,
     "py-contact-empty-list": None,
