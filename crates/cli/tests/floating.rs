@@ -958,3 +958,49 @@ fn animate_draws_a_floating_base_and_its_contact_forces() {
     assert!(soles.contains(&hoap3::contacts::Contacts::Both));
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// The committed floating-base walk (`data/walk_floating.csv`, exact rates from the generator:
+/// the soles in contact are at rest to 1e-14) with the default contact tolerance: every row
+/// admissible, the base needs no wrench, and the soles carry the weight exactly (the CoM height
+/// of the walk is constant, so Σ f_z = m g).
+#[test]
+fn qp_distribution_on_the_committed_floating_walk() {
+    let dir = temp_dir("floating-qp-committed");
+    let input = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/walk_floating.csv");
+    let out = dir.join("out.csv");
+    assert_ok(&run(&[
+        "inverse",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "auto",
+        "--distribution",
+        "qp",
+        "-i",
+        input,
+        "-o",
+        s(&out),
+        "--quiet",
+    ]));
+    let model = builtin("hoap3-floating");
+    let t = read_trajectory(&out).unwrap();
+    assert_eq!(t.rows(), 3161);
+    let tau = block(&t, "tau", &model.effort_names());
+    let normal = block(&t, "normal", &["R_FOOT".into(), "L_FOOT".into()]);
+    let weight = model.total_mass() * 9.81;
+    assert!((model.total_mass() - 8.8026).abs() < 1e-12);
+    let nv = model.nv();
+    for r in 0..t.rows() {
+        let base = tau[r * nv..r * nv + 6]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(base < 1e-9, "row {r}: base wrench {base:e}");
+        let total = normal[2 * r] + normal[2 * r + 1];
+        assert!(
+            (total - weight).abs() < 1e-9 * weight,
+            "row {r}: Σ f_z = {total} N, m g = {weight} N"
+        );
+        assert!(normal[2 * r] >= 0.0 && normal[2 * r + 1] >= 0.0);
+    }
+    let _ = fs::remove_dir_all(&dir);
+}
