@@ -3,8 +3,9 @@ use crate::clock::median;
 use crate::error::CliError;
 use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::random::Rng;
-use spatial::{aba, crba, forward_dynamics_crba, rnea, Data, JointKind, Model};
+use spatial::{aba, crba, forward_dynamics_crba, rnea, ContactSet, Data, JointKind, Model};
 use spatial::{aba_derivatives, rnea_derivatives};
+use spatial::{contact_dynamics, impulse_dynamics};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -23,6 +24,11 @@ pub enum Algo {
     RneaDerivatives,
     /// ∂q̈/∂q, ∂q̈/∂q̇ and H⁻¹ (`spatial::aba_derivatives`).
     AbaDerivatives,
+    /// q̈ and the contact forces under the states' contacts (`spatial::contact_dynamics`).
+    ContactDynamics,
+    /// v⁺ and the impulses of a perfectly inelastic impact (restitution 0) on the states'
+    /// contacts, q̇ as v⁻ (`spatial::impulse_dynamics`).
+    ImpulseDynamics,
 }
 
 impl Algo {
@@ -30,6 +36,8 @@ impl Algo {
     pub const ALL: [Algo; 4] = [Algo::Rnea, Algo::Crba, Algo::FdCrba, Algo::Aba];
     /// The derivatives of the dynamics (`bench --algo` only).
     pub const DERIVATIVES: [Algo; 2] = [Algo::RneaDerivatives, Algo::AbaDerivatives];
+    /// The dynamics with contacts (`bench --contacts` only).
+    pub const CONTACTS: [Algo; 2] = [Algo::ContactDynamics, Algo::ImpulseDynamics];
 
     /// The name used on the command line and in JSON.
     pub fn name(self) -> &'static str {
@@ -40,6 +48,8 @@ impl Algo {
             Algo::Aba => "aba",
             Algo::RneaDerivatives => "rnea-derivatives",
             Algo::AbaDerivatives => "aba-derivatives",
+            Algo::ContactDynamics => "contact-dynamics",
+            Algo::ImpulseDynamics => "impulse-dynamics",
         }
     }
 
@@ -48,13 +58,14 @@ impl Algo {
         Algo::ALL
             .into_iter()
             .chain(Algo::DERIVATIVES)
+            .chain(Algo::CONTACTS)
             .find(|a| a.name() == name.trim())
     }
 }
 
 /// `samples` random states, row-major: q uniform within the position limits where given
 /// (else ±π rad / ±0.1 m), q̇ and q̈ uniform in ±1 (within the velocity limit), and
-/// τ = RNEA(q, q̇, q̈).
+/// τ = RNEA(q, q̇, q̈); optionally the contacts of the contact algorithms.
 pub struct States {
     /// Samples.
     pub samples: usize,
@@ -70,6 +81,8 @@ pub struct States {
     pub qdd: Vec<f64>,
     /// The torques of (q, q̇, q̈).
     pub tau: Vec<f64>,
+    /// The contacts of [`Algo::ContactDynamics`] and [`Algo::ImpulseDynamics`].
+    pub contacts: Option<ContactSet>,
 }
 
 impl States {
@@ -114,7 +127,20 @@ impl States {
             qd,
             qdd,
             tau,
+            contacts: None,
         }
+    }
+
+    /// The same states with the contacts of the contact algorithms.
+    pub fn with_contacts(mut self, contacts: ContactSet) -> States {
+        self.contacts = Some(contacts);
+        self
+    }
+
+    fn contacts(&self, algo: Algo) -> Result<&ContactSet, CliError> {
+        self.contacts
+            .as_ref()
+            .ok_or_else(|| CliError::new(format!("--algo: {} needs --contacts", algo.name())))
     }
 
     fn row(&self, k: usize) -> std::ops::Range<usize> {
@@ -159,6 +185,16 @@ fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Res
                 .map_err(|e| CliError::new(e.to_string()))?
                 .0[(0, 0)]
         }
+        Algo::ContactDynamics => {
+            contact_dynamics(model, data, q, qd, &s.tau[r], s.contacts(algo)?)
+                .map_err(|e| CliError::new(e.to_string()))?
+                .0[0]
+        }
+        Algo::ImpulseDynamics => {
+            impulse_dynamics(model, data, q, qd, s.contacts(algo)?, 0.0)
+                .map_err(|e| CliError::new(e.to_string()))?
+                .0[0]
+        }
     };
     Ok(out)
 }
@@ -166,6 +202,9 @@ fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Res
 /// Median nanoseconds per single call (one thread, one [`Data`]), cycling over the states.
 pub fn single_call_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f64, CliError> {
     let mut data = Data::new(model);
+    if let Some(c) = &s.contacts {
+        data.reserve_contacts(c);
+    }
     let samples = s.samples.max(1);
     // Warm-up and calibration: how many calls fill a round.
     let start = Instant::now();
@@ -203,7 +242,9 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
     };
     let rows = ..samples * n;
     let mut out = vec![0.0; samples * width];
-    let run = |out: &mut [f64]| -> Result<(), CliError> {
+    let m = s.contacts.as_ref().map_or(0, |c| c.dim());
+    let mut forces = vec![0.0; samples * m];
+    let run = |out: &mut [f64], forces: &mut [f64]| -> Result<(), CliError> {
         match algo {
             Algo::Rnea => {
                 batch::inverse_dynamics_batch(model, Backend::Auto, &s.q, &s.qd, &s.qdd, out)
@@ -246,15 +287,35 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
                 out,
             )
             .map_err(|e| CliError::new(e.to_string()))?,
+            Algo::ContactDynamics => batch::contact_dynamics_batch(
+                model,
+                s.contacts(algo)?,
+                &s.q,
+                &s.qd,
+                &s.tau,
+                out,
+                forces,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?,
+            Algo::ImpulseDynamics => batch::impulse_dynamics_batch(
+                model,
+                s.contacts(algo)?,
+                0.0,
+                &s.q,
+                &s.qd,
+                out,
+                forces,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?,
         }
         Ok(())
     };
-    run(&mut out)?; // warm-up
+    run(&mut out, &mut forces)?; // warm-up
     let mut times = Vec::with_capacity(plan.batch_rounds);
     for _ in 0..plan.batch_rounds.max(1) {
         crate::signal::check()?;
         let t = Instant::now();
-        run(&mut out)?;
+        run(&mut out, &mut forces)?;
         times.push(t.elapsed().as_secs_f64() * 1e9 / samples.max(1) as f64);
         black_box(&out);
     }

@@ -366,6 +366,11 @@ fn cases() -> Vec<(&'static str, Setup)> {
         ("cli-tolerance-nan", nothing),
         ("cli-tolerance-not-a-number", nothing),
         ("cli-bench-algo", nothing),
+        ("cli-bench-contacts-fixed-base", nothing),
+        ("cli-bench-contacts-unknown-frame", nothing),
+        ("cli-bench-contacts-empty", nothing),
+        ("cli-bench-contacts-singular", nothing),
+        ("cli-bench-contact-algo-alone", nothing),
         // Outputs.
         ("cli-output-directory", nothing),
         ("cli-output-missing-directory", nothing),

@@ -17,7 +17,9 @@
 //!
 //! The functions are named after what they compute, with `_batch`: [`inverse_dynamics_batch`]
 //! (the RNEA of every sample), [`nonlinear_effects_batch`], [`gravity_torques_batch`],
-//! [`mass_matrix_batch`] (the CRBA) and [`forward_dynamics_batch`] (ABA or CRBA + LᵀDL).
+//! [`mass_matrix_batch`] (the CRBA) and [`forward_dynamics_batch`] (ABA or CRBA + LᵀDL); with
+//! contacts, [`contact_dynamics_batch`] and [`impulse_dynamics_batch`] (single calls, one
+//! [`Data`] per task, on every backend).
 use crate::data::Data;
 pub use crate::error::BatchError;
 use crate::error::DynamicsError;
@@ -395,6 +397,152 @@ pub fn aba_derivatives_batch(
         |data, x, out| {
             let (a, b, c) = aba_derivatives(model, data, x[0], x[1], x[2], None)?;
             write_row_major([a, b, c], out);
+            Ok(())
+        },
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Contact and impulse dynamics.
+
+/// Runs `f(data, k, out_a_k, out_b_k)` for every sample k, with `a` and `b` rows of the two
+/// outputs (`wa`, `wb` values per sample); in parallel over blocks of [`BLOCK`] samples (one
+/// [`Data`] per task, kept by its thread between calls) when the batch is large enough, like
+/// [`run`]. Returns the first error by sample index.
+fn run_two<F>(
+    model: &Model,
+    samples: usize,
+    (out_a, wa): (&mut [f64], usize),
+    (out_b, wb): (&mut [f64], usize),
+    f: F,
+) -> Result<(), BatchError>
+where
+    F: Fn(&mut Data, usize, &mut [f64], &mut [f64]) -> Result<(), DynamicsError> + Sync,
+{
+    assert_eq!(
+        out_a.len(),
+        samples * wa,
+        "output length is not {samples} × {wa}"
+    );
+    assert_eq!(
+        out_b.len(),
+        samples * wb,
+        "output length is not {samples} × {wb}"
+    );
+    let block = |data: &mut Data, b: usize, a: &mut [f64], c: &mut [f64]| {
+        let first = b * BLOCK;
+        for k in 0..a.len() / wa.max(1) {
+            let (ra, rb) = (&mut a[k * wa..(k + 1) * wa], &mut c[k * wb..(k + 1) * wb]);
+            f(data, first + k, ra, rb).map_err(|error| BatchError {
+                sample: first + k,
+                error,
+            })?;
+        }
+        Ok(())
+    };
+    if samples == 0 || wa == 0 {
+        return Ok(());
+    }
+    // The blocks of the second output (empty ones when it has no values per sample).
+    let blocks = samples.div_ceil(BLOCK);
+    let b_blocks: Vec<&mut [f64]> = if wb == 0 {
+        (0..blocks).map(|_| <&mut [f64]>::default()).collect()
+    } else {
+        out_b.chunks_mut(BLOCK * wb).collect()
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        if samples > BLOCK && samples * model.nv() >= PARALLEL_MIN_WORK {
+            let results: Vec<Result<(), BatchError>> = out_a
+                .par_chunks_mut(BLOCK * wa)
+                .zip(b_blocks.into_par_iter())
+                .enumerate()
+                .map_init(
+                    || Lease::new(model, Backend::Scalar),
+                    |w, (b, (a, c))| block(&mut w.work().0, b, a, c),
+                )
+                .collect();
+            return results.into_iter().collect();
+        }
+    }
+    let mut lease = Lease::new(model, Backend::Scalar);
+    for (b, (a, c)) in out_a.chunks_mut(BLOCK * wa).zip(b_blocks).enumerate() {
+        block(&mut lease.work().0, b, a, c)?;
+    }
+    Ok(())
+}
+
+/// Batched [`contact_dynamics`](crate::contact_dynamics): for every sample k, `qdd[k]` (nv
+/// values) and `forces[k]` (`contacts.dim()` values, per contact `[n; f]` or `f` in the
+/// contact frame) for `(q[k], qd[k], tau[k])` under `contacts`; bit for bit a loop of single
+/// calls (no lane kernel: every backend evaluates single calls, one [`Data`] per task). Fails
+/// at the first sample (by index) whose H or `J H⁻¹ Jᵀ` is singular. Panics if a length is
+/// not `samples × nq` / `samples × nv` / `samples × m`.
+#[allow(clippy::too_many_arguments)]
+pub fn contact_dynamics_batch(
+    model: &Model,
+    contacts: &crate::ContactSet,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+    forces: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv, m) = (model.nq(), model.nv(), contacts.dim());
+    let samples = qdd.len().checked_div(nv).unwrap_or(0);
+    for (what, x, w) in [("q", q, nq), ("qd", qd, nv), ("tau", tau, nv)] {
+        assert_eq!(
+            x.len(),
+            samples * w,
+            "{what} has {} values, expected {samples} × {w}",
+            x.len()
+        );
+    }
+    run_two(model, samples, (qdd, nv), (forces, m), |data, k, a, f| {
+        let (r, rq) = (k * nv..(k + 1) * nv, k * nq..(k + 1) * nq);
+        let (x, l) =
+            crate::contact_dynamics(model, data, &q[rq], &qd[r.clone()], &tau[r], contacts)?;
+        a.copy_from_slice(x);
+        f.copy_from_slice(l);
+        Ok(())
+    })
+}
+
+/// Batched [`impulse_dynamics`](crate::impulse_dynamics): for every sample k, `v_plus[k]` (nv)
+/// and `impulses[k]` (`contacts.dim()`) for `(q[k], v_minus[k])` and the restitution e; bit for
+/// bit a loop of single calls. Fails at the first singular sample (by index), or on a
+/// restitution outside [0, 1] (sample 0).
+pub fn impulse_dynamics_batch(
+    model: &Model,
+    contacts: &crate::ContactSet,
+    restitution: f64,
+    q: &[f64],
+    v_minus: &[f64],
+    v_plus: &mut [f64],
+    impulses: &mut [f64],
+) -> Result<(), BatchError> {
+    let (nq, nv, m) = (model.nq(), model.nv(), contacts.dim());
+    let samples = v_plus.len().checked_div(nv).unwrap_or(0);
+    for (what, x, w) in [("q", q, nq), ("v_minus", v_minus, nv)] {
+        assert_eq!(
+            x.len(),
+            samples * w,
+            "{what} has {} values, expected {samples} × {w}",
+            x.len()
+        );
+    }
+    run_two(
+        model,
+        samples,
+        (v_plus, nv),
+        (impulses, m),
+        |data, k, a, f| {
+            let (r, rq) = (k * nv..(k + 1) * nv, k * nq..(k + 1) * nq);
+            let (v, l) =
+                crate::impulse_dynamics(model, data, &q[rq], &v_minus[r], contacts, restitution)?;
+            a.copy_from_slice(v);
+            f.copy_from_slice(l);
             Ok(())
         },
     )

@@ -2,10 +2,11 @@
 use super::{Global, ThreadArgs};
 use crate::commands::validate::{json_text, Format};
 use crate::error::{CliError, CliResult};
-use crate::model_args::{require_dof, ModelArgs};
+use crate::model_args::{close_names, require_dof, ModelArgs};
 use crate::timing::{self, Algo, Plan, States};
 use clap::Args;
 use serde::Serialize;
+use spatial::{ContactKind, ContactSet, Model};
 use std::collections::BTreeMap;
 use std::time::Duration;
 
@@ -21,9 +22,16 @@ pub struct BenchArgs {
     pub threads: ThreadArgs,
     /// Algorithms, comma-separated: rnea, crba (mass matrix), fd-crba (CRBA + LᵀDL forward
     /// dynamics), aba, rnea-derivatives (∂τ/∂q, ∂τ/∂q̇, H), aba-derivatives (∂q̈/∂q, ∂q̈/∂q̇,
-    /// H⁻¹; their batch runs on at most 2,000 samples).
-    #[arg(long, default_value = "rnea,crba,fd-crba,aba")]
-    pub algo: String,
+    /// H⁻¹; their batch runs on at most 2,000 samples), contact-dynamics (q̈ and the contact
+    /// forces), impulse-dynamics (v⁺ and the impulses, restitution 0); the last two need
+    /// --contacts. [default: rnea,crba,fd-crba,aba; with --contacts also contact-dynamics,
+    /// impulse-dynamics]
+    #[arg(long)]
+    pub algo: Option<String>,
+    /// 6D contacts at these links or frames, comma-separated (e.g. R_FOOT,L_FOOT), for
+    /// contact-dynamics and impulse-dynamics; floating-base models only.
+    #[arg(long, value_name = "FRAME,...")]
+    pub contacts: Option<String>,
     /// Samples of the batch run (0: no batch timing).
     #[arg(long, default_value_t = 10_000)]
     pub batch: usize,
@@ -56,8 +64,11 @@ pub struct BenchJson<'a> {
     pub rounds: usize,
     /// Seed of the random states.
     pub seed: u64,
+    /// The `--contacts` frames (absent without them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Vec<String>>,
     /// Per algorithm name (`rnea`, `crba`, `fd-crba`, `aba`, `rnea-derivatives`,
-    /// `aba-derivatives`).
+    /// `aba-derivatives`, `contact-dynamics`, `impulse-dynamics`).
     pub algorithms: BTreeMap<&'static str, AlgoTimes>,
 }
 
@@ -75,14 +86,29 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
     args.threads.apply()?;
     let loaded = args.model.load(global.quiet)?;
     require_dof(&loaded)?;
+    let contacts = match &args.contacts {
+        Some(list) => Some(contact_set(&loaded.model, &loaded.name, list)?),
+        None => None,
+    };
+    let default_algo = match contacts {
+        Some(_) => "rnea,crba,fd-crba,aba,contact-dynamics,impulse-dynamics",
+        None => "rnea,crba,fd-crba,aba",
+    };
     let mut algos = Vec::new();
-    for name in args.algo.split(',').filter(|s| !s.trim().is_empty()) {
+    let algo_list = args.algo.as_deref().unwrap_or(default_algo);
+    for name in algo_list.split(',').filter(|s| !s.trim().is_empty()) {
         let a = Algo::parse(name).ok_or_else(|| {
             CliError::new(format!(
-                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba, rnea-derivatives, aba-derivatives)",
+                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba, rnea-derivatives, aba-derivatives, contact-dynamics, impulse-dynamics)",
                 name.trim()
             ))
         })?;
+        if Algo::CONTACTS.contains(&a) && contacts.is_none() {
+            return Err(CliError::new(format!(
+                "--algo: {} needs --contacts (e.g. --contacts R_FOOT,L_FOOT on a floating-base model)",
+                a.name()
+            )));
+        }
         if !algos.contains(&a) {
             algos.push(a);
         }
@@ -107,8 +133,13 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
         round_time: Duration::from_millis(args.round_ms.max(1)),
         batch_rounds: args.rounds.clamp(1, 9),
     };
-    let single_states = States::random(model, 256, args.seed);
-    let batch_states = (args.batch > 0).then(|| States::random(model, args.batch, args.seed));
+    let with_contacts = |s: States| match &contacts {
+        Some(c) => s.with_contacts(c.clone()),
+        None => s,
+    };
+    let single_states = with_contacts(States::random(model, 256, args.seed));
+    let batch_states =
+        (args.batch > 0).then(|| with_contacts(States::random(model, args.batch, args.seed)));
     let threads = rayon::current_num_threads();
     let mut results = Vec::new();
     for &a in &algos {
@@ -146,6 +177,9 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
             batch: args.batch,
             rounds: plan.rounds,
             seed: args.seed,
+            contacts: contacts
+                .as_ref()
+                .map(|c| c.contacts().iter().map(|c| c.name.clone()).collect()),
             algorithms: results
                 .iter()
                 .map(|(a, single, batch)| {
@@ -162,4 +196,43 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
     };
     crate::stdio::print(&text)?;
     Ok(0)
+}
+
+/// The 6D contacts of `--contacts` (comma-separated link or frame names) on a floating-base
+/// model.
+fn contact_set(model: &Model, name: &str, list: &str) -> Result<ContactSet, CliError> {
+    if !model.is_floating() {
+        return Err(CliError::new(format!(
+            "--contacts: model \"{name}\" has a fixed base: contacts need a floating base (add --floating-base, or use hoap3-floating)"
+        )));
+    }
+    let names: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    if names.is_empty() {
+        return Err(CliError::new("--contacts: no link or frame given"));
+    }
+    for n in &names {
+        if model.locate(n).is_none() {
+            let all = std::iter::once(model.root_name())
+                .chain(model.bodies().iter().map(|b| b.name.as_str()))
+                .chain(model.frames().iter().map(|f| f.name.as_str()));
+            let close: Vec<String> = close_names(n, all)
+                .iter()
+                .map(|c| format!("\"{c}\""))
+                .collect();
+            let hint = match close.split_last() {
+                None => String::new(),
+                Some((last, [])) => format!("; did you mean {last}?"),
+                Some((last, rest)) => format!("; did you mean {} or {last}?", rest.join(", ")),
+            };
+            return Err(CliError::new(format!(
+                "--contacts: model \"{name}\" has no link or frame \"{n}\"{hint}"
+            )));
+        }
+    }
+    ContactSet::new(model, &names, ContactKind::SixD)
+        .map_err(|e| CliError::new(format!("--contacts: {e}")))
 }

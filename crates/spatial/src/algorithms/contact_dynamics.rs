@@ -25,7 +25,10 @@
 //! the ones before it, unless a damping `μ > 0` is set ([`ContactSet::with_damping`]): then it
 //! solves `(K + μ I) λ = …`, the constraints hold only approximately (a least-squares compromise,
 //! λ of minimum norm among the near-solutions) and the error is not raised.
+use super::crba::crba_with_sin_cos;
 use super::frames::{attachment, body_world_pose, jacobian_columns, local_drift, ReferenceFrame};
+use super::ltdl::{ltdl, ltdl_solve_scaled_lower, ltdl_solve_transposed};
+use super::rnea::rnea_general;
 use super::DynamicsError;
 use crate::algebra::{Motion, Pose, Transform};
 use crate::data::Data;
@@ -124,6 +127,19 @@ pub struct ContactSet {
     rows: Vec<usize>,
     damping: f64,
     tolerance: f64,
+    /// The velocity coordinates that move each contact, leaf first (its body's coordinate,
+    /// then that coordinate's `Model::dof_ancestors`: the supporting joints, then a floating
+    /// base's coordinates 5, …, 0), concatenated: contact i's are
+    /// `chain[chain_offset[i]..chain_offset[i + 1]]`. Coordinate `chain[t]`'s ancestors are
+    /// exactly `chain[t + 1..]`, the order of its packed row of L.
+    chain: Vec<usize>,
+    chain_offset: Vec<usize>,
+    /// `shared[i · k + j]`: how many coordinates the chains of contacts i and j have in common
+    /// (their common ancestors, a common suffix of both lists).
+    shared: Vec<usize>,
+    /// Where contact i's block of the compact Jacobian starts (`Σ` chain length × rows of
+    /// the contacts before it), and the total at the end.
+    block: Vec<usize>,
 }
 
 impl ContactSet {
@@ -145,6 +161,42 @@ impl ContactSet {
             m += c.kind.dim();
         }
         rows.push(m);
+        let (mut chain, mut chain_offset) = (Vec::new(), Vec::with_capacity(contacts.len() + 1));
+        let (mut block, mut size) = (Vec::with_capacity(contacts.len() + 1), 0);
+        for c in &contacts {
+            chain_offset.push(chain.len());
+            block.push(size);
+            let first = match c.body {
+                Some(b) => Some(model.v_index(b)),
+                None => model.base_nv().checked_sub(1),
+            };
+            if let Some(k) = first {
+                let (a, b) = (
+                    model.dof_ancestor_offset[k],
+                    model.dof_ancestor_offset[k + 1],
+                );
+                chain.push(k);
+                chain.extend_from_slice(&model.dof_ancestors[a..b]);
+            }
+            size += (chain.len() - chain_offset[chain_offset.len() - 1]) * c.kind.dim();
+        }
+        chain_offset.push(chain.len());
+        block.push(size);
+        let k = contacts.len();
+        let mut shared = Vec::with_capacity(k * k);
+        for i in 0..k {
+            for j in 0..k {
+                let a = &chain[chain_offset[i]..chain_offset[i + 1]];
+                let b = &chain[chain_offset[j]..chain_offset[j + 1]];
+                let common = a
+                    .iter()
+                    .rev()
+                    .zip(b.iter().rev())
+                    .take_while(|(x, y)| x == y)
+                    .count();
+                shared.push(common);
+            }
+        }
         ContactSet {
             model: model.identity.0,
             nv: model.nv(),
@@ -152,7 +204,17 @@ impl ContactSet {
             rows,
             damping: 0.0,
             tolerance: 1e-8,
+            chain,
+            chain_offset,
+            shared,
+            block,
         }
+    }
+
+    /// The velocity coordinates that move contact `i`, leaf first (see the field `chain`).
+    #[inline(always)]
+    fn chain_of(&self, i: usize) -> &[usize] {
+        &self.chain[self.chain_offset[i]..self.chain_offset[i + 1]]
     }
 
     /// The same set with the damping μ ≥ 0 added to the diagonal of `J H⁻¹ Jᵀ` (and of the
@@ -301,7 +363,7 @@ pub(crate) fn contact_rows(
 }
 
 /// `a* = −(Kp e + Kd ė)` of a contact (see [`Contact::with_baumgarte`]); for a 3D contact its
-/// linear part. Velocities must be current.
+/// linear part. Velocities (of `frame_kinematics`) and, with `Kp`, poses must be current.
 pub(crate) fn baumgarte(data: &Data, c: &Contact) -> Motion {
     if c.kp == 0.0 && c.kd == 0.0 {
         return Motion::ZERO;
@@ -312,22 +374,33 @@ pub(crate) fn baumgarte(data: &Data, c: &Contact) -> Motion {
         None => fk.base_v,
     };
     let v = c.placement.apply_motion(&v_body);
-    let pose = body_world_pose(data, c.body).compose(&c.placement.to_pose());
-    let e_lin = pose
-        .rotation
-        .tr_mul(&(pose.translation - c.reference.translation));
+    baumgarte_at(data, c, &v)
+}
+
+/// [`baumgarte`] for the contact frame's LOCAL velocity `v` (its world pose from
+/// `data.body_pose` or the base pose, current when `Kp ≠ 0`).
+fn baumgarte_at(data: &Data, c: &Contact, v: &Motion) -> Motion {
+    if c.kp == 0.0 && c.kd == 0.0 {
+        return Motion::ZERO;
+    }
+    let (e_rot, e_lin) = if c.kp == 0.0 {
+        (Vector3::zeros(), Vector3::zeros())
+    } else {
+        let pose = body_world_pose(data, c.body).compose(&c.placement.to_pose());
+        let e_lin = pose
+            .rotation
+            .tr_mul(&(pose.translation - c.reference.translation));
+        let e_rot = match c.kind {
+            ContactKind::SixD => log3(&c.reference.rotation.tr_mul(&pose.rotation)),
+            ContactKind::ThreeD => Vector3::zeros(),
+        };
+        (e_rot, e_lin)
+    };
     match c.kind {
-        ContactKind::SixD => {
-            let e_rot = if c.kp == 0.0 {
-                Vector3::zeros()
-            } else {
-                log3(&c.reference.rotation.tr_mul(&pose.rotation))
-            };
-            Motion::new(
-                -(e_rot * c.kp + v.angular * c.kd),
-                -(e_lin * c.kp + v.linear * c.kd),
-            )
-        }
+        ContactKind::SixD => Motion::new(
+            -(e_rot * c.kp + v.angular * c.kd),
+            -(e_lin * c.kp + v.linear * c.kd),
+        ),
         ContactKind::ThreeD => Motion::new(Vector3::zeros(), -(e_lin * c.kp + v.linear * c.kd)),
     }
 }
@@ -353,36 +426,202 @@ pub fn log3(r: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
     s * (theta / sn)
 }
 
-/// Solves with the current LᵀDL of H: `Y_r = H⁻¹ J_rᵀ` for the m rows, then
-/// `K = J Y (+ μ I)` and its LDLᵀ. Fails, naming the contact, on a zero pivot.
+/// Writes the compact LOCAL contact Jacobian into `data.contact.y`: for contact i, at
+/// `contacts.block[i]`, one row per coordinate `t` of its chain (leaf first) holding that
+/// coordinate's column of the contact's rows (6D: `[angular; linear]`, 3D: linear), the columns
+/// of [`jacobian`](super::frames::jacobian) in `Local`. The world poses of the supporting
+/// bodies are composed from `data.x_up` (as forward kinematics does, on the chains only, into
+/// `data.body_pose`); with `qj` (the joint coordinates) the chains' `X_up` are first made from
+/// `data.sin_cos` (and stored). `data.base_pose` must be current.
+pub(crate) fn compact_jacobian(
+    model: &Model,
+    data: &mut Data,
+    contacts: &ContactSet,
+    qj: Option<&[f64]>,
+) {
+    let (floating, nb) = (model.is_floating(), model.base_nv());
+    let mut g = core::mem::take(&mut data.contact.y);
+    for (ci, c) in contacts.contacts.iter().enumerate() {
+        let chain = contacts.chain_of(ci);
+        for &k in chain[..chain.len() - nb.min(chain.len())].iter().rev() {
+            let i = k - nb;
+            if let Some(qj) = qj {
+                let body = &model.bodies[i];
+                let (s, co) = data.sin_cos[i];
+                data.x_up[i] = body.joint.transform_sin_cos(qj[i], s, co, &body.placement);
+            }
+            let local = data.x_up[i].to_pose();
+            data.body_pose[i] = match model.parent(i) {
+                Some(p) => data.body_pose[p].compose(&local),
+                None if floating => data.base_pose.compose(&local),
+                None => local,
+            };
+        }
+        let dim = c.kind.dim();
+        let block = &mut g[contacts.block[ci]..contacts.block[ci + 1]];
+        let len = chain.len();
+        let mut t = 0;
+        // Joint columns come leaf first (chain order); base column k sits at len − 1 − k.
+        jacobian_columns(
+            model,
+            data,
+            c.body,
+            &c.placement,
+            ReferenceFrame::Local,
+            |col, m| {
+                let at = if col < nb {
+                    len - 1 - col
+                } else {
+                    t += 1;
+                    t - 1
+                };
+                let row = &mut block[at * dim..(at + 1) * dim];
+                if dim == 3 {
+                    row.copy_from_slice(m.linear.as_slice());
+                } else {
+                    row[..3].copy_from_slice(m.angular.as_slice());
+                    row[3..].copy_from_slice(m.linear.as_slice());
+                }
+            },
+        );
+    }
+    data.contact.y = g;
+}
+
+/// `a* − γ` of every contact into `data.contact.rhs` (m), with the drift γ (the contact frame's
+/// LOCAL spatial acceleration at q̈ = 0 without gravity, 6D; its classical linear acceleration,
+/// 3D) from the velocities `data.v` and `data.x_up` of an RNEA pass, accumulated down the
+/// contact's chain only: `a_j = X_up,j a_λ(j) + v_j × S_j q̇_j` from `a = 0` at the root.
+fn contact_rhs(model: &Model, data: &mut Data, contacts: &ContactSet, qd: &[f64]) {
+    let nb = model.base_nv();
+    let base_v = if model.is_floating() {
+        data.base_v
+    } else {
+        Motion::ZERO
+    };
+    let mut rhs = core::mem::take(&mut data.contact.rhs);
+    for (ci, c) in contacts.contacts.iter().enumerate() {
+        let chain = contacts.chain_of(ci);
+        let bodies = &chain[..chain.len() - nb.min(chain.len())];
+        let mut a = Motion::ZERO;
+        for &k in bodies.iter().rev() {
+            let i = k - nb;
+            a = data.x_up[i].apply_motion(&a)
+                + model.bodies[i].joint.cross_motion(&data.v[i], qd[k]);
+        }
+        let v_body = c.body.map_or(base_v, |b| data.v[b]);
+        let (v, a) = (
+            c.placement.apply_motion(&v_body),
+            c.placement.apply_motion(&a),
+        );
+        let desired = baumgarte_at(data, c, &v);
+        let rows = &mut rhs[contacts.rows[ci]..contacts.rows[ci + 1]];
+        match c.kind {
+            ContactKind::SixD => {
+                let d = desired - a;
+                rows[..3].copy_from_slice(d.angular.as_slice());
+                rows[3..].copy_from_slice(d.linear.as_slice());
+            }
+            ContactKind::ThreeD => {
+                let classical = a.linear + v.angular.cross(&v.linear);
+                rows.copy_from_slice((desired.linear - classical).as_slice());
+            }
+        }
+    }
+    data.contact.rhs = rhs;
+}
+
+/// `data.contact.inv_d = 1 / D` of the current LᵀDL.
+pub(crate) fn fill_inv_d(data: &mut Data) {
+    for (x, d) in data.contact.inv_d.iter_mut().zip(&data.ltdl_d) {
+        *x = 1.0 / d;
+    }
+}
+
+/// With the current LᵀDL of H, `D⁻¹` in `data.contact.inv_d` ([`fill_inv_d`]) and the compact
+/// Jacobian in `data.contact.y`: each contact's block turned in place into `G = L⁻ᵀ Jᵀ` (the
+/// transposed solve restricted to its chain: the columns of `Jᵀ` vanish off the chain, and
+/// `L⁻ᵀ` keeps them there); `K = J H⁻¹ Jᵀ = Gᵀ D⁻¹ G` (+ μ I), whose block (i, j) sums over the
+/// coordinates the chains of contacts i and j share; and the LDLᵀ of K. Fails, naming the
+/// contact, on a zero pivot.
 pub(crate) fn schur_complement(
     model: &Model,
     data: &mut Data,
     contacts: &ContactSet,
 ) -> Result<(), DynamicsError> {
-    let nv = model.nv();
-    let m = contacts.dim();
-    let mut y = core::mem::take(&mut data.contact.y);
-    y[..m * nv].copy_from_slice(&data.contact.jac[..m * nv]);
-    for r in 0..m {
-        crate::ltdl_solve(model, data, &mut y[r * nv..(r + 1) * nv]);
-    }
-    let (jac, k) = (&data.contact.jac, &mut data.contact.k);
-    for r in 0..m {
-        for s in r..m {
-            let jr = &jac[r * nv..(r + 1) * nv];
-            let ys = &y[s * nv..(s + 1) * nv];
-            let mut acc = 0.0;
-            for (a, b) in jr.iter().zip(ys) {
-                acc += a * b;
+    let (anc_off, l) = (&model.dof_ancestor_offset, &data.ltdl_l);
+    let ws = &mut data.contact;
+    let (jac, g) = (&mut ws.jac, &mut ws.y);
+    let size = contacts.block[contacts.contacts.len()];
+    jac[..size].copy_from_slice(&g[..size]);
+    for (ci, c) in contacts.contacts.iter().enumerate() {
+        let dim = c.kind.dim();
+        let chain = contacts.chain_of(ci);
+        let block = &mut g[contacts.block[ci]..contacts.block[ci + 1]];
+        // Lᵀ w = j for the dim rows at once: coordinate chain[t]'s packed row of L runs over
+        // chain[t + 1..].
+        for (t, &k) in chain.iter().enumerate() {
+            let row = &l[anc_off[k]..anc_off[k + 1]];
+            let (head, rest) = block.split_at_mut((t + 1) * dim);
+            let xt = &head[t * dim..];
+            for (lu, dst) in row.iter().zip(rest.chunks_exact_mut(dim)) {
+                for (d, x) in dst.iter_mut().zip(xt) {
+                    *d -= lu * x;
+                }
             }
-            k[r * m + s] = acc;
-            k[s * m + r] = acc;
         }
+    }
+    // Block (a, b) of K, b ≥ a: `J_a Y_b` with `Y_b = L⁻¹ D⁻¹ G_b = H⁻¹ J_bᵀ` on chain a only
+    // (its coordinates' ancestors are on it): `D⁻¹ G_b` vanishes off chain b, so the L solve
+    // starts from its shared coordinates and runs root to leaf over chain a.
+    let m = contacts.dim();
+    let nc = contacts.contacts.len();
+    let (k, y) = (&mut ws.k, &mut ws.scratch);
+    for a in 0..nc {
+        let (chain_a, dim_a) = (contacts.chain_of(a), contacts.contacts[a].kind.dim());
+        let ja = &jac[contacts.block[a]..contacts.block[a + 1]];
+        for b in a..nc {
+            let (chain_b, dim_b) = (contacts.chain_of(b), contacts.contacts[b].kind.dim());
+            let gb = &g[contacts.block[b]..contacts.block[b + 1]];
+            let sh = contacts.shared[a * nc + b];
+            let (ta, tb) = (chain_a.len() - sh, chain_b.len() - sh);
+            let y = &mut y[..chain_a.len() * dim_b];
+            y[..ta * dim_b].fill(0.0);
+            for u in 0..sh {
+                let d = ws.inv_d[chain_a[ta + u]];
+                for s in 0..dim_b {
+                    y[(ta + u) * dim_b + s] = gb[(tb + u) * dim_b + s] * d;
+                }
+            }
+            for t in (0..chain_a.len()).rev() {
+                let kk = chain_a[t];
+                let row = &l[anc_off[kk]..anc_off[kk + 1]];
+                let (head, rest) = y.split_at_mut((t + 1) * dim_b);
+                let yt = &mut head[t * dim_b..];
+                for (lu, src) in row.iter().zip(rest.chunks_exact(dim_b)) {
+                    for (d, x) in yt.iter_mut().zip(src) {
+                        *d -= lu * x;
+                    }
+                }
+            }
+            for r in 0..dim_a {
+                let s0 = if a == b { r } else { 0 };
+                for s in s0..dim_b {
+                    let mut acc = 0.0;
+                    for t in 0..chain_a.len() {
+                        acc += ja[t * dim_a + r] * y[t * dim_b + s];
+                    }
+                    let (i, j) = (contacts.rows[a] + r, contacts.rows[b] + s);
+                    k[i * m + j] = acc;
+                    k[j * m + i] = acc;
+                }
+            }
+        }
+    }
+    for r in 0..m {
         k[r * m + r] += contacts.damping;
     }
-    data.contact.y = y;
-    let k = &mut data.contact.k[..m * m];
+    let k = &mut ws.k[..m * m];
     // Undamped, a pivot below 1e-12 of the largest diagonal entry is a dependent row; damped
     // (K + μ I, positive definite), only a pivot that is not positive fails.
     let tol = if contacts.damping > 0.0 { 0.0 } else { 1e-12 };
@@ -393,6 +632,44 @@ pub(crate) fn schur_complement(
         });
     }
     Ok(())
+}
+
+/// `z ← z + G λ` (`L⁻ᵀ Jᵀ λ`), scattered over the contacts' chains.
+pub(crate) fn add_impulse(contacts: &ContactSet, ws: &mut ContactWorkspaceRef<'_>, z: &mut [f64]) {
+    for (ci, c) in contacts.contacts.iter().enumerate() {
+        let dim = c.kind.dim();
+        let chain = contacts.chain_of(ci);
+        let block = &ws.g[contacts.block[ci]..contacts.block[ci + 1]];
+        let lam = &ws.lambda[contacts.rows[ci]..contacts.rows[ci + 1]];
+        for (t, &k) in chain.iter().enumerate() {
+            let mut acc = 0.0;
+            for (l, x) in lam.iter().zip(&block[t * dim..(t + 1) * dim]) {
+                acc += x * l;
+            }
+            z[k] += acc;
+        }
+    }
+}
+
+/// `out ← J v` (m) from the compact Jacobian in `g` (before [`schur_complement`] turns it).
+pub(crate) fn jacobian_times(contacts: &ContactSet, g: &[f64], v: &[f64], out: &mut [f64]) {
+    for (ci, c) in contacts.contacts.iter().enumerate() {
+        let dim = c.kind.dim();
+        let block = &g[contacts.block[ci]..contacts.block[ci + 1]];
+        let rows = &mut out[contacts.rows[ci]..contacts.rows[ci + 1]];
+        rows.fill(0.0);
+        for (t, &k) in contacts.chain_of(ci).iter().enumerate() {
+            for (o, x) in rows.iter_mut().zip(&block[t * dim..(t + 1) * dim]) {
+                *o += x * v[k];
+            }
+        }
+    }
+}
+
+/// The parts of the contact workspace [`add_impulse`] uses.
+pub(crate) struct ContactWorkspaceRef<'w> {
+    pub(crate) g: &'w [f64],
+    pub(crate) lambda: &'w mut [f64],
 }
 
 /// In-place LDLᵀ of a symmetric m × m row-major matrix (lower triangle: L below the diagonal,
@@ -462,7 +739,8 @@ pub(crate) fn dense_ldlt_solve(k: &[f64], m: usize, x: &mut [f64]) {
 /// Constrained forward dynamics: q̈ (nv) and the contact forces λ (m) for `(q, q̇, τ)` under
 /// `contacts` (see the module documentation for the equations, frames and the method).
 /// Writes the contact buffers of `data` (λ also in [`Data::contact_forces`]) and overwrites its
-/// RNEA, CRBA, LᵀDL and kinematics results. Fails when H or `J H⁻¹ Jᵀ` is singular.
+/// RNEA, CRBA and LᵀDL results (and the world poses of the bodies that support a contact).
+/// Fails when H or `J H⁻¹ Jᵀ` is singular.
 pub fn contact_dynamics<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -479,39 +757,60 @@ pub fn contact_dynamics<'d>(
         "tau has length {}, the model has nv = {nv}",
         tau.len()
     );
-    // q̈₀ = H⁻¹ (τ − c).
-    crate::nonlinear_effects(model, data, q, qd, None);
-    for ((x, t), c) in data.contact.x.iter_mut().zip(tau).zip(&data.tau) {
+    let m = contacts.dim();
+    data.contact.reserve(m, nv);
+    data.contact.last_m = m;
+    // c(q, q̇) by the RNEA (also X_up and the body velocities for J and γ); w = L⁻ᵀ (τ − c).
+    rnea_general(model, data, q, Some(qd), None, None, true);
+    let mut w = core::mem::take(&mut data.contact.x);
+    for ((x, t), c) in w.iter_mut().zip(tau).zip(&data.tau) {
         *x = t - c;
     }
-    crate::crba(model, data, q);
-    crate::ltdl(model, data)?;
-    let mut x = core::mem::take(&mut data.contact.x);
-    crate::ltdl_solve(model, data, &mut x);
-    data.contact.x = x;
-    // J, a* − γ, K.
-    super::frames::frame_kinematics(model, data, q, qd, None);
-    contact_rows(model, data, contacts, true);
-    schur_complement(model, data, contacts)?;
-    // K λ = a* − γ − J q̈₀;  q̈ = q̈₀ + Y λ.
-    let m = contacts.dim();
+    crba_with_sin_cos(model, data, &q[model.base_nq()..]);
+    if let Err(e) = ltdl(model, data) {
+        data.contact.x = w;
+        return Err(e);
+    }
+    // q̈₀ = H⁻¹ (τ − c) into `out`.
+    fill_inv_d(data);
+    let mut out = core::mem::take(&mut data.contact.out);
+    let inv_d = core::mem::take(&mut data.contact.inv_d);
+    ltdl_solve_transposed(model, data, &mut w);
+    out.copy_from_slice(&w);
+    ltdl_solve_scaled_lower(model, data, &inv_d, &mut out);
+    data.contact.inv_d = inv_d;
+    // J (compact, on the supporting chains), a* − γ − J q̈₀, G = L⁻ᵀ Jᵀ, K = Gᵀ D⁻¹ G.
+    compact_jacobian(model, data, contacts, None);
+    contact_rhs(model, data, contacts, qd);
+    {
+        let ws = &mut data.contact;
+        jacobian_times(contacts, &ws.y, &out, &mut ws.lambda[..m]);
+        for (l, r) in ws.lambda[..m].iter_mut().zip(&ws.rhs[..m]) {
+            *l = r - *l;
+        }
+    }
+    if let Err(e) = schur_complement(model, data, contacts) {
+        data.contact.x = w;
+        data.contact.out = out;
+        return Err(e);
+    }
+    // K λ = a* − γ − J q̈₀;  q̈ = q̈₀ + L⁻¹ D⁻¹ G λ.
     let ws = &mut data.contact;
-    for r in 0..m {
-        let jr = &ws.jac[r * nv..(r + 1) * nv];
-        let mut acc = ws.rhs[r];
-        for (a, b) in jr.iter().zip(&ws.x) {
-            acc -= a * b;
-        }
-        ws.lambda[r] = acc;
-    }
     dense_ldlt_solve(&ws.k[..m * m], m, &mut ws.lambda[..m]);
-    ws.out.copy_from_slice(&ws.x);
-    for r in 0..m {
-        let l = ws.lambda[r];
-        for (o, y) in ws.out.iter_mut().zip(&ws.y[r * nv..(r + 1) * nv]) {
-            *o += l * y;
-        }
+    w.fill(0.0);
+    let mut view = ContactWorkspaceRef {
+        g: &ws.y,
+        lambda: &mut ws.lambda[..m],
+    };
+    add_impulse(contacts, &mut view, &mut w);
+    let inv_d = core::mem::take(&mut data.contact.inv_d);
+    ltdl_solve_scaled_lower(model, data, &inv_d, &mut w);
+    for (o, x) in out.iter_mut().zip(&w) {
+        *o += x;
     }
+    data.contact.inv_d = inv_d;
+    data.contact.x = w;
+    data.contact.out = out;
     Ok((&data.contact.out, &data.contact.lambda[..m]))
 }
 

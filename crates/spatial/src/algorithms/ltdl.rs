@@ -116,6 +116,48 @@ multiversion! {
     }
 }
 
+multiversion! {
+    /// The first half of [`ltdl_solve`]: `x ← L⁻ᵀ x` (solves `Lᵀ w = b`, leaves to root), with
+    /// the factors of the last [`ltdl`]; `x` has length nv.
+    pub(crate) fn ltdl_solve_transposed(model: &Model, data: &Data, x: &mut [f64]) {
+        let n = model.nv();
+        let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
+        let l = &data.ltdl_l[..];
+        assert!(x.len() == n && off.len() == n + 1 && l.len() == anc.len() && off[n] == anc.len());
+        // SAFETY (unchecked accesses): as in `ltdl_dispatch`.
+        unsafe {
+            for k in (0..n).rev() {
+                let xk = *x.get_unchecked(k);
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    *x.get_unchecked_mut(*anc.get_unchecked(u)) -= *l.get_unchecked(u) * xk;
+                }
+            }
+        }
+    }
+}
+
+multiversion! {
+    /// The second half of [`ltdl_solve`] with D⁻¹ given: `x ← L⁻¹ (inv_d ∘ x)` (scales, then
+    /// solves `L x = z` from the root); `x` and `inv_d` have length nv.
+    pub(crate) fn ltdl_solve_scaled_lower(model: &Model, data: &Data, inv_d: &[f64], x: &mut [f64]) {
+        let n = model.nv();
+        let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
+        let l = &data.ltdl_l[..];
+        assert!(x.len() == n && inv_d.len() == n && off.len() == n + 1);
+        assert!(l.len() == anc.len() && off[n] == anc.len());
+        // SAFETY (unchecked accesses): as in `ltdl_dispatch`.
+        unsafe {
+            for k in 0..n {
+                let mut acc = *x.get_unchecked(k) * *inv_d.get_unchecked(k);
+                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
+                    acc -= *l.get_unchecked(u) * *x.get_unchecked(*anc.get_unchecked(u));
+                }
+                *x.get_unchecked_mut(k) = acc;
+            }
+        }
+    }
+}
+
 /// The factors of the last [`ltdl`] as dense matrices, `(L, D)` with L n × n unit lower
 /// triangular and D the n pivots, so that `H = Lᵀ diag(D) L` (allocates; for inspection and
 /// tests).

@@ -36,9 +36,10 @@ pub(crate) struct ContactWorkspace {
     pub(crate) frames: FrameKinematics,
     /// Rows capacity of the m-sized buffers.
     cap: usize,
-    /// J, m × nv row-major.
+    /// J, m × nv row-major (contact inverse dynamics).
     pub(crate) jac: Vec<f64>,
-    /// `Y = H⁻¹ Jᵀ` as m rows of nv.
+    /// The compact contact Jacobian, then `G = L⁻ᵀ Jᵀ`, per contact one row of its 6 or 3
+    /// constraint rows per coordinate of its supporting chain (at most m × nv values).
     pub(crate) y: Vec<f64>,
     /// K = J H⁻¹ Jᵀ (m × m, row-major), then its LDLᵀ factors.
     pub(crate) k: Vec<f64>,
@@ -49,6 +50,10 @@ pub(crate) struct ContactWorkspace {
     /// nv-sized results (q̈, v⁺ or τ) and a scratch vector.
     pub(crate) out: Vec<f64>,
     pub(crate) x: Vec<f64>,
+    /// `1 / D_k` of the LᵀDL pivots (nv).
+    pub(crate) inv_d: Vec<f64>,
+    /// Scratch for one block column of `H⁻¹ Jᵀ` on a chain (6 nv).
+    pub(crate) scratch: Vec<f64>,
     /// m of the last contact call.
     pub(crate) last_m: usize,
 }
@@ -66,6 +71,8 @@ impl ContactWorkspace {
             rhs: Vec::new(),
             out: vec![0.0; nv],
             x: vec![0.0; nv],
+            inv_d: vec![0.0; nv],
+            scratch: vec![0.0; 6 * nv],
             last_m: 0,
         }
     }
