@@ -237,12 +237,19 @@ def main():
                         "with `git archive COMMIT | tar -x -C DIR`, then DIR/crates/spatial)")
     p.add_argument("--pinocchio-prebuilt", action="store_true",
                    help="time the wheel's precompiled Pinocchio instead of header-only -O3 -march=native")
+    p.add_argument("--no-floating", action="store_true",
+                   help="skip the floating-base section (free-flyer models/hoap3.urdf, contacts)")
+    p.add_argument("--floating-only", action="store_true",
+                   help="run only the floating-base section")
     args = p.parse_args()
 
     WORK.mkdir(parents=True, exist_ok=True)
     prefix = venv_prefix(args)
     pin_exe = build_pinocchio(args, prefix)
     rt_exe = build_cargo(args, "rigidtree_timer")
+    if args.floating_only:
+        floating_section(args, prefix, rt_exe, None)
+        return
     dy_exe = build_cargo(args, "dynibo_timer") if args.dynibo else None
 
     urdfs = [Path(u).resolve() for u in args.urdf]
@@ -432,12 +439,191 @@ def main():
     text = "\n".join(lines)
     print(text)
     (WORK / "results.md").write_text(text + "\n")
+    if not args.no_floating:
+        floating_section(args, prefix, rt_exe, WORK / "results.md")
     (WORK / "results.json").write_text(json.dumps(
         {"per_call": summary, "checks": [c[:4] for c in checks], "raw": {
             t: {e: v for e, v in d.items()} for t, d in results.items()}}, indent=1, default=str))
     log(f"wrote {WORK / 'results.md'} and {WORK / 'results.json'}")
     if not ok:
         sys.exit("result check FAILED")
+
+
+# ---------------------------------------------------------------------------------------------
+# Floating base and contacts (issue 17): models/hoap3.urdf with a free-flyer at its root link,
+# RNEA, ABA and constrained dynamics with 6D contacts at both soles.
+
+FLOATING_URDF = ROOT / "models" / "hoap3.urdf"
+FLOATING_CONTACTS = "R_FOOT,L_FOOT"
+FLOATING_ALGORITHMS = ["rnea", "aba", "contact_dynamics"]
+# rigidtree time / Pinocchio time at most this (issue 17); constraintDynamics for contact_dynamics.
+FLOATING_TARGETS = {"rnea": 0.5, "aba": 0.5, "contact_dynamics": 0.5}
+FLOATING_TOLERANCE = {"rnea": 1e-10, "aba": 1e-10, "contact_dynamics": 1e-9, "forces": 1e-9}
+
+
+def build_pinocchio_floating(args, prefix):
+    """pinocchio_floating.cpp (+ pinocchio_load_floating.cpp), flags as build_pinocchio's."""
+    out = WORK / "build"
+    out.mkdir(parents=True, exist_ok=True)
+    exe = out / "pinocchio_floating"
+    arch = [] if args.no_native else ["-march=native"]
+    common = ["-std=c++17", "-O3", "-DNDEBUG"] + arch + [
+        "-DEIGEN_MAX_ALIGN_BYTES=16", "-DEIGEN_MAX_STATIC_ALIGN_BYTES=16",
+        "-DEIGEN_MALLOC_ALREADY_ALIGNED=1",
+        "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
+        "-DPINOCCHIO_WITH_URDFDOM", "-DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3",
+        "-DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0",
+        "-DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0",
+    ] + [f"-I{prefix / 'include' / d}" for d in ["", "eigen3", "urdfdom_headers", "urdfdom"]]
+    sources = [HERE / "pinocchio_floating.cpp", HERE / "pinocchio_load_floating.cpp"]
+    key = hashlib.sha256()
+    for src in sources:
+        key.update(src.read_bytes())
+    key.update(" ".join(common).encode())
+    key.update(str(prefix).encode())
+    stamp = exe.with_suffix(".stamp")
+    if exe.exists() and stamp.exists() and stamp.read_text() == key.hexdigest():
+        return exe
+    lib = prefix / "lib"
+    gcc_log = out / "pinocchio_floating.gcc.log"
+    log(f"compiling pinocchio_floating (a few minutes; compiler output in {gcc_log}) ...")
+    with open(gcc_log, "w") as f:
+        for cmd in [
+            ["g++"] + common + ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-c", sources[1],
+                                "-o", out / "pinocchio_floating_load.o"],
+            ["g++"] + common + ["-c", sources[0], "-o", out / "pinocchio_floating.o"],
+            ["g++", out / "pinocchio_floating.o", out / "pinocchio_floating_load.o", "-o", exe,
+             f"-L{lib}", f"-Wl,-rpath,{lib}", "-lpinocchio_parsers", "-lpinocchio_default",
+             "-lurdfdom_model"],
+        ]:
+            f.write("+ " + " ".join(str(c) for c in cmd) + "\n")
+            f.flush()
+            if subprocess.run([str(c) for c in cmd], stdout=f, stderr=subprocess.STDOUT).returncode:
+                sys.exit(f"compiling pinocchio_floating failed: see {gcc_log}")
+    stamp.write_text(key.hexdigest())
+    return exe
+
+
+def write_floating_states(path, names, count, seed):
+    """rigidtree's conventions: q = [x y z qx qy qz qw, joints] (position in [−1, 1) m, a
+    uniformly random unit quaternion), v = [ω; v, joints] and τ = [n; f, joints] in [−1, 1)."""
+    rng = random.Random(seed)
+    nj = len(names)
+    nq, nv = 7 + nj, 6 + nj
+    q, v, tau = [], [], []
+    for _ in range(count):
+        quat = [rng.gauss(0.0, 1.0) for _ in range(4)]
+        norm = sum(x * x for x in quat) ** 0.5
+        q += [rng.uniform(-1.0, 1.0) for _ in range(3)] + [x / norm for x in quat]
+        q += [rng.uniform(-1.0, 1.0) for _ in range(nj)]
+    for block in (v, tau):
+        block += [rng.uniform(-1.0, 1.0) for _ in range(count * nv)]
+    with open(path, "wb") as f:
+        f.write(f"rtfloat 1 {count} {nq} {nv} {' '.join(names)}\n".encode())
+        for block in (q, v, tau):
+            f.write(struct.pack(f"<{len(block)}d", *block))
+
+
+def read_floating_outputs(path):
+    with open(path, "rb") as f:
+        header = f.readline().split()
+        k, nv, m = int(header[2]), int(header[3]), int(header[4])
+        blocks = {}
+        for name, width in [("rnea", nv), ("aba", nv), ("contact_dynamics", nv), ("forces", m)]:
+            data = struct.unpack(f"<{k * width}d", f.read(8 * k * width))
+            blocks[name] = [data[i * width:(i + 1) * width] for i in range(k)]
+    return blocks
+
+
+def floating_section(args, prefix, rt_exe, results_md):
+    """Pinocchio (JointModelFreeFlyer) and rigidtree (with_floating_base) on models/hoap3.urdf,
+    interleaved; the outputs are checked before the timed rounds."""
+    pin_exe = build_pinocchio_floating(args, prefix)
+    rt_exe = rt_exe.parent / "rigidtree_floating"
+    runs = WORK / "runs_floating"
+    if runs.exists():
+        shutil.rmtree(runs)
+    runs.mkdir(parents=True)
+    names = joint_names(FLOATING_URDF)
+    states = runs / "hoap3_floating.states"
+    write_floating_states(states, names, max(args.states // 10, 256), args.seed)
+    load = " ".join(Path("/proc/loadavg").read_text().split()[:3]) if Path("/proc/loadavg").exists() else "?"
+    engines = [("pinocchio", pin_exe), ("rigidtree", rt_exe)]
+
+    def once(engine, exe, stem, timing):
+        cmd = [exe, "--urdf", FLOATING_URDF, "--states", states, "--json", f"{stem}.json",
+               "--out", f"{stem}.out", "--contacts", FLOATING_CONTACTS, "--single-states", "256"] + timing
+        subprocess.run([str(c) for c in cmd], check=True)
+        return json.loads(Path(f"{stem}.json").read_text())
+
+    # Result check first (short timing loops), then the timed rounds.
+    short = ["--rounds", "1", "--calls", "10", "--warmup-ms", "0"]
+    for engine, exe in engines:
+        log(f"floating base: {engine}, result check")
+        once(engine, exe, runs / f"check.{engine}", short)
+    pin_out = read_floating_outputs(runs / "check.pinocchio.out")
+    rt_out = read_floating_outputs(runs / "check.rigidtree.out")
+    checks, ok = [], True
+    for a in FLOATING_ALGORITHMS + ["forces"]:
+        err = max_relative_error(rt_out[a], pin_out[a])
+        good = err is not None and err <= FLOATING_TOLERANCE[a]
+        ok &= good
+        checks.append((a, err, good))
+    if not ok:
+        for a, err, good in checks:
+            log(f"floating base {a}: {err} {'ok' if good else 'FAIL'}")
+        sys.exit("floating-base result check FAILED (nothing timed)")
+    timing = (["--rounds", "3", "--calls", "2000", "--warmup-ms", "20"] if args.quick else
+              ["--rounds", "7", "--calls", "20000", "--warmup-ms", "200"])
+    results = {e: [] for e, _ in engines}
+    for r in range(args.rounds):
+        for engine, exe in engines:
+            log(f"floating base, round {r + 1}/{args.rounds}: {engine}")
+            results[engine].append(once(engine, exe, runs / f"{engine}.{r}", timing))
+
+    def med(engine, algo, key):
+        return statistics.median(rep["algorithms"][algo][key] for rep in results[engine])
+
+    def fmt(x, digits=0):
+        return "—" if x is None else f"{x:,.{digits}f}"
+
+    nv = results["rigidtree"][0]["nv"]
+    lines = ["", f"Floating base: {FLOATING_URDF.relative_to(ROOT)} with a free-flyer (nq = {nv + 1}, "
+             f"nv = {nv}; Pinocchio: buildModel(urdf, JointModelFreeFlyer()); rigidtree: "
+             f"Model::with_floating_base), 6D contacts at {FLOATING_CONTACTS.replace(',', ' and ')} "
+             "(Pinocchio: initConstraintDynamics once, constraintDynamics with CONTACT_6D LOCAL "
+             "RigidConstraintModels and ProximalSettings(1e-12, mu = 0, 1 iteration)):", "",
+             "| model | nv | algorithm | rigidtree ns | Pinocchio ns | ratio | rigidtree CPU ns "
+             "| Pinocchio CPU ns | CPU ratio | target | met |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|:---:|"]
+    summary = []
+    for a in FLOATING_ALGORITHMS:
+        rt, pn = med("rigidtree", a, "ns_per_call"), med("pinocchio", a, "ns_per_call")
+        rtc, pnc = med("rigidtree", a, "ns_per_call_cpu"), med("pinocchio", a, "ns_per_call_cpu")
+        ratio, ratio_c = rt / pn, rtc / pnc
+        label = "contact_dynamics (Pinocchio: constraintDynamics)" if a == "contact_dynamics" else a
+        lines.append(f"| hoap3.urdf + free-flyer | {nv} | {label} | {fmt(rt)} | {fmt(pn)} | "
+                     f"{fmt(ratio, 2)} | {fmt(rtc)} | {fmt(pnc)} | {fmt(ratio_c, 2)} | "
+                     f"≤ {FLOATING_TARGETS[a]:.2f} | {'yes' if ratio_c <= FLOATING_TARGETS[a] else 'no'} |")
+        summary.append({"algorithm": a, "nv": nv, "rigidtree_ns": rt, "pinocchio_ns": pn,
+                        "ratio": ratio, "rigidtree_cpu_ns": rtc, "pinocchio_cpu_ns": pnc,
+                        "cpu_ratio": ratio_c, "target": FLOATING_TARGETS[a]})
+    lines += ["", "Result check before timing (max over the first states of ‖a − b‖∞ / ‖b‖∞; "
+              "velocities, torques and wrenches permuted between [v; ω] and [ω; v]):", ""]
+    for a, err, good in checks:
+        lines.append(f"- floating {a}: rigidtree vs pinocchio: {err:.2e} "
+                     f"(tolerance {FLOATING_TOLERANCE[a]:.0e}) {'ok' if good else 'FAIL'}")
+    lines += ["", f"{args.rounds} interleaved rounds; load average before: {load} on "
+              f"{os.cpu_count()} cores."]
+    text = "\n".join(lines)
+    print(text)
+    md = results_md or (WORK / "results_floating.md")
+    with open(md, "a" if results_md else "w") as f:
+        f.write(text + "\n")
+    (WORK / "results_floating.json").write_text(json.dumps(
+        {"per_call": summary, "checks": checks, "raw": results}, indent=1, default=str))
+    log(f"wrote {md} and {WORK / 'results_floating.json'}")
 
 
 if __name__ == "__main__":

@@ -75,6 +75,83 @@ fn bench_reports_json() {
 }
 
 #[test]
+fn bench_times_contact_dynamics_on_a_floating_base() {
+    let out = run(&[
+        "bench",
+        "--model",
+        "hoap3-floating",
+        "--contacts",
+        "R_FOOT,L_FOOT",
+        "--batch",
+        "128",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["dof"], 29);
+    assert_eq!(v["contacts"], serde_json::json!(["R_FOOT", "L_FOOT"]));
+    // The default rows, plus the two contact algorithms.
+    for a in [
+        "rnea",
+        "crba",
+        "fd-crba",
+        "aba",
+        "contact-dynamics",
+        "impulse-dynamics",
+    ] {
+        for key in ["ns_per_call", "ns_per_sample_batch"] {
+            assert!(v["algorithms"][a][key].as_f64().unwrap() > 0.0, "{a} {key}");
+        }
+    }
+    // --algo picks among them; without --contacts the key is absent.
+    let out = run(&[
+        "bench",
+        "-m",
+        "hoap3-floating",
+        "--contacts",
+        "L_FOOT",
+        "--algo",
+        "impulse-dynamics",
+        "--batch",
+        "0",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let algos = v["algorithms"].as_object().unwrap();
+    assert_eq!(algos.keys().collect::<Vec<_>>(), ["impulse-dynamics"]);
+    assert!(algos["impulse-dynamics"]["ns_per_sample_batch"].is_null());
+    let out = run(&[
+        "bench",
+        "-m",
+        "hoap3-floating",
+        "--algo",
+        "rnea",
+        "--batch",
+        "0",
+        "--rounds",
+        "1",
+        "--round-ms",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v.get("contacts").is_none());
+}
+
+#[test]
 fn reproduce_writes_the_paper_outputs() {
     let dir = temp_dir("reproduce");
     let out_dir = dir.join("out");

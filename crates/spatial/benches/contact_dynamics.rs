@@ -1,18 +1,23 @@
 //! Contact dynamics (6D contacts at both soles) and impulse dynamics, single calls on
-//! models/hoap3.urdf fixed at WAIST (26 DoF, 12 constraint rows) and on the 23-DoF humanoid tree
-//! fixed at one sole with a 6D contact at the other (6 rows).
+//! models/hoap3.urdf with a free-flyer at WAIST (nv = 32, 12 constraint rows: the case of
+//! issue 17's speed targets), on models/hoap3.urdf fixed at WAIST (26 DoF, 12 rows) and on the
+//! 23-DoF humanoid tree fixed at one sole with a 6D contact at the other (6 rows).
 mod common;
 use criterion::{criterion_group, criterion_main, Criterion};
-use spatial::random::{humanoid_tree, Rng};
+use spatial::random::{humanoid_tree, random_configuration, Rng};
 use spatial::{contact_dynamics, impulse_dynamics, ContactKind, ContactSet, Data, Model};
 
 fn cases() -> Vec<(&'static str, Model, ContactSet)> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
     let hoap3 = spatial::model::urdf::from_file(path).expect("models/hoap3.urdf");
     let soles = ContactSet::new(&hoap3, &["R_FOOT", "L_FOOT"], ContactKind::SixD).unwrap();
+    let floating = hoap3.with_floating_base().expect("a fixed-base model");
+    let floating_soles =
+        ContactSet::new(&floating, &["R_FOOT", "L_FOOT"], ContactKind::SixD).unwrap();
     let tree = humanoid_tree(1);
     let foot = ContactSet::new(&tree, &["f_ankle_roll"], ContactKind::SixD).unwrap();
     vec![
+        ("hoap3-floating-two-soles", floating, floating_soles),
         ("hoap3-two-soles", hoap3, soles),
         ("humanoid23-one-sole", tree, foot),
     ]
@@ -23,7 +28,15 @@ fn bench(c: &mut Criterion) {
         let n = model.nv();
         let mut rng = Rng::new(7);
         let states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = (0..common::SINGLE_STATES)
-            .map(|_| (rng.vec(n, 1.0), rng.vec(n, 1.0), rng.vec(n, 1.0)))
+            .map(|_| {
+                // Joints in ±1 rad, a floating base anywhere in ±1 m with a unit quaternion.
+                let q = if model.is_floating() {
+                    random_configuration(&model, &mut rng)
+                } else {
+                    rng.vec(n, 1.0)
+                };
+                (q, rng.vec(n, 1.0), rng.vec(n, 1.0))
+            })
             .collect();
         let mut data = Data::new(&model);
         data.reserve_contacts(&set);

@@ -551,75 +551,45 @@ pub(crate) fn schur_complement(
 ) -> Result<(), DynamicsError> {
     let (anc_off, l) = (&model.dof_ancestor_offset, &data.ltdl_l);
     let ws = &mut data.contact;
-    let (jac, g) = (&mut ws.jac, &mut ws.y);
-    let size = contacts.block[contacts.contacts.len()];
-    jac[..size].copy_from_slice(&g[..size]);
+    let g = &mut ws.y;
     for (ci, c) in contacts.contacts.iter().enumerate() {
-        let dim = c.kind.dim();
         let chain = contacts.chain_of(ci);
         let block = &mut g[contacts.block[ci]..contacts.block[ci + 1]];
-        // Lᵀ w = j for the dim rows at once: coordinate chain[t]'s packed row of L runs over
-        // chain[t + 1..].
-        for (t, &k) in chain.iter().enumerate() {
-            let row = &l[anc_off[k]..anc_off[k + 1]];
-            let (head, rest) = block.split_at_mut((t + 1) * dim);
-            let xt = &head[t * dim..];
-            for (lu, dst) in row.iter().zip(rest.chunks_exact_mut(dim)) {
-                for (d, x) in dst.iter_mut().zip(xt) {
-                    *d -= lu * x;
-                }
-            }
+        match c.kind {
+            ContactKind::SixD => transposed_solve::<6>(chain, l, anc_off, block),
+            ContactKind::ThreeD => transposed_solve::<3>(chain, l, anc_off, block),
         }
     }
-    // Block (a, b) of K, b ≥ a: `J_a Y_b` with `Y_b = L⁻¹ D⁻¹ G_b = H⁻¹ J_bᵀ` on chain a only
-    // (its coordinates' ancestors are on it): `D⁻¹ G_b` vanishes off chain b, so the L solve
-    // starts from its shared coordinates and runs root to leaf over chain a.
+    // Block (a, b) of K, b ≥ a: `G_aᵀ D⁻¹ G_b`, summed over the coordinates the two chains
+    // share (the rows of G vanish off their chain).
     let m = contacts.dim();
     let nc = contacts.contacts.len();
-    let (k, y) = (&mut ws.k, &mut ws.scratch);
     for a in 0..nc {
-        let (chain_a, dim_a) = (contacts.chain_of(a), contacts.contacts[a].kind.dim());
-        let ja = &jac[contacts.block[a]..contacts.block[a + 1]];
         for b in a..nc {
-            let (chain_b, dim_b) = (contacts.chain_of(b), contacts.contacts[b].kind.dim());
-            let gb = &g[contacts.block[b]..contacts.block[b + 1]];
             let sh = contacts.shared[a * nc + b];
-            let (ta, tb) = (chain_a.len() - sh, chain_b.len() - sh);
-            let y = &mut y[..chain_a.len() * dim_b];
-            y[..ta * dim_b].fill(0.0);
-            for u in 0..sh {
-                let d = ws.inv_d[chain_a[ta + u]];
-                for s in 0..dim_b {
-                    y[(ta + u) * dim_b + s] = gb[(tb + u) * dim_b + s] * d;
-                }
-            }
-            for t in (0..chain_a.len()).rev() {
-                let kk = chain_a[t];
-                let row = &l[anc_off[kk]..anc_off[kk + 1]];
-                let (head, rest) = y.split_at_mut((t + 1) * dim_b);
-                let yt = &mut head[t * dim_b..];
-                for (lu, src) in row.iter().zip(rest.chunks_exact(dim_b)) {
-                    for (d, x) in yt.iter_mut().zip(src) {
-                        *d -= lu * x;
-                    }
-                }
-            }
-            for r in 0..dim_a {
-                let s0 = if a == b { r } else { 0 };
-                for s in s0..dim_b {
-                    let mut acc = 0.0;
-                    for t in 0..chain_a.len() {
-                        acc += ja[t * dim_a + r] * y[t * dim_b + s];
-                    }
-                    let (i, j) = (contacts.rows[a] + r, contacts.rows[b] + s);
-                    k[i * m + j] = acc;
-                    k[j * m + i] = acc;
-                }
+            let (chain_a, chain_b) = (contacts.chain_of(a), contacts.chain_of(b));
+            let blk = Pair {
+                chain: &chain_a[chain_a.len() - sh..],
+                ga: &g[contacts.block[a]..contacts.block[a + 1]],
+                gb: &g[contacts.block[b]..contacts.block[b + 1]],
+                ta: chain_a.len() - sh,
+                tb: chain_b.len() - sh,
+                inv_d: &ws.inv_d,
+            };
+            let (ra, rb) = (contacts.rows[a], contacts.rows[b]);
+            let k = &mut ws.k;
+            let diag = a == b;
+            use ContactKind::{SixD, ThreeD};
+            match (contacts.contacts[a].kind, contacts.contacts[b].kind) {
+                (SixD, SixD) => blk.write::<6, 6>(k, m, ra, rb, diag),
+                (SixD, ThreeD) => blk.write::<6, 3>(k, m, ra, rb, diag),
+                (ThreeD, SixD) => blk.write::<3, 6>(k, m, ra, rb, diag),
+                (ThreeD, ThreeD) => blk.write::<3, 3>(k, m, ra, rb, diag),
             }
         }
     }
     for r in 0..m {
-        k[r * m + r] += contacts.damping;
+        ws.k[r * m + r] += contacts.damping;
     }
     let k = &mut ws.k[..m * m];
     // Undamped, a pivot below 1e-12 of the largest diagonal entry is a dependent row; damped
@@ -647,6 +617,84 @@ pub(crate) fn add_impulse(contacts: &ContactSet, ws: &mut ContactWorkspaceRef<'_
                 acc += x * l;
             }
             z[k] += acc;
+        }
+    }
+}
+
+/// `Lᵀ w = j` for the D rows of one contact at once, in place on its compact block (one row
+/// of D values per chain coordinate, leaf first): coordinate `chain[t]`'s packed row of L runs
+/// over `chain[t + 1..]`.
+#[inline(always)]
+fn transposed_solve<const D: usize>(
+    chain: &[usize],
+    l: &[f64],
+    anc_off: &[usize],
+    block: &mut [f64],
+) {
+    let (rows, _) = block.as_chunks_mut::<D>();
+    for (t, &k) in chain.iter().enumerate() {
+        let row = &l[anc_off[k]..anc_off[k + 1]];
+        let (head, rest) = rows.split_at_mut(t + 1);
+        let xt = head[t];
+        for (lu, dst) in row.iter().zip(rest.iter_mut()) {
+            for r in 0..D {
+                dst[r] -= lu * xt[r];
+            }
+        }
+    }
+}
+
+/// The inputs of one block `G_aᵀ D⁻¹ G_b` of K (see [`schur_complement`]).
+struct Pair<'a> {
+    /// The shared coordinates (the common end of both chains).
+    chain: &'a [usize],
+    /// The contacts' compact `G = L⁻ᵀ Jᵀ`; the shared coordinates from rows `ta`, `tb` on.
+    ga: &'a [f64],
+    gb: &'a [f64],
+    ta: usize,
+    tb: usize,
+    inv_d: &'a [f64],
+}
+
+impl Pair<'_> {
+    /// Writes the block (rows `ra..ra + DA`, columns `rb..rb + DB`) and its transpose into the
+    /// m × m `k`; on the diagonal (`diag`) the upper triangle mirrored.
+    #[inline(always)]
+    fn write<const DA: usize, const DB: usize>(
+        &self,
+        k: &mut [f64],
+        m: usize,
+        ra: usize,
+        rb: usize,
+        diag: bool,
+    ) {
+        let (ga, _) = self.ga.as_chunks::<DA>();
+        let (gb, _) = self.gb.as_chunks::<DB>();
+        let sh = self.chain.len();
+        let mut acc = [[0.0; DB]; DA];
+        for ((x, y), &c) in ga[self.ta..self.ta + sh]
+            .iter()
+            .zip(&gb[self.tb..self.tb + sh])
+            .zip(self.chain)
+        {
+            let d = self.inv_d[c];
+            let mut yd = [0.0; DB];
+            for s in 0..DB {
+                yd[s] = y[s] * d;
+            }
+            for r in 0..DA {
+                for s in 0..DB {
+                    acc[r][s] += x[r] * yd[s];
+                }
+            }
+        }
+        for r in 0..DA {
+            let s0 = if diag { r } else { 0 };
+            for s in s0..DB {
+                let (i, j) = (ra + r, rb + s);
+                k[i * m + j] = acc[r][s];
+                k[j * m + i] = acc[r][s];
+            }
         }
     }
 }
@@ -687,10 +735,11 @@ pub(crate) fn dense_ldlt(
         scale = scale.max(k[r * m + r].abs());
     }
     let tol = relative_tol * scale;
+    let k = &mut k[..m * m];
     for j in 0..m {
         let mut d = k[j * m + j];
-        for t in 0..j {
-            d -= k[j * m + t] * k[j * m + t] * k[t * m + t];
+        for (t, x) in k[j * m..j * m + j].iter().enumerate() {
+            d -= x * x * k[t * m + t];
         }
         if d.is_nan() || d <= tol {
             if !semidefinite {
@@ -704,11 +753,13 @@ pub(crate) fn dense_ldlt(
         }
         k[j * m + j] = d;
         for i in j + 1..m {
-            let mut l = k[i * m + j];
-            for t in 0..j {
-                l -= k[i * m + t] * k[j * m + t] * k[t * m + t];
+            let (upper, lower) = k.split_at_mut(i * m);
+            let (row_j, row_i) = (&upper[j * m..j * m + j], &mut lower[..j + 1]);
+            let mut l = row_i[j];
+            for (t, (a, b)) in row_i[..j].iter().zip(row_j).enumerate() {
+                l -= a * b * upper[t * m + t];
             }
-            k[i * m + j] = l / d;
+            row_i[j] = l / d;
         }
     }
     Ok(())

@@ -52,8 +52,6 @@ pub(crate) struct ContactWorkspace {
     pub(crate) x: Vec<f64>,
     /// `1 / D_k` of the LᵀDL pivots (nv).
     pub(crate) inv_d: Vec<f64>,
-    /// Scratch for one block column of `H⁻¹ Jᵀ` on a chain (6 nv).
-    pub(crate) scratch: Vec<f64>,
     /// m of the last contact call.
     pub(crate) last_m: usize,
 }
@@ -72,7 +70,6 @@ impl ContactWorkspace {
             out: vec![0.0; nv],
             x: vec![0.0; nv],
             inv_d: vec![0.0; nv],
-            scratch: vec![0.0; 6 * nv],
             last_m: 0,
         }
     }
