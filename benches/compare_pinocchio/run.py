@@ -245,11 +245,11 @@ def main():
 
     WORK.mkdir(parents=True, exist_ok=True)
     prefix = venv_prefix(args)
+    if args.floating_only:
+        floating_section(args, prefix, build_cargo(args, "rigidtree_timer"), None)
+        return
     pin_exe = build_pinocchio(args, prefix)
     rt_exe = build_cargo(args, "rigidtree_timer")
-    if args.floating_only:
-        floating_section(args, prefix, rt_exe, None)
-        return
     dy_exe = build_cargo(args, "dynibo_timer") if args.dynibo else None
 
     urdfs = [Path(u).resolve() for u in args.urdf]

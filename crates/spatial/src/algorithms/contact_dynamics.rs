@@ -625,6 +625,7 @@ pub(crate) fn add_impulse(contacts: &ContactSet, ws: &mut ContactWorkspaceRef<'_
 /// of D values per chain coordinate, leaf first): coordinate `chain[t]`'s packed row of L runs
 /// over `chain[t + 1..]`.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // constant-length index loops: unrolled, vectorised
 fn transposed_solve<const D: usize>(
     chain: &[usize],
     l: &[f64],
@@ -660,6 +661,7 @@ impl Pair<'_> {
     /// Writes the block (rows `ra..ra + DA`, columns `rb..rb + DB`) and its transpose into the
     /// m × m `k`; on the diagonal (`diag`) the upper triangle mirrored.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // constant-length index loops: unrolled, vectorised
     fn write<const DA: usize, const DB: usize>(
         &self,
         k: &mut [f64],
