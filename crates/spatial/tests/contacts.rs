@@ -450,3 +450,67 @@ fn contact_inverse_dynamics_on_a_fixed_base() {
          tolerance 1e-8)"
     );
 }
+
+/// The batch forms are loops of single calls, bit for bit, on the serial and the parallel path
+/// (floating HOAP-3, both soles), and name the first failing sample.
+#[test]
+fn contact_batches_equal_single_calls() {
+    let m = hoap3().with_floating_base().unwrap();
+    let set = ContactSet::new(&m, &["R_FOOT", "L_FOOT"], ContactKind::SixD).unwrap();
+    let (nq, nv, k) = (m.nq(), m.nv(), set.dim());
+    let mut rng = Rng::new(41);
+    for samples in [3, 700] {
+        let mut q = Vec::new();
+        for _ in 0..samples {
+            q.extend(spatial::random::random_configuration(&m, &mut rng));
+        }
+        let (qd, tau) = (rng.vec(samples * nv, 1.0), rng.vec(samples * nv, 1.0));
+        let (mut a, mut f) = (vec![0.0; samples * nv], vec![0.0; samples * k]);
+        batch::contact_dynamics_batch(&m, &set, &q, &qd, &tau, &mut a, &mut f).unwrap();
+        let (mut v, mut p) = (vec![0.0; samples * nv], vec![0.0; samples * k]);
+        batch::impulse_dynamics_batch(&m, &set, 0.3, &q, &qd, &mut v, &mut p).unwrap();
+        let mut d = Data::new(&m);
+        for s in [0, samples / 2, samples - 1] {
+            let (rq, rv, rf) = (
+                s * nq..(s + 1) * nq,
+                s * nv..(s + 1) * nv,
+                s * k..(s + 1) * k,
+            );
+            let (x, l) = contact_dynamics(
+                &m,
+                &mut d,
+                &q[rq.clone()],
+                &qd[rv.clone()],
+                &tau[rv.clone()],
+                &set,
+            )
+            .unwrap();
+            assert_eq!(
+                (x, l),
+                (&a[rv.clone()], &f[rf.clone()]),
+                "sample {s} of {samples}"
+            );
+            let (x, l) = impulse_dynamics(&m, &mut d, &q[rq], &qd[rv.clone()], &set, 0.3).unwrap();
+            assert_eq!((x, l), (&v[rv], &p[rf]), "sample {s} of {samples}");
+        }
+    }
+    // The same sole twice: singular at the first sample.
+    let twice = ContactSet::new(&m, &["R_FOOT", "R_FOOT"], ContactKind::SixD).unwrap();
+    let q = m.neutral();
+    let (mut a, mut f) = (vec![0.0; nv], vec![0.0; 12]);
+    let err = batch::contact_dynamics_batch(
+        &m,
+        &twice,
+        &q,
+        &vec![0.0; nv],
+        &vec![0.0; nv],
+        &mut a,
+        &mut f,
+    )
+    .unwrap_err();
+    assert_eq!(err.sample, 0);
+    assert!(
+        matches!(err.error, DynamicsError::SingularContacts { .. }),
+        "{err}"
+    );
+}
