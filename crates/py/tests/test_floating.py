@@ -263,3 +263,26 @@ def test_contact_and_impulse_dynamics_with_the_base(pair):
                 v_plus, imp = rt.impulse_dynamics(q[k], v[k], contacts=names, restitution=e, kind=kind)
                 close(v_plus, pair.v_from_pin(pd.dq_after))
                 close(imp, pin_forces(pd.impulse_c, kind, len(names)))
+
+
+def test_centroidal_dynamics_with_the_base(pair):
+    """``centroidal_momentum_matrix``, ``centroidal_momentum`` and ``centroidal_momentum_rate`` as
+    Pinocchio's ``ccrba``, ``computeCentroidalMomentum`` and
+    ``computeCentroidalMomentumTimeVariation`` on the free-flyer (every link's mass is in the
+    tree on both sides, so the centres of mass agree); and the identity a free robot obeys:
+    with no base actuation and no contact, ḣ_G is gravity alone."""
+    rt, pm, pd = pair.rt, pair.pm, pair.pd
+    q, v, a = pair.states(4, 9)
+    for k in range(len(q)):
+        pq, pv, pa = pair.q_to_pin(q[k]), pair.v_to_pin(v[k]), pair.v_to_pin(a[k])
+        ag = pin.ccrba(pm, pd, pq, pv).copy()
+        close(rt.centroidal_momentum_matrix(q[k]), ag[SWAP][:, pair.pv])
+        pin.computeCentroidalMomentum(pm, pd, pq, pv)
+        close(rt.centroidal_momentum(q[k], v[k]), pd.hg.vector[SWAP])
+        pin.computeCentroidalMomentumTimeVariation(pm, pd, pq, pv, pa)
+        close(rt.centroidal_momentum_rate(q[k], v[k], a[k]), pd.dhg.vector[SWAP])
+        tau = np.zeros(rt.nv)
+        tau[6:] = np.random.default_rng(k).uniform(-2.0, 2.0, rt.nv - 6)
+        free = rt.aba(q[k], v[k], tau)
+        weight = np.r_[0.0, 0.0, 0.0, rt.total_mass * np.asarray(rt.gravity)]
+        close(rt.centroidal_momentum_rate(q[k], v[k], free), weight)
