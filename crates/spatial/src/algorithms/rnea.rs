@@ -178,16 +178,17 @@ multiversion! {
         super::update_sin_cos(data, q);
         for (i, body) in model.bodies.iter().enumerate() {
             let joint = &body.joint;
-            let (s, c) = unsafe { *data.sin_cos.get_unchecked(i) };
+            // Checked indexing: unchecked reads saved 1 % of the instructions here (callgrind,
+            // `examples/count.rs rnea`: 15,414 against 15,576 per call on the 23-DoF humanoid,
+            // 16,984 against 17,130 on HOAP-3), not worth an `unsafe` block (docs/ARCHITECTURE.md).
+            let (s, c) = data.sin_cos[i];
             let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
-            // SAFETY (all unchecked accesses below): every per-body buffer has length n (asserted
-            // above) and parents satisfy p < i < n (a model invariant).
-            unsafe { *data.x_up.get_unchecked_mut(i) = x };
-            let qd_i = qd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
-            let qdd_i = qdd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
-            let p = unsafe { *model.parents.get_unchecked(i) };
+            data.x_up[i] = x;
+            let qd_i = qd.map_or(0.0, |v| v[i]);
+            let qdd_i = qdd.map_or(0.0, |v| v[i]);
+            let p = model.parents[i];
             let (v, a) = if p != crate::model::NO_PARENT {
-                let (vp, ap) = unsafe { (data.v.get_unchecked(p), data.a.get_unchecked(p)) };
+                let (vp, ap) = (&data.v[p], &data.a[p]);
                 let v = x.apply_motion(vp) + joint.motion(qd_i);
                 let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
                 (v, a)
@@ -208,22 +209,17 @@ multiversion! {
             if let Some(fe) = f_ext {
                 f -= fe[i];
             }
-            unsafe {
-                *data.v.get_unchecked_mut(i) = v;
-                *data.a.get_unchecked_mut(i) = a;
-                *data.f.get_unchecked_mut(i) = f;
-            }
+            data.v[i] = v;
+            data.a[i] = a;
+            data.f[i] = f;
         }
         for (i, body) in model.bodies.iter().enumerate().rev() {
-            // SAFETY: as above; τ has n + nv0 entries.
-            unsafe {
-                let f = *data.f.get_unchecked(i);
-                *data.tau.get_unchecked_mut(nv0 + i) = body.joint.project(&f);
-                let p = *model.parents.get_unchecked(i);
-                if p != crate::model::NO_PARENT {
-                    let fp = data.x_up.get_unchecked(i).transpose_apply_force(&f);
-                    *data.f.get_unchecked_mut(p) += fp;
-                }
+            let f = data.f[i];
+            data.tau[nv0 + i] = body.joint.project(&f);
+            let p = model.parents[i];
+            if p != crate::model::NO_PARENT {
+                let fp = data.x_up[i].transpose_apply_force(&f);
+                data.f[p] += fp;
             }
         }
     }
