@@ -1,6 +1,8 @@
 //! `rigidtree animate`: the page of the committed walk and dance (size, self-contained, what the
 //! engine put in it), the walk drawn in one world frame across its root switches, and bad input
 //! (one `error:` line, no file). The page in a real browser: scripts/browser-test.
+mod common;
+use common::{page_data, unbase64};
 use serde_json::Value;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -29,39 +31,6 @@ fn run(args: &[&str], dir: &Path) -> Output {
         .expect("run rigidtree")
 }
 
-/// The JSON data element of a page.
-fn data(html: &str) -> Value {
-    let start = html
-        .find(r#"<script id="rt-data" type="application/json">"#)
-        .expect("the data element");
-    let rest = &html[start..];
-    let open = rest.find('>').unwrap() + 1;
-    let close = rest.find("</script>").unwrap();
-    serde_json::from_str(&rest[open..close]).expect("the data is JSON")
-}
-
-fn unbase64(s: &str) -> Vec<u8> {
-    let value = |c: u8| match c {
-        b'A'..=b'Z' => c - b'A',
-        b'a'..=b'z' => c - b'a' + 26,
-        b'0'..=b'9' => c - b'0' + 52,
-        b'+' => 62,
-        b'/' => 63,
-        _ => panic!("not base64: {c}"),
-    };
-    let mut out = Vec::new();
-    for chunk in s.as_bytes().chunks(4) {
-        let pad = chunk.iter().filter(|&&c| c == b'=').count();
-        let n = chunk
-            .iter()
-            .map(|&c| if c == b'=' { 0 } else { u32::from(value(c)) })
-            .fold(0u32, |n, v| (n << 6) | v);
-        let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
-        out.extend_from_slice(&bytes[..3 - pad]);
-    }
-    out
-}
-
 fn i16s(d: &Value, key: &str) -> Vec<i16> {
     unbase64(d[key].as_str().unwrap())
         .chunks(2)
@@ -81,7 +50,7 @@ fn animate(model: &str, input: &Path, dir: &Path, extra: &[&str]) -> (String, Va
         String::from_utf8_lossy(&done.stderr)
     );
     let html = fs::read_to_string(&out).unwrap();
-    let d = data(&html);
+    let d = page_data(&html);
     (html, d)
 }
 
@@ -388,7 +357,7 @@ fn reproduce_writes_the_walk_and_dance_pages() {
     for (page, rows, walk) in [("walk.html", 3161, true), ("dance.html", 4326, false)] {
         let html = fs::read_to_string(dir.join("out").join(page)).unwrap();
         assert_self_contained(&html);
-        let d = data(&html);
+        let d = page_data(&html);
         assert_eq!(d["rows"], rows, "{page}");
         assert_eq!(d["walk"], walk, "{page}");
         assert_eq!(d["torques"], "rnea", "{page}");

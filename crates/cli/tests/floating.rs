@@ -837,39 +837,6 @@ fn qp_distribution_on_the_floating_walk() {
     let _ = fs::remove_dir_all(&dir);
 }
 
-/// The JSON data element of an `animate` page.
-fn page_data(html: &str) -> serde_json::Value {
-    let start = html
-        .find(r#"<script id="rt-data" type="application/json">"#)
-        .expect("the data element");
-    let rest = &html[start..];
-    let open = rest.find('>').unwrap() + 1;
-    let close = rest.find("</script>").unwrap();
-    serde_json::from_str(&rest[open..close]).expect("the data is JSON")
-}
-
-fn unbase64(s: &str) -> Vec<u8> {
-    let value = |c: u8| match c {
-        b'A'..=b'Z' => c - b'A',
-        b'a'..=b'z' => c - b'a' + 26,
-        b'0'..=b'9' => c - b'0' + 52,
-        b'+' => 62,
-        b'/' => 63,
-        _ => panic!("not base64: {c}"),
-    };
-    let mut out = Vec::new();
-    for chunk in s.as_bytes().chunks(4) {
-        let pad = chunk.iter().filter(|&&c| c == b'=').count();
-        let n = chunk
-            .iter()
-            .map(|&c| if c == b'=' { 0 } else { u32::from(value(c)) })
-            .fold(0u32, |n, v| (n << 6) | v);
-        let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
-        out.extend_from_slice(&bytes[..3 - pad]);
-    }
-    out
-}
-
 /// `animate` on the floating walk: the robot is placed by the base pose of each row (the pelvis
 /// walks forward, the supporting sole stays on the ground), and with `--contacts auto
 /// --distribution qp` the soles' forces are drawn as arrows that carry the robot's weight.
