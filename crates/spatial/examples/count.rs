@@ -39,6 +39,21 @@ fn main() {
             "aba" => {
                 black_box(aba(&model, &mut data, black_box(&q), &qd, &tau, None).unwrap());
             }
+            "rnea-derivatives" => {
+                black_box(rnea_derivatives(
+                    &model,
+                    &mut data,
+                    black_box(&q),
+                    &qd,
+                    &qdd,
+                    None,
+                ));
+            }
+            "aba-derivatives" => {
+                black_box(
+                    aba_derivatives(&model, &mut data, black_box(&q), &qd, &tau, None).unwrap(),
+                );
+            }
             "ltdl" => {
                 ltdl(&model, &mut data).unwrap();
                 black_box(&data);

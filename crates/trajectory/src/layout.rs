@@ -99,7 +99,12 @@ pub(crate) enum Target {
     Time,
     Root,
     Contacts,
-    Value { group: usize, offset: usize },
+    /// Coordinate `offset` of quantity `group`, whose rows are `width` values wide.
+    Value {
+        group: usize,
+        offset: usize,
+        width: usize,
+    },
 }
 
 /// What to pick from the header.
@@ -261,7 +266,11 @@ impl Layout {
                         let name = column_name(quantity, joint);
                         match position.get(name.as_str()) {
                             Some(&i) if targets[i] == Target::Skip => {
-                                targets[i] = Target::Value { group, offset }
+                                targets[i] = Target::Value {
+                                    group,
+                                    offset,
+                                    width: widths[group],
+                                }
                             }
                             _ => missing.push(name.clone()),
                         }
@@ -287,11 +296,13 @@ impl Layout {
             }
             Wanted::AllNumeric => {
                 let mut columns = Vec::new();
+                let width = targets.iter().filter(|t| **t == Target::Skip).count();
                 for (i, name) in header.iter().enumerate() {
                     if targets[i] == Target::Skip {
                         targets[i] = Target::Value {
                             group: 0,
                             offset: columns.len(),
+                            width,
                         };
                         columns.push(name.clone());
                     }

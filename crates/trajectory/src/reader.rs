@@ -3,7 +3,7 @@ use crate::chunk::Chunk;
 use crate::error::{excerpt, Error, Result};
 use crate::input_display_name;
 use crate::layout::{Layout, Request, Target, Wanted};
-use crate::tokenizer::{Next, RowView, Tokenizer, MAX_ROW_BYTES};
+use crate::tokenizer::{Next, RowView, Span, Tokenizer, MAX_ROW_BYTES};
 use std::fs::File;
 use std::io::{self, Read};
 use std::path::Path;
@@ -157,7 +157,8 @@ impl<R: Read> TrajectoryReader<R> {
 #[derive(Debug, Clone, Default)]
 pub struct RawChunk {
     bytes: Vec<u8>,
-    ends: Vec<usize>,
+    scratch: Vec<u8>,
+    spans: Vec<Span>,
     rows: Vec<RawRow>,
 }
 
@@ -165,7 +166,8 @@ pub struct RawChunk {
 struct RawRow {
     line: u64,
     bytes: (usize, usize),
-    ends: (usize, usize),
+    scratch: (usize, usize),
+    spans: (usize, usize),
 }
 
 impl RawChunk {
@@ -181,16 +183,24 @@ impl RawChunk {
 
     fn clear(&mut self) {
         self.bytes.clear();
-        self.ends.clear();
+        self.scratch.clear();
+        self.spans.clear();
         self.rows.clear();
     }
 
     fn push(&mut self, row: RowView, line: u64) {
         let bytes = (self.bytes.len(), self.bytes.len() + row.record.len());
-        let ends = (self.ends.len(), self.ends.len() + row.ends.len());
+        let scratch = (self.scratch.len(), self.scratch.len() + row.scratch.len());
+        let spans = (self.spans.len(), self.spans.len() + row.spans.len());
         self.bytes.extend_from_slice(row.record);
-        self.ends.extend_from_slice(row.ends);
-        self.rows.push(RawRow { line, bytes, ends });
+        self.scratch.extend_from_slice(row.scratch);
+        self.spans.extend_from_slice(row.spans);
+        self.rows.push(RawRow {
+            line,
+            bytes,
+            scratch,
+            spans,
+        });
     }
 
     /// Convert the rows into `chunk` (shaped for `layout`, the layout of the reader these rows
@@ -201,7 +211,8 @@ impl RawChunk {
         for row in &self.rows {
             let view = RowView {
                 record: &self.bytes[row.bytes.0..row.bytes.1],
-                ends: &self.ends[row.ends.0..row.ends.1],
+                scratch: &self.scratch[row.scratch.0..row.scratch.1],
+                spans: &self.spans[row.spans.0..row.spans.1],
             };
             if let Err(e) = layout.parse_row(view, row.line, chunk) {
                 chunk.truncate_to_rows();
@@ -227,14 +238,18 @@ impl Layout {
         for (v, &w) in chunk.values.iter_mut().zip(&self.widths) {
             v.resize((row_index + 1) * w, 0.0);
         }
-        let record_text = row.text();
+        let texts = row.texts();
         for &(i, target) in &self.plan {
-            let text = row.field_text(i, record_text);
+            let text = row.field_text(i, texts);
             match target {
-                Target::Value { group, offset } => {
+                Target::Value {
+                    group,
+                    offset,
+                    width,
+                } => {
                     let value =
                         parse_number(text).map_err(|bad| self.field_error(bad, row, line, i))?;
-                    chunk.values[group][row_index * self.widths[group] + offset] = value;
+                    chunk.values[group][row_index * width + offset] = value;
                 }
                 Target::Time => {
                     let value =

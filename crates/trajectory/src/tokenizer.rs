@@ -1,32 +1,44 @@
-//! Splitting the bytes of a CSV file into records and fields, through `csv-core`.
+//! Splitting the bytes of a CSV file into records and fields.
 //!
-//! **Why `csv-core` and not the hand-written tokenizer it replaced.** Issue 15 keeps a
-//! hand-written tokenizer only if it is more than 10 % faster end to end. Measured on the
-//! 1,000,000-row file of docs/PERFORMANCE.md (889 MB, 71 columns with `root`), `rigidtree
-//! inverse --model hoap3-right` end to end, interleaved rounds, 2-core AMD EPYC VM shared with
-//! other builds, outputs byte-identical, medians (wall; user + sys CPU):
-//!
-//! | build (both variants alike) | rounds | load | hand-written (SWAR) | `csv-core` | SWAR faster by |
-//! |---|---:|---|---:|---:|---:|
-//! | release profile (fat LTO, 1 codegen unit) | 5 | 1.8–3.2 | 4.98 s; 7.34 s | 5.40 s; 8.11 s | 8 % wall, 10.5 % CPU |
-//! | release without LTO, 16 codegen units | 6 | 4.4–5.7 | 9.00 s; 8.12 s | 9.54 s; 8.48 s | 6 % wall, 4 % CPU |
-//!
-//! ("faster by" is `csv-core`'s time over the hand-written one's, minus 1.) End to end — the
-//! wall time of the command — the hand-written tokenizer is under the 10 % bar, so it was
-//! deleted (about 200 lines of byte scanning); the CPU time of the release build is at the bar
-//! (`csv-core`'s per-byte DFA and one more copy of each row, into `record`, against 8 bytes per
-//! step), which is what to revisit if the reader thread ever becomes the critical path.
-//! Behaviour is the same: a differential run of both over 200,000 random inputs (quotes,
-//! doubled quotes, CRLF, lone CR, BOMs, split UTF-8, reads of 1–5 bytes) agreed on every
-//! record, line and error and on every field after the white-space trimming all readers of
-//! fields apply (the old one dropped white space between a closing quote and the delimiter;
-//! this one keeps it).
+//! **Why this hand-written tokenizer and not `csv-core`** (issue 15: keep it only if it is
+//! measured more than 10 % faster end to end). The contract tokenized through `csv-core` for a
+//! while (git 5ac96ac). On an idle machine — the 2-core AMD EPYC VM, 1,000,000-row file of
+//! docs/PERFORMANCE.md (889 MB, 71 columns with `root`), `rigidtree inverse --model
+//! hoap3-right`, release profile, 5 interleaved rounds, outputs byte-identical — the median wall
+//! times were 2.90 s with this tokenizer and 3.41 s with `csv-core` (user + sys CPU 4.2 s against
+//! 5.2 s): `csv-core` took 18 % longer end to end, so this one is kept. (The first measurement,
+//! on a loaded machine, had found 8 %; on the idle machine the reader thread, which tokenizes,
+//! is on the critical path, and `csv-core`'s byte-at-a-time DFA plus its copy of every record
+//! is twice this tokenizer's time there.) It scans eight bytes per step for `,` `"` `\n`,
+//! slices unquoted fields in place and unescapes only fields with doubled quotes; a
+//! differential run against `csv-core` over 200,000 random inputs (quotes, doubled quotes,
+//! CRLF, lone CR, BOMs, split UTF-8, reads of 1–5 bytes) agreed on every record, line and
+//! error, and on every field after the white-space trimming every reader of fields applies.
 use std::io::{self, Read};
 
-/// Size of the read buffer, in bytes.
+/// Size of the first read buffer, in bytes (it grows for rows longer than that).
 const READ_BUFFER: usize = 256 * 1024;
 /// Longest row accepted, in bytes (a guard against an unterminated quote swallowing the file).
 pub(crate) const MAX_ROW_BYTES: usize = 64 * 1024 * 1024;
+
+/// Where a field's text is.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Span {
+    /// `record[start..end]`, relative to the start of the record.
+    Buf(usize, usize),
+    /// `scratch[start..end]` (a quoted field with doubled quotes, unescaped).
+    Scratch(usize, usize),
+}
+
+/// The outcome of scanning one record in the buffer.
+pub(crate) enum Scan {
+    /// A complete record ending before `end`, with `newlines` line breaks (terminator included).
+    Record { end: usize, newlines: u64 },
+    /// The buffer ends inside the record: read more.
+    Incomplete,
+    /// The input ends inside a quoted field.
+    Unterminated,
+}
 
 /// The outcome of reading one record.
 pub(crate) enum Next {
@@ -38,51 +50,84 @@ pub(crate) enum Next {
 }
 
 /// A CSV tokenizer (RFC 4180: `,` separates fields, `"` quotes a field that starts with it,
-/// `""` inside quotes is a quote; `\n` ends a record, so the `\r` of CRLF stays at the end of
-/// the last field, where the white-space trimming of every reader of fields removes it). The
-/// splitting is `csv-core`'s; this adds what the contract needs on top: the byte-order mark,
-/// blank lines, the line of each row, the unterminated quote and the row-length guard.
+/// `""` inside quotes is a quote; `\n` ends a record) over a growable buffer. Unquoted fields,
+/// the common case, are found with a word-at-a-time scan and never copied.
 pub(crate) struct Tokenizer<R> {
     input: R,
-    csv: csv_core::Reader,
     buf: Vec<u8>,
     /// Unread data is `buf[pos..len]`.
     pos: usize,
     len: usize,
     eof: bool,
     started: bool,
-    /// The fields of the current record, unescaped and back to back, ending at `ends`.
-    record: Vec<u8>,
-    ends: Vec<usize>,
-    record_len: usize,
-    fields: usize,
+    /// The 1-based line of `buf[pos]`.
+    line: u64,
+    /// The fields of the current record.
+    spans: Vec<Span>,
+    scratch: Vec<u8>,
+    /// The current record's bytes are `buf[record_start..record_end]`.
+    record_start: usize,
+    record_end: usize,
+}
+
+const LO: u64 = 0x0101_0101_0101_0101;
+const HI: u64 = 0x8080_8080_8080_8080;
+
+/// The high bit of every byte of `w` equal to `byte` (exact for the lowest such byte).
+#[inline(always)]
+fn byte_mask(w: u64, byte: u8) -> u64 {
+    let x = w ^ (LO * u64::from(byte));
+    x.wrapping_sub(LO) & !x & HI
+}
+
+/// The index of the first `,` or `\n` in `b` at or after `i`, or `b.len()`.
+#[inline]
+fn find_delimiter(b: &[u8], mut i: usize) -> usize {
+    while i + 8 <= b.len() {
+        let w = u64::from_le_bytes(b[i..i + 8].try_into().expect("8 bytes"));
+        let m = byte_mask(w, b',') | byte_mask(w, b'\n');
+        if m != 0 {
+            return i + (m.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    while i < b.len() && b[i] != b',' && b[i] != b'\n' {
+        i += 1;
+    }
+    i
+}
+
+fn count_newlines(b: &[u8]) -> u64 {
+    b.iter().filter(|&&c| c == b'\n').count() as u64
 }
 
 impl<R: Read> Tokenizer<R> {
     pub(crate) fn new(input: R) -> Self {
         Tokenizer {
             input,
-            csv: csv_core::ReaderBuilder::new()
-                .terminator(csv_core::Terminator::Any(b'\n'))
-                .build(),
             buf: vec![0; READ_BUFFER],
             pos: 0,
             len: 0,
             eof: false,
             started: false,
-            record: vec![0; 4096],
-            ends: vec![0; 128],
-            record_len: 0,
-            fields: 0,
+            line: 1,
+            spans: Vec::new(),
+            scratch: Vec::new(),
+            record_start: 0,
+            record_end: 0,
         }
     }
 
-    /// Read more after the unread data (moved to the front).
+    /// Move the unread data to the front and read more (growing the buffer when full).
     fn fill(&mut self) -> io::Result<()> {
         if self.pos > 0 {
             self.buf.copy_within(self.pos..self.len, 0);
             self.len -= self.pos;
             self.pos = 0;
+        }
+        if self.len == self.buf.len() {
+            let size = self.buf.len() * 2;
+            self.buf.resize(size, 0);
         }
         loop {
             match self.input.read(&mut self.buf[self.len..]) {
@@ -109,25 +154,8 @@ impl<R: Read> Tokenizer<R> {
             if self.buf[..self.len].starts_with(b"\xef\xbb\xbf") {
                 self.pos = 3;
             }
-            // csv-core strips a byte-order mark from its first input too; this call, which has
-            // no room for output and so consumes nothing, keeps it from stripping a second one.
-            self.csv.read_record(b",", &mut [], &mut []);
             self.started = true;
         }
-        loop {
-            let next = self.read_one()?;
-            if let Next::Record(_) = next {
-                if self.fields == 1 && self.row().field(0).trim_ascii().is_empty() {
-                    continue;
-                }
-            }
-            return Ok(next);
-        }
-    }
-
-    /// Read one record, blank or not.
-    fn read_one(&mut self) -> io::Result<Next> {
-        // Empty lines: skipped here, where they are counted, so the record's line is known.
         loop {
             if self.pos >= self.len {
                 if self.eof {
@@ -136,66 +164,102 @@ impl<R: Read> Tokenizer<R> {
                 self.fill()?;
                 continue;
             }
-            match self.buf[self.pos..self.len]
-                .iter()
-                .position(|&c| c != b'\n')
-            {
-                Some(k) => {
-                    self.csv.set_line(self.csv.line() + k as u64);
-                    self.pos += k;
-                    break;
+            match self.scan(self.eof) {
+                Scan::Record { end, newlines } => {
+                    let line = self.line;
+                    self.record_start = self.pos;
+                    self.record_end = end;
+                    self.pos = end;
+                    self.line += newlines;
+                    if self.spans.len() == 1 && self.row().field(0).trim_ascii().is_empty() {
+                        continue;
+                    }
+                    return Ok(Next::Record(line));
                 }
-                None => {
-                    self.csv
-                        .set_line(self.csv.line() + (self.len - self.pos) as u64);
-                    self.pos = self.len;
+                Scan::Incomplete => {
+                    if self.len - self.pos >= MAX_ROW_BYTES {
+                        return Ok(Next::TooLong(self.line));
+                    }
+                    self.fill()?;
                 }
+                Scan::Unterminated => return Ok(Next::Unterminated(self.line)),
             }
         }
-        let line = self.csv.line();
-        let mut consumed = 0;
-        self.record_len = 0;
-        self.fields = 0;
+    }
+
+    /// Split the record at `buf[pos..]` into `spans`.
+    fn scan(&mut self, at_eof: bool) -> Scan {
+        let b = &self.buf[..self.len];
+        let n = b.len();
+        let base = self.pos;
+        let mut i = base;
+        let mut newlines = 0;
+        self.spans.clear();
+        self.scratch.clear();
         loop {
-            if self.record_len == self.record.len() {
-                self.record.resize(self.record.len() * 2, 0);
-            }
-            if self.fields == self.ends.len() {
-                self.ends.resize(self.ends.len() * 2, 0);
-            }
-            let at_end = self.pos >= self.len;
-            if at_end && !self.eof {
-                if consumed >= MAX_ROW_BYTES {
-                    return Ok(Next::TooLong(line));
+            if i < n && b[i] == b'"' {
+                let start = i + 1;
+                let mut j = start;
+                let mut doubled = false;
+                let end = loop {
+                    let Some(k) = b[j..].iter().position(|&c| c == b'"') else {
+                        return if at_eof {
+                            Scan::Unterminated
+                        } else {
+                            Scan::Incomplete
+                        };
+                    };
+                    let q = j + k;
+                    if q + 1 < n && b[q + 1] == b'"' {
+                        doubled = true;
+                        j = q + 2;
+                    } else if q + 1 >= n && !at_eof {
+                        // The next byte decides between `""` and a closing quote.
+                        return Scan::Incomplete;
+                    } else {
+                        break q;
+                    }
+                };
+                newlines += count_newlines(&b[start..end]);
+                // Text between the closing quote and the delimiter belongs to the field too.
+                let k = find_delimiter(b, end + 1);
+                let extra = &b[end + 1..k];
+                if doubled || !extra.trim_ascii().is_empty() {
+                    let s = self.scratch.len();
+                    let mut quote = false;
+                    for &c in &b[start..end] {
+                        if c == b'"' && !quote {
+                            quote = true;
+                            continue;
+                        }
+                        quote = false;
+                        self.scratch.push(c);
+                    }
+                    self.scratch.extend_from_slice(extra);
+                    self.spans.push(Span::Scratch(s, self.scratch.len()));
+                } else {
+                    self.spans.push(Span::Buf(start - base, end - base));
                 }
-                self.fill()?;
-                continue;
-            }
-            // At the end of the input, a line break ends the record unless a quoted field is
-            // still open (then it is field text and the record is not complete).
-            let input = if at_end {
-                &b"\n"[..]
+                i = k;
             } else {
-                &self.buf[self.pos..self.len]
-            };
-            let (result, nin, nout, nends) = self.csv.read_record(
-                input,
-                &mut self.record[self.record_len..],
-                &mut self.ends[self.fields..],
-            );
-            self.record_len += nout;
-            self.fields += nends;
-            if !at_end {
-                self.pos += nin;
-                consumed += nin;
+                let k = find_delimiter(b, i);
+                self.spans.push(Span::Buf(i - base, k - base));
+                i = k;
             }
-            match result {
-                csv_core::ReadRecordResult::Record => return Ok(Next::Record(line)),
-                csv_core::ReadRecordResult::InputEmpty if at_end => {
-                    return Ok(Next::Unterminated(line))
-                }
-                csv_core::ReadRecordResult::End => return Ok(Next::End),
-                _ => {}
+            if i >= n {
+                return if at_eof {
+                    Scan::Record { end: n, newlines }
+                } else {
+                    Scan::Incomplete
+                };
+            }
+            if b[i] == b',' {
+                i += 1;
+            } else {
+                return Scan::Record {
+                    end: i + 1,
+                    newlines: newlines + 1,
+                };
             }
         }
     }
@@ -203,48 +267,58 @@ impl<R: Read> Tokenizer<R> {
     /// The current record.
     pub(crate) fn row(&self) -> RowView<'_> {
         RowView {
-            record: &self.record[..self.record_len],
-            ends: &self.ends[..self.fields],
+            record: &self.buf[self.record_start..self.record_end],
+            scratch: &self.scratch,
+            spans: &self.spans,
         }
     }
 }
 
-/// One record split into fields: the fields' bytes back to back, and where each ends.
+/// One record split into fields, wherever it is stored.
 #[derive(Clone, Copy)]
 pub(crate) struct RowView<'a> {
     pub(crate) record: &'a [u8],
-    pub(crate) ends: &'a [usize],
+    pub(crate) scratch: &'a [u8],
+    pub(crate) spans: &'a [Span],
 }
 
 impl<'a> RowView<'a> {
     pub(crate) fn field_count(&self) -> usize {
-        self.ends.len()
-    }
-
-    #[inline]
-    fn range(&self, i: usize) -> std::ops::Range<usize> {
-        let start = if i == 0 { 0 } else { self.ends[i - 1] };
-        start..self.ends[i]
+        self.spans.len()
     }
 
     /// The bytes of field `i`.
     pub(crate) fn field(&self, i: usize) -> &'a [u8] {
-        &self.record[self.range(i)]
+        match self.spans[i] {
+            Span::Buf(s, e) => &self.record[s..e],
+            Span::Scratch(s, e) => &self.scratch[s..e],
+        }
     }
 
-    /// The record as text, when it is valid UTF-8 (one check per row instead of one per
-    /// field).
-    pub(crate) fn text(&self) -> Option<&'a str> {
-        std::str::from_utf8(self.record).ok()
+    /// The record and the scratch as text, when both are valid UTF-8 (one check per row
+    /// instead of one per field).
+    pub(crate) fn texts(&self) -> Option<(&'a str, &'a str)> {
+        let record = std::str::from_utf8(self.record).ok()?;
+        let scratch = std::str::from_utf8(self.scratch).ok()?;
+        Some((record, scratch))
     }
 
-    /// Field `i` as text, given [`RowView::text`] (`None` if it is not valid UTF-8).
+    /// Field `i` as text, given [`RowView::texts`] (`None` if it is not valid UTF-8).
     #[inline]
-    pub(crate) fn field_text(&self, i: usize, text: Option<&'a str>) -> Option<&'a str> {
-        // A field of a valid record is valid on its own unless a character straddles two
-        // fields; then the slice fails and the field alone is checked.
-        if let Some(field) = text.and_then(|t| t.get(self.range(i))) {
-            return Some(field);
+    pub(crate) fn field_text(
+        &self,
+        i: usize,
+        texts: Option<(&'a str, &'a str)>,
+    ) -> Option<&'a str> {
+        if let Some((record, scratch)) = texts {
+            // Field boundaries are at ASCII bytes, so these slices always succeed.
+            let text = match self.spans[i] {
+                Span::Buf(s, e) => record.get(s..e),
+                Span::Scratch(s, e) => scratch.get(s..e),
+            };
+            if text.is_some() {
+                return text;
+            }
         }
         std::str::from_utf8(self.field(i)).ok()
     }

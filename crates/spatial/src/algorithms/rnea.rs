@@ -163,64 +163,87 @@ multiversion! {
         f_ext: Option<&[Force]>,
         root: &RootMotion,
     ) {
-        let n = model.bodies.len();
-        let nv0 = model.base_nv();
-        assert!(
-            q.len() == n
-                && data.v.len() == n
-                && data.a.len() == n
-                && data.f.len() == n
-                && data.x_up.len() == n
-                && data.tau.len() == n + nv0
-        );
-        assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
-        assert!(f_ext.is_none_or(|f| f.len() == n));
-        super::update_sin_cos(data, q);
-        for (i, body) in model.bodies.iter().enumerate() {
-            let joint = &body.joint;
-            // Checked indexing: unchecked reads saved 1 % of the instructions here (callgrind,
-            // `examples/count.rs rnea`: 15,414 against 15,576 per call on the 23-DoF humanoid,
-            // 16,984 against 17,130 on HOAP-3), not worth an `unsafe` block (docs/ARCHITECTURE.md).
-            let (s, c) = data.sin_cos[i];
-            let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
-            data.x_up[i] = x;
-            let qd_i = qd.map_or(0.0, |v| v[i]);
-            let qdd_i = qdd.map_or(0.0, |v| v[i]);
-            let p = model.parents[i];
-            let (v, a) = if p != crate::model::NO_PARENT {
-                let (vp, ap) = (&data.v[p], &data.a[p]);
-                let v = x.apply_motion(vp) + joint.motion(qd_i);
-                let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
-                (v, a)
-            } else if root.moving {
-                let v = x.apply_motion(&root.v) + joint.motion(qd_i);
-                let a =
-                    x.apply_motion(&root.a) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
-                (v, a)
-            } else {
-                // v_λ = 0, so v × S q̇ = 0.
-                (
-                    joint.motion(qd_i),
-                    x.apply_motion(&root.a) + joint.motion(qdd_i),
-                )
-            };
-            let inertia = &body.inertia;
-            let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
-            if let Some(fe) = f_ext {
-                f -= fe[i];
-            }
-            data.v[i] = v;
-            data.a[i] = a;
-            data.f[i] = f;
+        if root.moving {
+            rnea_passes::<true>(model, data, q, qd, qdd, f_ext, root.v, root.a)
+        } else {
+            // A fixed root does not turn: with its zero angular acceleration stated here the
+            // compiled loop runs 12,844 instead of 15,383 instructions per call on hoap3-right
+            // (callgrind, `examples/count.rs rnea`; 12,416 before the floating base).
+            let a = Motion::new(Vector3::zeros(), root.a.linear);
+            rnea_passes::<false>(model, data, q, qd, qdd, f_ext, Motion::ZERO, a)
         }
-        for (i, body) in model.bodies.iter().enumerate().rev() {
-            let f = data.f[i];
-            data.tau[nv0 + i] = body.joint.project(&f);
-            let p = model.parents[i];
-            if p != crate::model::NO_PARENT {
-                let fp = data.x_up[i].transpose_apply_force(&f);
-                data.f[p] += fp;
-            }
+    }
+}
+
+/// The two passes of [`rnea_joints`] for a moving (`MOVING`) or a fixed root of velocity
+/// `root_v` and acceleration `root_a` (root coordinates, −a_g included).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rnea_passes<const MOVING: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+    root_v: Motion,
+    root_a: Motion,
+) {
+    let n = model.bodies.len();
+    let nv0 = model.base_nv();
+    assert!(
+        q.len() == n
+            && data.v.len() == n
+            && data.a.len() == n
+            && data.f.len() == n
+            && data.x_up.len() == n
+            && data.tau.len() == n + nv0
+    );
+    assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
+    assert!(f_ext.is_none_or(|f| f.len() == n));
+    super::update_sin_cos(data, q);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let joint = &body.joint;
+        // Checked indexing: unchecked reads saved 1 % of the instructions here (callgrind,
+        // `examples/count.rs rnea`, docs/ARCHITECTURE.md), not worth an `unsafe` block.
+        let (s, c) = data.sin_cos[i];
+        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
+        data.x_up[i] = x;
+        let qd_i = qd.map_or(0.0, |v| v[i]);
+        let qdd_i = qdd.map_or(0.0, |v| v[i]);
+        let p = model.parents[i];
+        let (v, a) = if p != crate::model::NO_PARENT {
+            let (vp, ap) = (&data.v[p], &data.a[p]);
+            let v = x.apply_motion(vp) + joint.motion(qd_i);
+            let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
+            (v, a)
+        } else if MOVING {
+            let v = x.apply_motion(&root_v) + joint.motion(qd_i);
+            let a = x.apply_motion(&root_a) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
+            (v, a)
+        } else {
+            // v_λ = 0, so v × S q̇ = 0.
+            (
+                joint.motion(qd_i),
+                x.apply_motion(&root_a) + joint.motion(qdd_i),
+            )
+        };
+        let inertia = &body.inertia;
+        let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        if let Some(fe) = f_ext {
+            f -= fe[i];
+        }
+        data.v[i] = v;
+        data.a[i] = a;
+        data.f[i] = f;
+    }
+    for (i, body) in model.bodies.iter().enumerate().rev() {
+        let f = data.f[i];
+        data.tau[nv0 + i] = body.joint.project(&f);
+        let p = model.parents[i];
+        if p != crate::model::NO_PARENT {
+            let fp = data.x_up[i].transpose_apply_force(&f);
+            data.f[p] += fp;
         }
     }
 }
