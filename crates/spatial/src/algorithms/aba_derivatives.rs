@@ -25,7 +25,7 @@
 //! transpose.
 use super::{
     check_len, check_q, multiversion,
-    rnea_derivatives::{rnea_derivatives_dispatch, DerivativeMatrices, OwnedDerivativeMatrices},
+    rnea_derivatives::{rnea_derivatives_passes, DerivativeMatrices, OwnedDerivativeMatrices},
     DynamicsError,
 };
 use crate::algebra::Force;
@@ -59,14 +59,15 @@ pub fn aba_derivatives<'d>(
     forward_dynamics_crba(model, data, q, qd, tau, f_ext)?;
     let mut qdd = core::mem::take(&mut data.derivatives.qdd);
     qdd.copy_from_slice(&data.qdd);
-    rnea_derivatives_dispatch(model, data, q, qd, &qdd, f_ext);
+    // The transforms and H of this q are in `data` already.
+    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, true);
     data.derivatives.qdd = qdd;
     solve_all(model, data);
     let ws = &data.derivatives;
     Ok((&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv))
 }
 
-/// `y −= a z` (distinct rows of the right-hand sides).
+/// `y −= a z` (distinct rows of H⁻¹).
 #[inline(always)]
 fn sub_scaled(y: &mut [f64], z: &[f64], a: f64) {
     for (y, z) in y.iter_mut().zip(z) {
@@ -75,89 +76,123 @@ fn sub_scaled(y: &mut [f64], z: &[f64], a: f64) {
 }
 
 multiversion! {
-    /// `X = H⁻¹ [−∂τ/∂q  −∂τ/∂q̇  1]` with the factors of the last [`ltdl`], all 3·nv
-    /// right-hand sides at once: the rows of B are stored contiguously, so that every step of
-    /// the sparse solve (`x_i −= L_ki x_k`, `x_k /= D_k`) is one 3·nv-long row operation.
+    /// `H⁻¹` from the factors of the last [`ltdl`](crate::ltdl), then `∂q̈/∂q = −H⁻¹ ∂τ/∂q` and
+    /// `∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇` as dense products.
+    ///
+    /// H⁻¹ by the Takahashi recursion: `H = LᵀDL` gives `H⁻¹ Lᵀ = L⁻¹ D⁻¹`, lower triangular
+    /// with diagonal `1/D`, so with L's off-diagonal entries `L_ck` at the ancestors k of c,
+    ///
+    /// ```text
+    /// (H⁻¹)_rc = −Σ_{k ∈ anc(c)} L_ck (H⁻¹)_rk        (r < c)
+    /// (H⁻¹)_cc = 1/D_c − Σ_{k ∈ anc(c)} L_ck (H⁻¹)_ck
+    /// ```
+    ///
+    /// taken column by column from the root: O(Σ_c |anc(c)|·c) multiply-adds, each ancestor one
+    /// contiguous row operation (row k = column k: H⁻¹ is symmetric, stored at `k·ld`). The
+    /// products then hold a whole result column in registers ([`minus_product`]), one fused
+    /// multiply-add of a row of H⁻¹ per non-zero entry of ∂τ/∂q (the entries of joints on
+    /// other branches are zeros and skipped).
     fn solve_all(model: &Model, data: &mut Data) {
         let nv = model.nv();
-        let m = 3 * nv;
+        let ld = nv.next_multiple_of(4);
         let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
-        let (nv0, subtree_end) = (model.base_nv(), &model.subtree_end[..]);
-        assert!(subtree_end.len() + nv0 == nv && subtree_end.iter().all(|&e| e + nv0 <= nv));
         let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
         let ws = &mut data.derivatives;
-        let x = &mut ws.rhs[..];
-        assert!(x.len() == m * nv && off.len() == nv + 1 && d.len() == nv);
+        let x = &mut ws.minv_rows[..];
+        assert!(x.len() == ld * nv && off.len() == nv + 1 && d.len() == nv);
         assert!(l.len() == anc.len() && off[nv] == anc.len());
-        let (tq, tqd) = (ws.dtau_dq.as_slice(), ws.dtau_dqd.as_slice());
-        for k in 0..nv {
-            let row = &mut x[k * m..(k + 1) * m];
-            for c in 0..nv {
-                row[c] = -tq[c * nv + k];
-                row[nv + c] = -tqd[c * nv + k];
-                row[2 * nv + c] = 0.0;
+        for c in 0..nv {
+            let (done, rest) = x.split_at_mut(c * ld);
+            let row = &mut rest[..ld];
+            row[..c].fill(0.0);
+            for u in off[c]..off[c + 1] {
+                let k = anc[u];
+                assert!(k < c);
+                sub_scaled(&mut row[..c], &done[k * ld..k * ld + c], l[u]);
             }
-            row[2 * nv + k] = 1.0;
-        }
-        // SAFETY: anc entries are < nv, offsets ≤ anc.len() = l.len() (asserted), and every
-        // row is m long inside x (m·nv entries); rows i ≠ k never overlap.
-        unsafe {
-            let xp = x.as_mut_ptr();
-            let axpy = |dst: usize, src: usize, a: f64, range: core::ops::Range<usize>| {
-                let len = range.end - range.start;
-                let y = core::slice::from_raw_parts_mut(xp.add(dst * m + range.start), len);
-                let z = core::slice::from_raw_parts(xp.add(src * m + range.start), len);
-                sub_scaled(y, z, a);
-            };
-            // Lᵀ W = B: row i −= L_ki row k for the ancestors i of k, k from the leaves. Row k
-            // has only received its descendants' rows, so in the identity block it is non-zero
-            // only over k's subtree (columns k..end_k in model order, starting from e_k), and in
-            // the ∂τ/∂q, ∂τ/∂q̇ blocks only over columns 0..end_k (∂τ_k/∂q_c vanishes unless c is
-            // an ancestor or a descendant of k, and so do its descendants' rows).
-            for k in (0..nv).rev() {
-                let end = if k < nv0 { nv } else { nv0 + *subtree_end.get_unchecked(k - nv0) };
-                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                    let (i, a) = (*anc.get_unchecked(u), *l.get_unchecked(u));
-                    axpy(i, k, a, 0..end);
-                    axpy(i, k, a, nv..nv + end);
-                    axpy(i, k, a, 2 * nv + k..2 * nv + end);
-                }
+            let mut diag = 1.0 / d[c];
+            for u in off[c]..off[c + 1] {
+                diag -= l[u] * row[anc[u]];
             }
-            for k in 0..nv {
-                let inv = 1.0 / *d.get_unchecked(k);
-                let y = xp.add(k * m);
-                for t in 0..m {
-                    *y.add(t) *= inv;
-                }
-            }
-            // L X = Z: row k −= L_ki row i over the ancestors i of k, k from the root. H⁻¹ is
-            // symmetric: its block is computed over columns k..nv only (the ancestors i < k
-            // have theirs there already) and mirrored below.
-            for k in 0..nv {
-                for u in *off.get_unchecked(k)..*off.get_unchecked(k + 1) {
-                    let (i, a) = (*anc.get_unchecked(u), *l.get_unchecked(u));
-                    axpy(k, i, a, 0..2 * nv);
-                    axpy(k, i, a, 2 * nv + k..m);
-                }
+            row[c] = diag;
+            // Row c's entries left of the diagonal are column c's above it.
+            for (k, &v) in row[..c].iter().enumerate() {
+                done[k * ld + c] = v;
             }
         }
-        let (dq, dqd, minv) = (
-            ws.dqdd_dq.as_mut_slice(),
-            ws.dqdd_dqd.as_mut_slice(),
-            ws.minv.as_mut_slice(),
-        );
+        let x = &ws.minv_rows[..];
+        let minv = ws.minv.as_mut_slice();
         for k in 0..nv {
-            let row = &x[k * m..(k + 1) * m];
-            for c in 0..nv {
-                dq[c * nv + k] = row[c];
-                dqd[c * nv + k] = row[nv + c];
+            minv[k * nv..(k + 1) * nv].copy_from_slice(&x[k * ld..k * ld + nv]);
+        }
+        minus_product(x, ld, nv, ws.dtau_dq.as_slice(), ws.dqdd_dq.as_mut_slice());
+        minus_product(x, ld, nv, ws.dtau_dqd.as_slice(), ws.dqdd_dqd.as_mut_slice());
+    }
+}
+
+/// `out = −X B` for X symmetric nv × nv (rows at `k·ld`, zero padding), B and `out`
+/// column-major nv × nv: one result column at a time, its `ld` rows held in `ld / 4` registers
+/// of four (a kernel per register count up to 8, i.e. nv ≤ 32; groups of four rows at a time
+/// beyond), one fused multiply-add per register and non-zero entry of B.
+#[inline(always)]
+fn minus_product(x: &[f64], ld: usize, nv: usize, b: &[f64], out: &mut [f64]) {
+    match ld / 4 {
+        1 => minus_product_in_registers::<1>(x, nv, b, out),
+        2 => minus_product_in_registers::<2>(x, nv, b, out),
+        3 => minus_product_in_registers::<3>(x, nv, b, out),
+        4 => minus_product_in_registers::<4>(x, nv, b, out),
+        5 => minus_product_in_registers::<5>(x, nv, b, out),
+        6 => minus_product_in_registers::<6>(x, nv, b, out),
+        7 => minus_product_in_registers::<7>(x, nv, b, out),
+        8 => minus_product_in_registers::<8>(x, nv, b, out),
+        _ => minus_product_by_groups(x, ld, nv, b, out),
+    }
+}
+
+/// [`minus_product`] with `ld = 4 G`.
+#[inline(always)]
+fn minus_product_in_registers<const G: usize>(x: &[f64], nv: usize, b: &[f64], out: &mut [f64]) {
+    let ld = 4 * G;
+    for (bj, oj) in b.chunks_exact(nv).zip(out.chunks_exact_mut(nv)) {
+        let mut acc = [[0.0; 4]; G];
+        for (k, &s) in bj.iter().enumerate() {
+            if s == 0.0 {
+                continue;
             }
-            // Row k of H⁻¹ over c ≥ k: column k of the column-major result (contiguous), and
-            // its mirror.
-            for c in k..nv {
-                let v = row[2 * nv + c];
-                minv[k * nv + c] = v;
-                minv[c * nv + k] = v;
+            let row = &x[k * ld..(k + 1) * ld];
+            for (g, acc) in acc.iter_mut().enumerate() {
+                for (t, a) in acc.iter_mut().enumerate() {
+                    *a = (-s).mul_add(row[4 * g + t], *a);
+                }
+            }
+        }
+        // Through a flat copy with constant indices (indexing `acc` by row kept it out of
+        // registers).
+        let mut flat = [0.0; 32];
+        for (g, acc) in acc.iter().enumerate() {
+            flat[4 * g..4 * g + 4].copy_from_slice(acc);
+        }
+        oj.copy_from_slice(&flat[..nv]);
+    }
+}
+
+/// [`minus_product`] for any `ld`: four rows of a column at a time.
+#[inline(always)]
+fn minus_product_by_groups(x: &[f64], ld: usize, nv: usize, b: &[f64], out: &mut [f64]) {
+    for (bj, oj) in b.chunks_exact(nv).zip(out.chunks_exact_mut(nv)) {
+        for r0 in (0..ld).step_by(4) {
+            let mut acc = [0.0; 4];
+            for (k, &s) in bj.iter().enumerate() {
+                if s == 0.0 {
+                    continue;
+                }
+                let row = &x[k * ld + r0..k * ld + r0 + 4];
+                for (a, &m) in acc.iter_mut().zip(row) {
+                    *a = (-s).mul_add(m, *a);
+                }
+            }
+            for (o, &a) in oj[r0..nv.min(r0 + 4)].iter_mut().zip(&acc) {
+                *o = a;
             }
         }
     }

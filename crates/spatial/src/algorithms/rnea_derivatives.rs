@@ -195,6 +195,39 @@ fn row_entry(
     )
 }
 
+/// The four dot products `(m·P, m·G, m·K, m_ω·Q_ω)` of a motion `m` with the columns of
+/// `cols` (row t of `cols` holds component t of `P`, `G`, `K` and of `(Q_ω, 0)`): six
+/// broadcasts and six fused multiply-adds on one register of four.
+#[inline(always)]
+fn dots4(m: &Motion, cols: &[[f64; 4]; 6]) -> [f64; 4] {
+    let x = [
+        m.angular.x,
+        m.angular.y,
+        m.angular.z,
+        m.linear.x,
+        m.linear.y,
+        m.linear.z,
+    ];
+    let mut acc = [0.0; 4];
+    for (x, col) in x.iter().zip(cols) {
+        for (a, c) in acc.iter_mut().zip(col) {
+            *a = x.mul_add(*c, *a);
+        }
+    }
+    acc
+}
+
+/// The rows of [`dots4`]'s `cols` for `P`, `G`, `K` and `Q_ω`.
+#[inline(always)]
+fn columns(p: &Force, g: &Force, k: &Force, q_w: &Vector3<f64>) -> [[f64; 4]; 6] {
+    let mut cols = [[0.0; 4]; 6];
+    for t in 0..3 {
+        cols[t] = [p.angular[t], g.angular[t], k.angular[t], q_w[t]];
+        cols[t + 3] = [p.linear[t], g.linear[t], k.linear[t], 0.0];
+    }
+    cols
+}
+
 /// Writes `value` at `(r, c)` of the column-major nv × nv matrix `m`.
 #[inline(always)]
 fn put(m: &mut [f64], nv: usize, r: usize, c: usize, value: f64) {
@@ -203,20 +236,37 @@ fn put(m: &mut [f64], nv: usize, r: usize, c: usize, value: f64) {
     unsafe { *m.get_unchecked_mut(c * nv + r) = value };
 }
 
+/// The two passes; the caller has checked the lengths and that `data` is for `model`.
+pub(crate) fn rnea_derivatives_dispatch(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    f_ext: Option<&[Force]>,
+) {
+    rnea_derivatives_passes(model, data, q, qd, qdd, f_ext, false);
+}
+
 multiversion! {
-    /// The two passes; the caller has checked the lengths and that `data` is for `model`.
-    pub(crate) fn rnea_derivatives_dispatch(
+    /// The two passes. With `after_crba` the joint transforms and H in `data` are those of
+    /// `q` already (a [`crba`](crate::crba) or forward dynamics at this `q` came just before):
+    /// they are not computed again.
+    pub(crate) fn rnea_derivatives_passes(
         model: &Model,
         data: &mut Data,
         q: &[f64],
         qd: &[f64],
         qdd: &[f64],
         f_ext: Option<&[Force]>,
+        after_crba: bool,
     ) {
         let n = model.bodies().len();
         let nv = model.nv();
         let nv0 = model.base_nv();
-        update_transforms(model, data, q);
+        if !after_crba {
+            update_transforms(model, data, q);
+        }
         let (fe0, fe) = split_f_ext(model, f_ext);
         let (qd0, qdd0) = (&qd[..nv0], &qdd[..nv0]);
         let (qd, qdd) = (&qd[nv0..], &qdd[nv0..]);
@@ -289,7 +339,9 @@ multiversion! {
         // Joints on different branches do not interact: those entries stay zero.
         dq.fill(0.0);
         dqd.fill(0.0);
-        h.fill(0.0);
+        if !after_crba {
+            h.fill(0.0);
+        }
         for i in (0..n).rev() {
             let r = i + nv0;
             let (s_i, ic, sigma, p_i, f_i) = (ws.s[i], ws.ic[i], ws.sigma[i], ws.p[i], ws.f[i]);
@@ -305,26 +357,35 @@ multiversion! {
             let (a, b, c) = row_entry(&pf, &q_w, &s_i, &ws.psi_d[i], &ws.psi_dd[i]);
             put(dq, nv, r, r, a);
             put(dqd, nv, r, r, b);
-            put(h, nv, r, r, c);
+            if !after_crba {
+                put(h, nv, r, r, c);
+            }
+            // Per ancestor j: S_j and Ψ̇_j against P, G, K, Q_ω at once (`dots4`), Ψ̈_j·P alone.
+            let cols = columns(&pf, &gc, &kc, &q_w);
             for &j in &anc[off[i]..off[i + 1]] {
                 let cj = j + nv0;
-                let s_j = &ws.s[j];
-                let (a, b, c) = row_entry(&pf, &q_w, s_j, &ws.psi_d[j], &ws.psi_dd[j]);
-                put(dq, nv, r, cj, a);
-                put(dqd, nv, r, cj, b);
-                put(h, nv, r, cj, c);
-                put(h, nv, cj, r, c);
-                put(dq, nv, cj, r, s_j.dot(&gc));
-                put(dqd, nv, cj, r, s_j.dot(&kc));
+                let sd = dots4(&ws.s[j], &cols);
+                let pd = dots4(&ws.psi_d[j], &cols);
+                let pdd = ws.psi_dd[j].dot(&pf);
+                put(dq, nv, r, cj, pdd + pd[3]);
+                put(dqd, nv, r, cj, 2.0 * pd[0] + sd[3]);
+                if !after_crba {
+                    put(h, nv, r, cj, sd[0]);
+                    put(h, nv, cj, r, sd[0]);
+                }
+                put(dq, nv, cj, r, sd[1]);
+                put(dqd, nv, cj, r, sd[2]);
             }
             // The floating base is an ancestor of every joint.
             for l in 0..nv0 {
                 let s_l = &ws.base_s[l];
                 put(dq, nv, r, l, ws.base_psi_dd[l].dot(&pf));
                 put(dqd, nv, r, l, ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular));
-                let c = s_l.dot(&pf);
-                put(h, nv, r, l, c);
-                put(h, nv, l, r, c);
+                if !after_crba {
+                    let c = s_l.dot(&pf);
+                    put(h, nv, r, l, c);
+                    put(h, nv, l, r, c);
+                }
                 put(dq, nv, l, r, s_l.dot(&gc));
                 put(dqd, nv, l, r, s_l.dot(&kc));
             }
@@ -352,7 +413,9 @@ multiversion! {
                     let s_k = &ws.base_s[k];
                     put(dq, nv, l, k, ws.base_psi_dd[k].dot(&pf));
                     put(dqd, nv, l, k, ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular));
-                    put(h, nv, l, k, s_k.dot(&pf));
+                    if !after_crba {
+                        put(h, nv, l, k, s_k.dot(&pf));
+                    }
                 }
             }
         }

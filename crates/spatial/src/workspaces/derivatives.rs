@@ -47,9 +47,9 @@ pub(crate) struct DerivativeWorkspace {
     pub(crate) base_sigma: Matrix3<f64>,
     pub(crate) base_p: Force,
     pub(crate) base_f: Force,
-    /// `aba_derivatives`' right-hand sides, row by row: row k of `[−∂τ/∂q  −∂τ/∂q̇  1]`
-    /// (3·nv values) at `3·nv·k` (nv × 3·nv, row-major), solved in place by `H X = B`.
-    pub(crate) rhs: Vec<f64>,
+    /// `aba_derivatives`' H⁻¹, row k (= column k) at `k·ld`, `ld` = nv rounded up to a multiple
+    /// of 4 (the padding stays zero): solved in place from the identity by `H X = 1`.
+    pub(crate) minv_rows: Vec<f64>,
 }
 
 impl DerivativeWorkspace {
@@ -79,7 +79,7 @@ impl DerivativeWorkspace {
             base_sigma: Matrix3::zeros(),
             base_p: Force::ZERO,
             base_f: Force::ZERO,
-            rhs: vec![0.0; 3 * nv * nv],
+            minv_rows: vec![0.0; nv.next_multiple_of(4) * nv],
         }
     }
 }
