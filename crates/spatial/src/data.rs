@@ -76,6 +76,8 @@ pub struct Data {
     pub(crate) base_composite: Inertia,
     pub(crate) derivatives: crate::workspaces::derivatives::DerivativeWorkspace,
     pub(crate) contact: crate::workspaces::contacts::ContactWorkspace,
+    pub(crate) contact_derivatives:
+        crate::workspaces::contact_derivatives::ContactDerivativeWorkspace,
     pub(crate) centroidal: crate::workspaces::centroidal::CentroidalWorkspace,
 }
 
@@ -116,6 +118,8 @@ impl Data {
             base_composite: Inertia::ZERO,
             derivatives: crate::workspaces::derivatives::DerivativeWorkspace::new(model),
             contact: crate::workspaces::contacts::ContactWorkspace::new(model),
+            contact_derivatives:
+                crate::workspaces::contact_derivatives::ContactDerivativeWorkspace::new(model),
             centroidal: crate::workspaces::centroidal::CentroidalWorkspace::new(model),
         }
     }

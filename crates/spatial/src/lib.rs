@@ -11,6 +11,7 @@
 //! | [`ltdl`], [`ltdl_solve`], [`forward_dynamics_crba`] | H = LᵀDL, q̈ = H⁻¹(τ − C) | §6.5 |
 //! | [`aba`] | q̈ = FD(q, q̇, τ) | Table 7.1 |
 //! | [`rnea_derivatives`], [`aba_derivatives`] | ∂τ/∂(q, q̇, q̈), ∂q̈/∂(q, q̇, τ) | Carpentier & Mansard 2018 |
+//! | [`contact_dynamics`], [`contact_dynamics_derivatives`] | q̈, λ under contacts; ∂(q̈, λ)/∂(q, q̇, τ) | §8.1–8.3 |
 //!
 //! Many states at once go through [`batch`] (rayon blocks, SIMD lanes where the CPU has AVX2 and
 //! FMA). The module map and how to add an algorithm: docs/ARCHITECTURE.md.
@@ -56,6 +57,10 @@ pub use algorithms::jacobian::{frame_jacobian, point_jacobian};
 // Frames and contacts.
 pub use algorithms::contact_dynamics::{
     constrained_forward_dynamics, contact_dynamics, Contact, ContactKind, ContactSet,
+};
+pub use algorithms::contact_dynamics_derivatives::{
+    constrained_forward_dynamics_derivatives, contact_dynamics_derivatives, ContactDerivatives,
+    OwnedContactDerivatives,
 };
 pub use algorithms::contact_inverse_dynamics::{contact_inverse, contact_inverse_dynamics};
 pub use algorithms::frames::{

@@ -242,6 +242,12 @@ fn fixed_base_algorithms_do_not_allocate() {
             }),
         ),
         (
+            "contact_dynamics_derivatives",
+            count(|| {
+                contact_dynamics_derivatives(&model, &mut data, &q, &qd, &tau, &contacts).unwrap();
+            }),
+        ),
+        (
             "contact_inverse_dynamics",
             count(|| {
                 contact_inverse_dynamics(&model, &mut data, &q, &qd, &qdd_contact, &contacts)
@@ -345,6 +351,12 @@ fn floating_base_algorithms_do_not_allocate() {
             "impulse_dynamics",
             count(|| {
                 impulse_dynamics(&model, &mut data, &q, &qd, &contacts, 0.5).unwrap();
+            }),
+        ),
+        (
+            "contact_dynamics_derivatives",
+            count(|| {
+                contact_dynamics_derivatives(&model, &mut data, &q, &qd, &tau, &contacts).unwrap();
             }),
         ),
         (

@@ -78,7 +78,8 @@ multiversion! {
     /// `X = H⁻¹ [−∂τ/∂q  −∂τ/∂q̇  1]` with the factors of the last [`ltdl`], all 3·nv
     /// right-hand sides at once: the rows of B are stored contiguously, so that every step of
     /// the sparse solve (`x_i −= L_ki x_k`, `x_k /= D_k`) is one 3·nv-long row operation.
-    fn solve_all(model: &Model, data: &mut Data) {
+    /// Also used by `contact_dynamics_derivatives` (with `∂τ/∂q`, `∂τ/∂q̇` at fixed forces).
+    pub(crate) fn solve_all(model: &Model, data: &mut Data) {
         let nv = model.nv();
         let m = 3 * nv;
         let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);

@@ -213,7 +213,7 @@ impl ContactSet {
 
     /// The velocity coordinates that move contact `i`, leaf first (see the field `chain`).
     #[inline(always)]
-    fn chain_of(&self, i: usize) -> &[usize] {
+    pub(crate) fn chain_of(&self, i: usize) -> &[usize] {
         &self.chain[self.chain_offset[i]..self.chain_offset[i + 1]]
     }
 
@@ -287,10 +287,13 @@ impl ContactSet {
 }
 
 impl Data {
-    /// Sizes the contact buffers for `contacts` now, so that no later contact call allocates.
+    /// Sizes the contact buffers for `contacts` now (also those of
+    /// [`contact_dynamics_derivatives`](super::contact_dynamics_derivatives::contact_dynamics_derivatives)),
+    /// so that no later contact call allocates.
     pub fn reserve_contacts(&mut self, contacts: &ContactSet) {
         let nv = self.contact.out.len();
         self.contact.reserve(contacts.dim(), nv);
+        self.contact_derivatives.reserve(contacts.dim(), nv);
     }
 
     /// The contact forces (or impulses) of the last contact call, m entries in the order of the

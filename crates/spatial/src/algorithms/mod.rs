@@ -13,6 +13,7 @@ pub mod aba_derivatives;
 pub mod center_of_mass;
 pub mod centroidal;
 pub mod contact_dynamics;
+pub mod contact_dynamics_derivatives;
 pub mod contact_inverse_dynamics;
 pub mod crba;
 pub mod energy;

@@ -3,5 +3,6 @@
 //! `data` needs nothing from `algorithms` (tests/module_graph.rs); each algorithm's file holds
 //! the code and the accessors (`impl Data`).
 pub(crate) mod centroidal;
+pub(crate) mod contact_derivatives;
 pub(crate) mod contacts;
 pub(crate) mod derivatives;
