@@ -52,7 +52,7 @@ fn kind_of(s: &str) -> PyResult<ContactKind> {
 
 /// The contact set of `contacts` (a str or a sequence of str) and `kind` (a str for all, or one
 /// per contact), with the damping μ.
-fn contact_set(
+pub(crate) fn contact_set(
     model: &SpModel,
     contacts: &Bound<'_, PyAny>,
     kind: Option<&Bound<'_, PyAny>>,
@@ -109,7 +109,7 @@ fn contact_set(
 }
 
 /// Validates `q` (nq) and the velocity-sized arguments (nv), all with one batch shape.
-fn state_args<'py>(
+pub(crate) fn state_args<'py>(
     model: &SpModel,
     q: &Bound<'py, PyAny>,
     rest: &[(&str, &Bound<'py, PyAny>)],
@@ -131,7 +131,7 @@ fn state_args<'py>(
 }
 
 /// Runs `f(data, sample, row)` over the samples with the GIL released; maps the first error.
-fn run<F>(
+pub(crate) fn run<F>(
     py: Python<'_>,
     model: &SpModel,
     batch: Option<usize>,

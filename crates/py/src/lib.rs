@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 mod animate;
 mod centroidal;
 mod configuration;
+mod contact_derivatives;
 mod contacts;
 mod convert;
 mod derivatives;

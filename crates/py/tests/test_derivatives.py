@@ -330,3 +330,82 @@ def test_dtau_dfext_is_minus_the_local_jacobian_transpose(spec):
             f = zero.copy()
             f[k, c] = 1.0
             close(rt.rnea(q, v, a, f) - base, -jac[c], rtol=1e-12, what=f"{links[k]} column {c}")
+
+
+# ---------------------------------------------------------------------------------------------
+# Contact dynamics derivatives: Model.contact_dynamics_derivatives against Pinocchio's
+# computeConstraintDynamicsDerivatives after constraintDynamics (exact KKT: one proximal
+# iteration, mu = 0), on the free-flyers of test_floating (HOAP-3 on both soles, 6D and 3D;
+# Solo-12 and ANYmal B on four 3D feet), and against finite differences of contact_dynamics.
+from test_floating import CONTACTS, pin_constraints  # noqa: E402
+
+
+def force_rows(kind, count):
+    """rigidtree's force row r is Pinocchio's row perm[r] (6D: [n; f] against [f; n])."""
+    if kind == "3d":
+        return np.arange(3 * count)
+    return np.concatenate([6 * i + np.r_[3:6, 0:3] for i in range(count)])
+
+
+def test_contact_dynamics_derivatives_against_pinocchio(floating):
+    p = floating
+    rt, pm = p.rt, p.pm
+    cases = CONTACTS.get(p.path.name, [])
+    if not cases:
+        pytest.skip("no contact frames for this robot")
+    settings = pin.ProximalSettings(1e-12, 0.0, 1)
+    q, v, _ = p.states(3, 13)
+    rng = np.random.default_rng(14)
+    perm = np.ix_(p.pv, p.pv)
+    for names, kind in cases:
+        pd = pm.createData()
+        cms, cds = pin_constraints(pm, names, kind)
+        pin.initConstraintDynamics(pm, pd, cms, cds)
+        tau = rng.uniform(-3.0, 3.0, size=(len(q), rt.nv))
+        tau[:, :6] = 0.0
+        batch = rt.contact_dynamics_derivatives(q, v, tau, names, kind=kind)
+        rows = force_rows(kind, len(names))
+        for k in range(len(q)):
+            pq, pv = p.q_to_pin(q[k]), p.v_to_pin(v[k])
+            pin.constraintDynamics(pm, pd, pq, pv, p.v_to_pin(tau[k]), cms, cds, settings)
+            r = pin.computeConstraintDynamicsDerivatives(pm, pd, cms, cds, settings)
+            want = tuple(np.array(x)[perm] for x in r[:3]) + tuple(
+                np.array(x)[np.ix_(rows, p.pv)] for x in r[3:]
+            )
+            got = rt.contact_dynamics_derivatives(q[k], v[k], tau[k], names, kind=kind)
+            assert got[0].shape == (rt.nv, rt.nv) and got[3].shape == (len(rows), rt.nv)
+            for what, x, y, c in zip(
+                ("dqdd_dq", "dqdd_dqd", "dqdd_dtau", "dforces_dq", "dforces_dqd", "dforces_dtau"),
+                got,
+                want,
+                batch,
+            ):
+                close(x, y, what=f"{p.path.name} {kind} {what}")
+                np.testing.assert_array_equal(c[k], x)
+
+
+@pytest.mark.parametrize("kind,damping", [("6d", 0.0), ("3d", 0.0), ("6d", 1e-3)])
+def test_contact_dynamics_derivatives_match_differences(kind, damping):
+    """Central differences of contact_dynamics (q through integrate) on HOAP-3 floating on both
+    soles."""
+    rt = rigidtree.Model.builtin("hoap3-floating")
+    names = ["R_FOOT", "L_FOOT"]
+    rng = np.random.default_rng(15)
+    q = rt.integrate(rt.neutral(), rng.uniform(-0.3, 0.3, rt.nv))
+    v, tau = rng.uniform(-1, 1, rt.nv), rng.uniform(-2, 2, rt.nv)
+    tau[:6] = 0.0
+
+    def f(q, v, t):
+        a, lam = rt.contact_dynamics(q, v, t, names, kind=kind, damping=damping)
+        return np.r_[a, np.ravel(lam)]
+
+    got = rt.contact_dynamics_derivatives(q, v, tau, names, kind=kind, damping=damping)
+    h = 1e-5
+    eye = np.eye(rt.nv)
+    num = [
+        np.column_stack([(f(rt.integrate(q, h * e), v, tau) - f(rt.integrate(q, -h * e), v, tau)) / (2 * h) for e in eye]),
+        np.column_stack([(f(q, v + h * e, tau) - f(q, v - h * e, tau)) / (2 * h) for e in eye]),
+        np.column_stack([(f(q, v, tau + h * e) - f(q, v, tau - h * e)) / (2 * h) for e in eye]),
+    ]
+    for what, x, lam, n in zip(("q", "qd", "tau"), got[:3], got[3:], num):
+        close(np.vstack([x, lam]), n, rtol=1e-6, what=f"d/d{what}")

@@ -245,6 +245,7 @@ CASES: Dict[str, Setup] = {
     "py-contact-empty-list": None,
     "py-contact-negative-damping": None,
     "py-contact-singular-set": None,
+    "py-contact-derivatives-singular-set": None,
     "py-impulse-bad-restitution": None,
     "py-contact-inconsistent-motion": None,
     "py-contact-unbalanced-base": None,

@@ -225,6 +225,15 @@ class Model:
         kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
         damping: float = 0.0,
     ) -> tuple[_Array, _Array]: ...
+    def contact_dynamics_derivatives(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        contacts: str | Sequence[str],
+        kind: Optional[_ContactKind | Sequence[_ContactKind]] = "6d",
+        damping: float = 0.0,
+    ) -> tuple[_Array, _Array, _Array, _Array, _Array, _Array]: ...
     def impulse_dynamics(
         self,
         q: _ArrayLike,
