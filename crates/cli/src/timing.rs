@@ -5,7 +5,7 @@ use spatial::batch::{self, Backend, ForwardMethod};
 use spatial::random::Rng;
 use spatial::{aba, crba, forward_dynamics_crba, rnea, ContactSet, Data, JointKind, Model};
 use spatial::{aba_derivatives, rnea_derivatives};
-use spatial::{contact_dynamics, impulse_dynamics};
+use spatial::{contact_dynamics, contact_dynamics_derivatives, impulse_dynamics};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -29,6 +29,9 @@ pub enum Algo {
     /// v⁺ and the impulses of a perfectly inelastic impact (restitution 0) on the states'
     /// contacts, q̇ as v⁻ (`spatial::impulse_dynamics`).
     ImpulseDynamics,
+    /// ∂q̈/∂(q, q̇, τ) and ∂λ/∂(q, q̇, τ) under the states' contacts
+    /// (`spatial::contact_dynamics_derivatives`).
+    ContactDynamicsDerivatives,
 }
 
 impl Algo {
@@ -37,7 +40,11 @@ impl Algo {
     /// The derivatives of the dynamics (`bench --algo` only).
     pub const DERIVATIVES: [Algo; 2] = [Algo::RneaDerivatives, Algo::AbaDerivatives];
     /// The dynamics with contacts (`bench --contacts` only).
-    pub const CONTACTS: [Algo; 2] = [Algo::ContactDynamics, Algo::ImpulseDynamics];
+    pub const CONTACTS: [Algo; 3] = [
+        Algo::ContactDynamics,
+        Algo::ImpulseDynamics,
+        Algo::ContactDynamicsDerivatives,
+    ];
 
     /// The name used on the command line and in JSON.
     pub fn name(self) -> &'static str {
@@ -50,6 +57,7 @@ impl Algo {
             Algo::AbaDerivatives => "aba-derivatives",
             Algo::ContactDynamics => "contact-dynamics",
             Algo::ImpulseDynamics => "impulse-dynamics",
+            Algo::ContactDynamicsDerivatives => "contact-dynamics-derivatives",
         }
     }
 
@@ -195,6 +203,11 @@ fn call(model: &Model, data: &mut Data, s: &States, k: usize, algo: Algo) -> Res
                 .map_err(|e| CliError::new(e.to_string()))?
                 .0[0]
         }
+        Algo::ContactDynamicsDerivatives => {
+            contact_dynamics_derivatives(model, data, q, qd, &s.tau[r], s.contacts(algo)?)
+                .map_err(|e| CliError::new(e.to_string()))?
+                .dqdd_dq[(0, 0)]
+        }
     };
     Ok(out)
 }
@@ -232,12 +245,17 @@ pub fn single_call_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Res
 pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f64, CliError> {
     let n = s.n;
     let samples = match algo {
-        Algo::RneaDerivatives | Algo::AbaDerivatives => s.samples.min(DERIVATIVE_BATCH),
+        Algo::RneaDerivatives | Algo::AbaDerivatives | Algo::ContactDynamicsDerivatives => {
+            s.samples.min(DERIVATIVE_BATCH)
+        }
         _ => s.samples,
     };
     let width = match algo {
         Algo::Crba => n * n,
         Algo::RneaDerivatives | Algo::AbaDerivatives => 3 * n * n,
+        Algo::ContactDynamicsDerivatives => {
+            3 * n * (n + s.contacts.as_ref().map_or(0, |c| c.dim()))
+        }
         _ => n,
     };
     let rows = ..samples * n;
@@ -309,6 +327,9 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
                 forces,
             )
             .map_err(|e| CliError::new(e.to_string()))?,
+            Algo::ContactDynamicsDerivatives => {
+                contact_derivatives_batch(model, s, s.contacts(algo)?, samples, width, out)?
+            }
         }
         Ok(())
     };
@@ -322,4 +343,53 @@ pub fn batch_ns(model: &Model, s: &States, algo: Algo, plan: &Plan) -> Result<f6
         black_box(&out);
     }
     Ok(median(times))
+}
+
+/// The batch path of [`Algo::ContactDynamicsDerivatives`] (spatial has no batch form of it):
+/// the samples over the rayon pool in blocks of 16, one [`Data`] per block, each sample's six
+/// matrices copied out (`width` values: 3·n² then 3·m·n).
+fn contact_derivatives_batch(
+    model: &Model,
+    s: &States,
+    contacts: &ContactSet,
+    samples: usize,
+    width: usize,
+    out: &mut [f64],
+) -> Result<(), CliError> {
+    use rayon::prelude::*;
+    const BLOCK: usize = 16;
+    out[..samples * width]
+        .par_chunks_mut(BLOCK * width)
+        .enumerate()
+        .try_for_each(|(b, chunk)| {
+            let mut data = Data::new(model);
+            data.reserve_contacts(contacts);
+            for (i, row) in chunk.chunks_exact_mut(width).enumerate() {
+                let k = b * BLOCK + i;
+                let r = s.row(k);
+                let d = contact_dynamics_derivatives(
+                    model,
+                    &mut data,
+                    s.q_row(k),
+                    &s.qd[r.clone()],
+                    &s.tau[r],
+                    contacts,
+                )
+                .map_err(|e| CliError::new(e.to_string()))?;
+                let mut at = 0;
+                for m in [
+                    d.dqdd_dq,
+                    d.dqdd_dqd,
+                    d.dqdd_dtau,
+                    d.dforces_dq,
+                    d.dforces_dqd,
+                    d.dforces_dtau,
+                ] {
+                    let x = m.as_slice();
+                    row[at..at + x.len()].copy_from_slice(x);
+                    at += x.len();
+                }
+            }
+            Ok(())
+        })
 }

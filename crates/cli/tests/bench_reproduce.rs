@@ -95,7 +95,7 @@ fn bench_times_contact_dynamics_on_a_floating_base() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["dof"], 29);
     assert_eq!(v["contacts"], serde_json::json!(["R_FOOT", "L_FOOT"]));
-    // The default rows, plus the two contact algorithms.
+    // The default rows, plus the three contact algorithms.
     for a in [
         "rnea",
         "crba",
@@ -103,6 +103,7 @@ fn bench_times_contact_dynamics_on_a_floating_base() {
         "aba",
         "contact-dynamics",
         "impulse-dynamics",
+        "contact-dynamics-derivatives",
     ] {
         for key in ["ns_per_call", "ns_per_sample_batch"] {
             assert!(v["algorithms"][a][key].as_f64().unwrap() > 0.0, "{a} {key}");

@@ -23,13 +23,15 @@ pub struct BenchArgs {
     /// Algorithms, comma-separated: rnea, crba (mass matrix), fd-crba (CRBA + LᵀDL forward
     /// dynamics), aba, rnea-derivatives (∂τ/∂q, ∂τ/∂q̇, H), aba-derivatives (∂q̈/∂q, ∂q̈/∂q̇,
     /// H⁻¹; their batch runs on at most 2,000 samples), contact-dynamics (q̈ and the contact
-    /// forces), impulse-dynamics (v⁺ and the impulses, restitution 0); the last two need
-    /// --contacts. [default: rnea,crba,fd-crba,aba; with --contacts also contact-dynamics,
-    /// impulse-dynamics]
+    /// forces), impulse-dynamics (v⁺ and the impulses, restitution 0),
+    /// contact-dynamics-derivatives (∂q̈ and ∂λ with respect to q, q̇, τ; batch on at most
+    /// 2,000 samples); the last three need --contacts. [default: rnea,crba,fd-crba,aba; with
+    /// --contacts also contact-dynamics, impulse-dynamics, contact-dynamics-derivatives]
     #[arg(long)]
     pub algo: Option<String>,
     /// 6D contacts at these links or frames, comma-separated (e.g. R_FOOT,L_FOOT), for
-    /// contact-dynamics and impulse-dynamics; floating-base models only.
+    /// contact-dynamics, impulse-dynamics and contact-dynamics-derivatives; floating-base
+    /// models only.
     #[arg(long, value_name = "FRAME,...")]
     pub contacts: Option<String>,
     /// Samples of the batch run (0: no batch timing).
@@ -68,7 +70,8 @@ pub struct BenchJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contacts: Option<Vec<String>>,
     /// Per algorithm name (`rnea`, `crba`, `fd-crba`, `aba`, `rnea-derivatives`,
-    /// `aba-derivatives`, `contact-dynamics`, `impulse-dynamics`).
+    /// `aba-derivatives`, `contact-dynamics`, `impulse-dynamics`,
+    /// `contact-dynamics-derivatives`).
     pub algorithms: BTreeMap<&'static str, AlgoTimes>,
 }
 
@@ -91,7 +94,9 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
         None => None,
     };
     let default_algo = match contacts {
-        Some(_) => "rnea,crba,fd-crba,aba,contact-dynamics,impulse-dynamics",
+        Some(_) => {
+            "rnea,crba,fd-crba,aba,contact-dynamics,impulse-dynamics,contact-dynamics-derivatives"
+        }
         None => "rnea,crba,fd-crba,aba",
     };
     let mut algos = Vec::new();
@@ -99,7 +104,7 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
     for name in algo_list.split(',').filter(|s| !s.trim().is_empty()) {
         let a = Algo::parse(name).ok_or_else(|| {
             CliError::new(format!(
-                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba, rnea-derivatives, aba-derivatives, contact-dynamics, impulse-dynamics)",
+                "--algo: unknown algorithm \"{}\" (rnea, crba, fd-crba, aba, rnea-derivatives, aba-derivatives, contact-dynamics, impulse-dynamics, contact-dynamics-derivatives)",
                 name.trim()
             ))
         })?;
@@ -149,13 +154,20 @@ pub fn run(args: &BenchArgs, global: &Global) -> CliResult {
                 args.batch,
                 threads
             );
+            // The name column fits the longest name (16 at least, as before).
+            let w = results
+                .iter()
+                .map(|(a, _, _)| a.name().len())
+                .max()
+                .unwrap_or(0)
+                .max(16);
             s.push_str(&format!(
-                "{:<16} {:>14} {:>20}\n",
+                "{:<w$} {:>14} {:>20}\n",
                 "algorithm", "ns per call", "ns per sample (batch)"
             ));
             for (a, single, batch) in &results {
                 let b = batch.map_or("-".to_string(), |b| format!("{b:.1}"));
-                s.push_str(&format!("{:<16} {:>14.1} {:>20}\n", a.name(), single, b));
+                s.push_str(&format!("{:<w$} {:>14.1} {:>20}\n", a.name(), single, b));
             }
             s
         }

@@ -59,10 +59,10 @@
 //! sparse solve of [`aba_derivatives`](crate::aba_derivatives), then dense products over the
 //! contacts' chains (O(m · nv · (nv + m))).
 use super::aba_derivatives::solve_all;
-use super::contact_dynamics::{contact_dynamics, dense_ldlt_solve, log3, ContactKind, ContactSet};
+use super::contact_dynamics::{contact_dynamics, log3, ContactKind, ContactSet};
 use super::rnea::motion_of;
 use super::rnea_derivatives::rnea_derivatives_dispatch;
-use super::{check_len, check_q, DynamicsError};
+use super::{check_len, check_q, multiversion, DynamicsError};
 use crate::algebra::{skew, Force, Motion, Pose};
 use crate::data::Data;
 use crate::model::Model;
@@ -200,71 +200,97 @@ pub fn contact_dynamics_derivatives<'d>(
     data.contact_derivatives.qdd = qdd;
     data.contact_derivatives.f_ext = f_ext;
     contact_terms(model, data, contacts, qd);
-    let (ws, cd) = (&data.derivatives, &mut data.contact_derivatives);
-    let (jac, rhs, y) = (
-        &cd.jac[..m * nv],
-        &mut cd.rhs[..3 * m * nv],
-        &mut cd.y[..m * nv],
-    );
-    let blocks = [&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv];
-    // rhs −= J X, over each contact's chain (J vanishes elsewhere).
-    for (ci, _) in contacts.contacts().iter().enumerate() {
-        let chain = contacts.chain_of(ci);
-        for row in contacts.rows_of(ci) {
-            for &k in chain {
-                let a = jac[row * nv + k];
-                for (b, x) in blocks.iter().enumerate() {
-                    let x = x.as_slice();
-                    for c in 0..nv {
-                        rhs[(b * nv + c) * m + row] -= a * x[c * nv + k];
-                    }
-                }
-            }
-        }
-    }
-    // Λ = (K + μ)⁻¹ rhs, column by column, with the factors of the contact dynamics.
-    let kf = &data.contact.k[..m * m];
-    if m > 0 {
-        for col in rhs.chunks_exact_mut(m) {
-            dense_ldlt_solve(kf, m, col);
-        }
-    }
-    // Y = H⁻¹ Jᵀ (H⁻¹ symmetric: column k of H⁻¹ is its row k).
-    let minv = ws.minv.as_slice();
-    y.fill(0.0);
-    for (ci, _) in contacts.contacts().iter().enumerate() {
-        let chain = contacts.chain_of(ci);
-        for row in contacts.rows_of(ci) {
-            let yr = &mut y[row * nv..(row + 1) * nv];
-            for &k in chain {
-                let a = jac[row * nv + k];
-                for (o, h) in yr.iter_mut().zip(&minv[k * nv..(k + 1) * nv]) {
-                    *o += a * h;
-                }
-            }
-        }
-    }
-    // ∂λ = Λ; ∂q̈ = X + Y Λ.
-    let outs = [
-        (&mut cd.dqdd_dq, &mut cd.dlambda_dq),
-        (&mut cd.dqdd_dqd, &mut cd.dlambda_dqd),
-        (&mut cd.dqdd_dtau, &mut cd.dlambda_dtau),
-    ];
-    for (b, (dqdd, dlam)) in outs.into_iter().enumerate() {
-        let lam = &rhs[b * nv * m..(b + 1) * nv * m];
-        dlam.as_mut_slice().copy_from_slice(lam);
-        let out = dqdd.as_mut_slice();
-        out.copy_from_slice(blocks[b].as_slice());
-        for c in 0..nv {
-            let oc = &mut out[c * nv..(c + 1) * nv];
-            for (row, l) in lam[c * m..(c + 1) * m].iter().enumerate() {
-                for (o, yv) in oc.iter_mut().zip(&y[row * nv..(row + 1) * nv]) {
-                    *o += yv * l;
-                }
-            }
-        }
-    }
+    schur_derivatives(model, data, contacts);
     Ok(data.contact_derivatives())
+}
+
+/// `y −= a x` (contiguous).
+#[inline(always)]
+fn sub_scaled(y: &mut [f64], x: &[f64], a: f64) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y -= a * x;
+    }
+}
+
+multiversion! {
+    /// With `X` from [`solve_all`] (its rows in `data.derivatives.rhs`, nv × 3·nv row-major,
+    /// whose H⁻¹ block is complete only on and above the diagonal: that block is read from the
+    /// symmetric `minv` instead), J and the constraint terms from [`contact_terms`]:
+    /// `Λ = (K + μ)⁻¹ (rhs − J X)` with the LDLᵀ of the contact dynamics, `Y = H⁻¹ Jᵀ` and
+    /// `∂q̈ = X + Y Λ`, into the result matrices. Every step is a contiguous row update
+    /// (3·nv or nv long) over the rows of `rhs` (m × 3·nv, row-major).
+    fn schur_derivatives(model: &Model, data: &mut Data, contacts: &ContactSet) {
+        let (nv, m) = (model.nv(), contacts.dim());
+        let w = 3 * nv;
+        let (ws, cd) = (&data.derivatives, &mut data.contact_derivatives);
+        let (jac, rhs, y) = (
+            &cd.jac[..m * nv],
+            &mut cd.rhs[..3 * m * nv],
+            &mut cd.y[..m * nv],
+        );
+        let (xr, minv) = (&ws.rhs[..nv * w], ws.minv.as_slice());
+        // rhs −= J X over each contact's chain (J vanishes elsewhere); Y = H⁻¹ Jᵀ likewise.
+        y.fill(0.0);
+        for (ci, _) in contacts.contacts().iter().enumerate() {
+            let chain = contacts.chain_of(ci);
+            for row in contacts.rows_of(ci) {
+                let rr = &mut rhs[row * w..(row + 1) * w];
+                let yr = &mut y[row * nv..(row + 1) * nv];
+                for &k in chain {
+                    let a = jac[row * nv + k];
+                    let hk = &minv[k * nv..(k + 1) * nv];
+                    sub_scaled(&mut rr[..2 * nv], &xr[k * w..k * w + 2 * nv], a);
+                    sub_scaled(&mut rr[2 * nv..], hk, a);
+                    sub_scaled(yr, hk, -a);
+                }
+            }
+        }
+        // Λ = (K + μ)⁻¹ rhs: the LDLᵀ solve of `dense_ldlt_solve` on all 3·nv columns at once.
+        let kf = &data.contact.k[..m * m];
+        for i in 0..m {
+            let (done, rest) = rhs.split_at_mut(i * w);
+            let ri = &mut rest[..w];
+            for t in 0..i {
+                sub_scaled(ri, &done[t * w..(t + 1) * w], kf[i * m + t]);
+            }
+        }
+        for i in 0..m {
+            let d = kf[i * m + i];
+            let inv = if d == 0.0 { 0.0 } else { 1.0 / d };
+            for x in &mut rhs[i * w..(i + 1) * w] {
+                *x *= inv;
+            }
+        }
+        for i in (0..m).rev() {
+            let (head, done) = rhs.split_at_mut((i + 1) * w);
+            let ri = &mut head[i * w..];
+            for t in i + 1..m {
+                sub_scaled(ri, &done[(t - i - 1) * w..(t - i) * w], kf[t * m + i]);
+            }
+        }
+        // ∂λ = Λ; ∂q̈ = X + Y Λ (column c of each block: X's column plus Σ_r Λ_rc · Y_r).
+        let outs = [
+            (&mut cd.dqdd_dq, &mut cd.dlambda_dq, &ws.dqdd_dq),
+            (&mut cd.dqdd_dqd, &mut cd.dlambda_dqd, &ws.dqdd_dqd),
+            (&mut cd.dqdd_dtau, &mut cd.dlambda_dtau, &ws.minv),
+        ];
+        for (b, (dqdd, dlam, x)) in outs.into_iter().enumerate() {
+            let dl = dlam.as_mut_slice();
+            for c in 0..nv {
+                for row in 0..m {
+                    dl[c * m + row] = rhs[row * w + b * nv + c];
+                }
+            }
+            let out = dqdd.as_mut_slice();
+            out.copy_from_slice(x.as_slice());
+            for c in 0..nv {
+                let oc = &mut out[c * nv..(c + 1) * nv];
+                for row in 0..m {
+                    sub_scaled(oc, &y[row * nv..(row + 1) * nv], -dl[c * m + row]);
+                }
+            }
+        }
+    }
 }
 
 /// Fills `data.contact_derivatives.jac` with the LOCAL J and the first two blocks of
@@ -331,8 +357,8 @@ fn contact_terms(model: &Model, data: &mut Data, contacts: &ContactSet, qd: &[f6
             let mut put = |r: usize, j: f64, rq: f64, rqd: f64| {
                 let row = r0 + r;
                 jac[row * nv + k] = j;
-                rhs[k * m + row] = rq;
-                rhs[(nv + k) * m + row] = rqd;
+                rhs[row * 3 * nv + k] = rq;
+                rhs[row * 3 * nv + nv + k] = rqd;
             };
             match c.kind {
                 ContactKind::SixD => {

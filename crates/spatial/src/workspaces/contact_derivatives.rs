@@ -27,9 +27,9 @@ pub(crate) struct ContactDerivativeWorkspace {
     /// The LOCAL contact Jacobian J (m × nv, row-major).
     pub(crate) jac: Vec<f64>,
     /// The right-hand sides of the Schur system, then `∂λ/∂(q, q̇, τ)` (m × 3·nv,
-    /// column-major: one contiguous m-column per differentiated coordinate).
+    /// row-major: one contiguous 3·nv-row per constraint row).
     pub(crate) rhs: Vec<f64>,
-    /// `Y = H⁻¹ Jᵀ` (nv × m, column-major).
+    /// `Y = H⁻¹ Jᵀ` (nv × m, column-major: row r of J gives the contiguous column r).
     pub(crate) y: Vec<f64>,
     /// Rows capacity of `jac`, `rhs`, `y`.
     cap: usize,
