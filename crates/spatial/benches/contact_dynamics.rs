@@ -1,11 +1,14 @@
-//! Contact dynamics (6D contacts at both soles) and impulse dynamics, single calls on
-//! models/hoap3.urdf with a free-flyer at WAIST (nv = 32, 12 constraint rows: the case of
-//! issue 17's speed targets), on models/hoap3.urdf fixed at WAIST (26 DoF, 12 rows) and on the
-//! 23-DoF humanoid tree fixed at one sole with a 6D contact at the other (6 rows).
+//! Contact dynamics (6D contacts at both soles), its derivatives and impulse dynamics, single
+//! calls on models/hoap3.urdf with a free-flyer at WAIST (nv = 32, 12 constraint rows: the case
+//! of issue 17's speed targets), on models/hoap3.urdf fixed at WAIST (26 DoF, 12 rows) and on
+//! the 23-DoF humanoid tree fixed at one sole with a 6D contact at the other (6 rows).
 mod common;
 use criterion::{criterion_group, criterion_main, Criterion};
 use spatial::random::{humanoid_tree, random_configuration, Rng};
-use spatial::{contact_dynamics, impulse_dynamics, ContactKind, ContactSet, Data, Model};
+use spatial::{
+    contact_dynamics, contact_dynamics_derivatives, impulse_dynamics, ContactKind, ContactSet,
+    Data, Model,
+};
 
 fn cases() -> Vec<(&'static str, Model, ContactSet)> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hoap3.urdf");
@@ -48,6 +51,15 @@ fn bench(c: &mut Criterion) {
                 contact_dynamics(&model, &mut data, q, qd, tau, &set)
                     .expect("regular")
                     .0[0]
+            })
+        });
+        c.bench_function(&format!("contact_dynamics_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (q, qd, tau) = &states[k % states.len()];
+                k += 1;
+                contact_dynamics_derivatives(&model, &mut data, q, qd, tau, &set)
+                    .expect("regular")
+                    .dqdd_dq[(0, 0)]
             })
         });
         c.bench_function(&format!("impulse_dynamics/{name}"), |b| {
