@@ -293,7 +293,11 @@ impl Data {
     pub fn reserve_contacts(&mut self, contacts: &ContactSet) {
         let nv = self.contact.out.len();
         self.contact.reserve(contacts.dim(), nv);
-        self.contact_derivatives.reserve(contacts.dim(), nv);
+        // The forces of the derivatives: one per moving body, a floating base's first (its six
+        // coordinates are the only ones without a body).
+        let n = self.v.len();
+        self.contact_derivatives
+            .reserve(nv, n + usize::from(nv > n), contacts.dim());
     }
 
     /// The contact forces (or impulses) of the last contact call, m entries in the order of the

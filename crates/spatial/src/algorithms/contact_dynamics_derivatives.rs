@@ -171,7 +171,8 @@ pub fn contact_dynamics_derivatives<'d>(
     contact_dynamics(model, data, q, qd, tau, contacts)?;
     let (nv, m) = (model.nv(), contacts.dim());
     let floating = model.is_floating();
-    data.contact_derivatives.reserve(m, nv);
+    let nf = model.bodies().len() + usize::from(floating);
+    data.contact_derivatives.reserve(nv, nf, m);
     // λ as external forces, fixed in the contact bodies (body coordinates, base first).
     let mut qdd = core::mem::take(&mut data.contact_derivatives.qdd);
     let mut f_ext = core::mem::take(&mut data.contact_derivatives.f_ext);

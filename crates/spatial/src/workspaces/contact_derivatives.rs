@@ -6,9 +6,9 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
 
-/// The results and scratch of `contact_dynamics_derivatives` (one per `Data`). The m-sized
-/// buffers are (re)sized on the first call with a contact set of another size than the last
-/// (or by `Data::reserve_contacts`); later calls with that size allocate nothing.
+/// The results and scratch of `contact_dynamics_derivatives` (one per `Data`). Empty until the
+/// first call (or `Data::reserve_contacts`); the m-sized buffers are resized on a call with a
+/// contact set of another size than the last; later calls with that size allocate nothing.
 #[derive(Clone, Debug)]
 pub(crate) struct ContactDerivativeWorkspace {
     /// `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ` (nv × nv).
@@ -36,18 +36,19 @@ pub(crate) struct ContactDerivativeWorkspace {
 }
 
 impl ContactDerivativeWorkspace {
+    /// Empty buffers: `Data::new` stays as cheap as before; the first
+    /// `contact_dynamics_derivatives` (or `Data::reserve_contacts`) sizes them.
     pub(crate) fn new(model: &Model) -> ContactDerivativeWorkspace {
         let nv = model.nv();
-        let nf = model.bodies().len() + usize::from(model.is_floating());
         ContactDerivativeWorkspace {
-            dqdd_dq: DMatrix::zeros(nv, nv),
-            dqdd_dqd: DMatrix::zeros(nv, nv),
-            dqdd_dtau: DMatrix::zeros(nv, nv),
+            dqdd_dq: DMatrix::zeros(0, nv),
+            dqdd_dqd: DMatrix::zeros(0, nv),
+            dqdd_dtau: DMatrix::zeros(0, nv),
             dlambda_dq: DMatrix::zeros(0, nv),
             dlambda_dqd: DMatrix::zeros(0, nv),
             dlambda_dtau: DMatrix::zeros(0, nv),
-            f_ext: vec![Force::ZERO; nf],
-            qdd: vec![0.0; nv],
+            f_ext: Vec::new(),
+            qdd: Vec::new(),
             jac: Vec::new(),
             rhs: Vec::new(),
             y: Vec::new(),
@@ -55,8 +56,17 @@ impl ContactDerivativeWorkspace {
         }
     }
 
-    /// Sizes the buffers for m constraint rows (allocates only when m changes or grows).
-    pub(crate) fn reserve(&mut self, m: usize, nv: usize) {
+    /// Sizes the buffers for nv velocity coordinates, `nf` external forces (the moving bodies,
+    /// with a floating base its own first) and m constraint rows (allocates only on the first
+    /// call and when m changes or grows).
+    pub(crate) fn reserve(&mut self, nv: usize, nf: usize, m: usize) {
+        if self.dqdd_dq.nrows() != nv {
+            self.dqdd_dq = DMatrix::zeros(nv, nv);
+            self.dqdd_dqd = DMatrix::zeros(nv, nv);
+            self.dqdd_dtau = DMatrix::zeros(nv, nv);
+            self.f_ext = vec![Force::ZERO; nf];
+            self.qdd = vec![0.0; nv];
+        }
         if m > self.cap {
             self.cap = m;
             self.jac = vec![0.0; m * nv];
