@@ -384,10 +384,11 @@ def test_contact_dynamics_derivatives_against_pinocchio(floating):
                 np.testing.assert_array_equal(c[k], x)
 
 
-@pytest.mark.parametrize("kind,damping", [("6d", 0.0), ("3d", 0.0), ("6d", 1e-3)])
+@pytest.mark.parametrize("kind,damping", [("6d", 0.0), ("3d", 0.0), ("6d", 1e-3), (["6d", "3d"], 0.0)])
 def test_contact_dynamics_derivatives_match_differences(kind, damping):
     """Central differences of contact_dynamics (q through integrate) on HOAP-3 floating on both
-    soles."""
+    soles (6D, 3D, damped, one of each). The step 1e-5 without extrapolation leaves ~1e-7 of
+    truncation and HOAP-3's conditioning (cond(M) ~1e8) amplifies rounding: 1e-6."""
     rt = rigidtree.Model.builtin("hoap3-floating")
     names = ["R_FOOT", "L_FOOT"]
     rng = np.random.default_rng(15)

@@ -110,6 +110,21 @@ fn cases() -> Vec<(&'static str, Model, ContactSet)> {
             ContactSet::from_contacts(&fh, soles_stab),
         ),
         (
+            // The floating base itself held (a contact on the root link: no joint moves it),
+            // with Baumgarte gains, beside a 3D contact.
+            "floating tree root Baumgarte",
+            ft.clone(),
+            ContactSet::from_contacts(
+                &ft,
+                vec![
+                    Contact::new(&ft, "base", ContactKind::SixD)
+                        .unwrap()
+                        .with_baumgarte(10.0, 3.0, reference),
+                    Contact::new(&ft, "link4", ContactKind::ThreeD).unwrap(),
+                ],
+            ),
+        ),
+        (
             // Redundant (two 6D contacts on one body): only the damped system has a solution.
             "floating tree redundant damped",
             ft.clone(),
