@@ -91,8 +91,9 @@ multiversion! {
     /// contiguous row operation (row k = column k: H⁻¹ is symmetric, stored at `k·ld`). The
     /// products then hold a whole result column in registers ([`minus_product`]), one fused
     /// multiply-add of a row of H⁻¹ per non-zero entry of ∂τ/∂q (the entries of joints on
-    /// other branches are zeros and skipped).
-    fn solve_all(model: &Model, data: &mut Data) {
+    /// other branches are zeros and skipped). Also used by `contact_dynamics_derivatives`
+    /// (with `∂τ/∂q`, `∂τ/∂q̇` at fixed forces).
+    pub(crate) fn solve_all(model: &Model, data: &mut Data) {
         let nv = model.nv();
         let ld = nv.next_multiple_of(4);
         let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
