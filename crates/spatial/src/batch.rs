@@ -20,6 +20,7 @@
 //! [`mass_matrix_batch`] (the CRBA) and [`forward_dynamics_batch`] (ABA or CRBA + LᵀDL); with
 //! contacts, [`contact_dynamics_batch`] and [`impulse_dynamics_batch`] (single calls, one
 //! [`Data`] per task, on every backend).
+use crate::aba_derivatives;
 use crate::data::Data;
 pub use crate::error::BatchError;
 use crate::error::DynamicsError;
@@ -27,7 +28,6 @@ use crate::model::Model;
 pub use crate::simd::Backend;
 use crate::simd::{Kernel, Workspace};
 use crate::{aba, crba, forward_dynamics_crba, gravity_torques, nonlinear_effects, rnea};
-use crate::{aba_derivatives, rnea_derivatives};
 
 /// Samples per parallel task: large enough to amortise a `Data`, small enough to balance; a
 /// multiple of both lane widths (4 and 8).
@@ -344,11 +344,12 @@ fn write_row_major(ms: [&nalgebra::DMatrix<f64>; 3], out: &mut [f64]) {
     }
 }
 
-/// Batched [`rnea_derivatives`]: for every sample k, `out[k]` holds `∂τ/∂q`, `∂τ/∂q̇` and
+/// Batched [`rnea_derivatives`](crate::rnea_derivatives): for every sample k, `out[k]` holds `∂τ/∂q`, `∂τ/∂q̇` and
 /// `∂τ/∂q̈ = H` at `(q[k], qd[k], qdd[k])`, three n × n row-major blocks one after the other
 /// (`3·n²` values per sample: a C-contiguous `(N, 3, n, n)` array). The derivatives have no
 /// lane kernel: every backend evaluates them by single calls, so the results equal those of a
-/// loop of [`rnea_derivatives`] bit for bit. Panics if a length is wrong.
+/// loop of [`rnea_derivatives`](crate::rnea_derivatives) bit for bit (written in place, without
+/// a copy). Panics if a length is wrong.
 pub fn rnea_derivatives_batch(
     model: &Model,
     backend: Backend,
@@ -367,8 +368,17 @@ pub fn rnea_derivatives_batch(
         out,
         3 * n * n,
         |data, x, out| {
-            let (a, b, c) = rnea_derivatives(model, data, x[0], x[1], x[2], None);
-            write_row_major([a, b, c], out);
+            // Written in place, row-major (the same values as `rnea_derivatives`'s matrices).
+            crate::algorithms::rnea_derivatives::rnea_derivatives_passes(
+                model,
+                data,
+                x[0],
+                x[1],
+                x[2],
+                None,
+                false,
+                Some(out),
+            );
             Ok(())
         },
     )

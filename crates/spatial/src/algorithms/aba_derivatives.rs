@@ -60,7 +60,7 @@ pub fn aba_derivatives<'d>(
     let mut qdd = core::mem::take(&mut data.derivatives.qdd);
     qdd.copy_from_slice(&data.qdd);
     // The transforms and H of this q are in `data` already.
-    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, true);
+    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, true, None);
     data.derivatives.qdd = qdd;
     solve_all(model, data);
     let ws = &data.derivatives;

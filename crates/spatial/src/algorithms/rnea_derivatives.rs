@@ -228,12 +228,14 @@ fn columns(p: &Force, g: &Force, k: &Force, q_w: &Vector3<f64>) -> [[f64; 4]; 6]
     cols
 }
 
-/// Writes `value` at `(r, c)` of the column-major nv × nv matrix `m`.
+/// Writes `value` at `(r, c)` of the nv × nv matrix `m` stored with strides `(row, column)`:
+/// `(1, nv)` column-major, `(nv, 1)` row-major.
 #[inline(always)]
-fn put(m: &mut [f64], nv: usize, r: usize, c: usize, value: f64) {
-    debug_assert!(r < nv && c < nv);
-    // SAFETY: r, c < nv and m has nv² entries (checked once by the caller).
-    unsafe { *m.get_unchecked_mut(c * nv + r) = value };
+fn put(m: &mut [f64], (rs, cs): (usize, usize), r: usize, c: usize, value: f64) {
+    debug_assert!(r * rs + c * cs < m.len());
+    // SAFETY: r, c < nv, the strides are (1, nv) or (nv, 1) and m has nv² entries (checked
+    // once by the caller).
+    unsafe { *m.get_unchecked_mut(r * rs + c * cs) = value };
 }
 
 /// The two passes; the caller has checked the lengths and that `data` is for `model`.
@@ -245,7 +247,7 @@ pub(crate) fn rnea_derivatives_dispatch(
     qdd: &[f64],
     f_ext: Option<&[Force]>,
 ) {
-    rnea_derivatives_passes(model, data, q, qd, qdd, f_ext, false);
+    rnea_derivatives_passes(model, data, q, qd, qdd, f_ext, false, None);
 }
 
 multiversion! {
@@ -260,6 +262,7 @@ multiversion! {
         qdd: &[f64],
         f_ext: Option<&[Force]>,
         after_crba: bool,
+        out: Option<&mut [f64]>,
     ) {
         let n = model.bodies().len();
         let nv = model.nv();
@@ -333,13 +336,28 @@ multiversion! {
             ws.ic[i] = inertia;
         }
         let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
-        let (dq, dqd) = (ws.dtau_dq.as_mut_slice(), ws.dtau_dqd.as_mut_slice());
-        let h = data.mass_matrix.as_mut_slice();
+        // Into `data` (column-major), or into `out`: `[∂τ/∂q, ∂τ/∂q̇, H]` row-major, one after
+        // the other (the batch's layout, written in place).
+        // Joints on different branches do not interact: those entries are zero. The same
+        // entries are written at every call, so in `data`'s own matrices (zero when made, written
+        // by this function only) the others stay zero; `out` is cleared first.
+        let (dq, dqd, h, st) = match out {
+            Some(out) => {
+                out.fill(0.0);
+                let (dq, rest) = out.split_at_mut(nv * nv);
+                let (dqd, h) = rest.split_at_mut(nv * nv);
+                (dq, dqd, h, (nv, 1))
+            }
+            None => (
+                ws.dtau_dq.as_mut_slice(),
+                ws.dtau_dqd.as_mut_slice(),
+                data.mass_matrix.as_mut_slice(),
+                (1, nv),
+            ),
+        };
         assert!(dq.len() == nv * nv && dqd.len() == nv * nv && h.len() == nv * nv);
-        // Joints on different branches do not interact: those entries stay zero.
-        dq.fill(0.0);
-        dqd.fill(0.0);
-        if !after_crba {
+        // The mass matrix is written by other algorithms too.
+        if !after_crba && st == (1, nv) {
             h.fill(0.0);
         }
         for i in (0..n).rev() {
@@ -355,10 +373,10 @@ multiversion! {
             let kc = ic.mul_motion(&ws.psi_d[i]) * 2.0 + b_mul(&sigma, &p_i, &s_i);
             // Row i over i and its ancestors j.
             let (a, b, c) = row_entry(&pf, &q_w, &s_i, &ws.psi_d[i], &ws.psi_dd[i]);
-            put(dq, nv, r, r, a);
-            put(dqd, nv, r, r, b);
+            put(dq, st, r, r, a);
+            put(dqd, st, r, r, b);
             if !after_crba {
-                put(h, nv, r, r, c);
+                put(h, st, r, r, c);
             }
             // Per ancestor j: S_j and Ψ̇_j against P, G, K, Q_ω at once (`dots4`), Ψ̈_j·P alone.
             let cols = columns(&pf, &gc, &kc, &q_w);
@@ -367,27 +385,27 @@ multiversion! {
                 let sd = dots4(&ws.s[j], &cols);
                 let pd = dots4(&ws.psi_d[j], &cols);
                 let pdd = ws.psi_dd[j].dot(&pf);
-                put(dq, nv, r, cj, pdd + pd[3]);
-                put(dqd, nv, r, cj, 2.0 * pd[0] + sd[3]);
+                put(dq, st, r, cj, pdd + pd[3]);
+                put(dqd, st, r, cj, 2.0 * pd[0] + sd[3]);
                 if !after_crba {
-                    put(h, nv, r, cj, sd[0]);
-                    put(h, nv, cj, r, sd[0]);
+                    put(h, st, r, cj, sd[0]);
+                    put(h, st, cj, r, sd[0]);
                 }
-                put(dq, nv, cj, r, sd[1]);
-                put(dqd, nv, cj, r, sd[2]);
+                put(dq, st, cj, r, sd[1]);
+                put(dqd, st, cj, r, sd[2]);
             }
             // The floating base is an ancestor of every joint.
             for l in 0..nv0 {
                 let s_l = &ws.base_s[l];
-                put(dq, nv, r, l, ws.base_psi_dd[l].dot(&pf));
-                put(dqd, nv, r, l, ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular));
+                put(dq, st, r, l, ws.base_psi_dd[l].dot(&pf));
+                put(dqd, st, r, l, ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular));
                 if !after_crba {
                     let c = s_l.dot(&pf);
-                    put(h, nv, r, l, c);
-                    put(h, nv, l, r, c);
+                    put(h, st, r, l, c);
+                    put(h, st, l, r, c);
                 }
-                put(dq, nv, l, r, s_l.dot(&gc));
-                put(dqd, nv, l, r, s_l.dot(&kc));
+                put(dq, st, l, r, s_l.dot(&gc));
+                put(dqd, st, l, r, s_l.dot(&kc));
             }
             let p = model.parents[i];
             if p != NO_PARENT {
@@ -411,10 +429,10 @@ multiversion! {
                 data.tau[l] = s_l.dot(&f_b);
                 for k in 0..6 {
                     let s_k = &ws.base_s[k];
-                    put(dq, nv, l, k, ws.base_psi_dd[k].dot(&pf));
-                    put(dqd, nv, l, k, ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular));
+                    put(dq, st, l, k, ws.base_psi_dd[k].dot(&pf));
+                    put(dqd, st, l, k, ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular));
                     if !after_crba {
-                        put(h, nv, l, k, s_k.dot(&pf));
+                        put(h, st, l, k, s_k.dot(&pf));
                     }
                 }
             }
