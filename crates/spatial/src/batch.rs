@@ -369,16 +369,8 @@ pub fn rnea_derivatives_batch(
         3 * n * n,
         |data, x, out| {
             // Written in place, row-major (the same values as `rnea_derivatives`'s matrices).
-            crate::algorithms::rnea_derivatives::rnea_derivatives_passes(
-                model,
-                data,
-                x[0],
-                x[1],
-                x[2],
-                None,
-                false,
-                Some(out),
-            );
+            use crate::algorithms::rnea_derivatives::{rnea_derivatives_passes, Output};
+            rnea_derivatives_passes(model, data, x[0], x[1], x[2], None, Output::RowMajor(out));
             Ok(())
         },
     )

@@ -25,7 +25,9 @@
 //! transpose.
 use super::{
     check_len, check_q, multiversion,
-    rnea_derivatives::{rnea_derivatives_passes, DerivativeMatrices, OwnedDerivativeMatrices},
+    rnea_derivatives::{
+        rnea_derivatives_passes, DerivativeMatrices, Output, OwnedDerivativeMatrices,
+    },
     DynamicsError,
 };
 use crate::algebra::Force;
@@ -60,7 +62,7 @@ pub fn aba_derivatives<'d>(
     let mut qdd = core::mem::take(&mut data.derivatives.qdd);
     qdd.copy_from_slice(&data.qdd);
     // The transforms and H of this q are in `data` already.
-    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, true, None);
+    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, Output::DataAfterCrba);
     data.derivatives.qdd = qdd;
     solve_all(model, data);
     let ws = &data.derivatives;

@@ -247,13 +247,23 @@ pub(crate) fn rnea_derivatives_dispatch(
     qdd: &[f64],
     f_ext: Option<&[Force]>,
 ) {
-    rnea_derivatives_passes(model, data, q, qd, qdd, f_ext, false, None);
+    rnea_derivatives_passes(model, data, q, qd, qdd, f_ext, Output::Data);
+}
+
+/// Where [`rnea_derivatives_passes`] writes `∂τ/∂q`, `∂τ/∂q̇` and H.
+pub(crate) enum Output<'o> {
+    /// `data`'s matrices.
+    Data,
+    /// `data`'s matrices, with the joint transforms and H of this q in `data` already (a
+    /// [`crba`](crate::crba) or forward dynamics at this q came just before): they are not
+    /// computed again.
+    DataAfterCrba,
+    /// `[∂τ/∂q, ∂τ/∂q̇, H]` row-major one after the other (3·nv² values: the batch's layout).
+    RowMajor(&'o mut [f64]),
 }
 
 multiversion! {
-    /// The two passes. With `after_crba` the joint transforms and H in `data` are those of
-    /// `q` already (a [`crba`](crate::crba) or forward dynamics at this `q` came just before):
-    /// they are not computed again.
+    /// The two passes, into `output`.
     pub(crate) fn rnea_derivatives_passes(
         model: &Model,
         data: &mut Data,
@@ -261,9 +271,9 @@ multiversion! {
         qd: &[f64],
         qdd: &[f64],
         f_ext: Option<&[Force]>,
-        after_crba: bool,
-        out: Option<&mut [f64]>,
+        output: Output<'_>,
     ) {
+        let after_crba = matches!(output, Output::DataAfterCrba);
         let n = model.bodies().len();
         let nv = model.nv();
         let nv0 = model.base_nv();
@@ -341,14 +351,14 @@ multiversion! {
         // Joints on different branches do not interact: those entries are zero. The same
         // entries are written at every call, so in `data`'s own matrices (zero when made, written
         // by this function only) the others stay zero; `out` is cleared first.
-        let (dq, dqd, h, st) = match out {
-            Some(out) => {
+        let (dq, dqd, h, st) = match output {
+            Output::RowMajor(out) => {
                 out.fill(0.0);
                 let (dq, rest) = out.split_at_mut(nv * nv);
                 let (dqd, h) = rest.split_at_mut(nv * nv);
                 (dq, dqd, h, (nv, 1))
             }
-            None => (
+            Output::Data | Output::DataAfterCrba => (
                 ws.dtau_dq.as_mut_slice(),
                 ws.dtau_dqd.as_mut_slice(),
                 data.mass_matrix.as_mut_slice(),
