@@ -34,6 +34,8 @@ use crate::algebra::Force;
 use crate::data::Data;
 use crate::forward_dynamics_crba;
 use crate::model::Model;
+#[allow(unused_imports)] // mul_add, sqrt without std
+use nalgebra::ComplexField;
 
 /// The derivatives of forward dynamics at `(q, q̇, τ)` with optional external forces (one per
 /// body, body coordinates): returns `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = H⁻¹)`, each nv × nv, kept in

@@ -66,6 +66,8 @@ use super::{check_len, check_q, multiversion, DynamicsError};
 use crate::algebra::{skew, Force, Motion, Pose};
 use crate::data::Data;
 use crate::model::Model;
+#[allow(unused_imports)] // mul_add, sqrt without std
+use nalgebra::ComplexField;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// The six results of [`contact_dynamics_derivatives`], borrowed from a [`Data`].

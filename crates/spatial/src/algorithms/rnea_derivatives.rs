@@ -70,6 +70,8 @@ use super::{check_f_ext, check_len, check_q, multiversion, split_f_ext, update_t
 use crate::algebra::{skew, Force, Inertia, Motion};
 use crate::data::Data;
 use crate::model::{Model, NO_PARENT};
+#[allow(unused_imports)] // mul_add, sqrt without std
+use nalgebra::ComplexField;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Three nv × nv results borrowed from a [`Data`]: `(∂τ/∂q, ∂τ/∂q̇, H)` or
@@ -259,6 +261,7 @@ pub(crate) enum Output<'o> {
     /// computed again.
     DataAfterCrba,
     /// `[∂τ/∂q, ∂τ/∂q̇, H]` row-major one after the other (3·nv² values: the batch's layout).
+    #[cfg_attr(not(feature = "std"), allow(dead_code))] // the batch module needs std
     RowMajor(&'o mut [f64]),
 }
 
