@@ -26,8 +26,9 @@
 //!
 //! so `∂λ/∂τ = −(K + μ)⁻¹ Yᵀ` and `∂q̈/∂τ = H⁻¹ − Y (K + μ)⁻¹ Yᵀ` (symmetric); the damped
 //! system is differentiated exactly, as it is solved. `K = J H⁻¹ Jᵀ` and its LDLᵀ are those
-//! of the [`contact_dynamics`] call made first; `X` is the sparse multi-right-hand-side solve of
-//! [`aba_derivatives`](crate::aba_derivatives) with the RNEA derivatives at the forces λ.
+//! of the [`contact_dynamics`] call made first; `X` is computed as in
+//! [`aba_derivatives`](crate::aba_derivatives) (H⁻¹ from the LᵀDL factors, then the products
+//! with the RNEA derivatives at the forces λ).
 //!
 //! **The contact terms.** In world coordinates (as in [`rnea_derivatives`](crate::rnea_derivatives)),
 //! a change of coordinate j moves its subtree rigidly by the twist `S_j`, so a LOCAL quantity of
