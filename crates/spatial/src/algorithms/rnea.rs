@@ -167,7 +167,7 @@ multiversion! {
             rnea_passes::<true>(model, data, q, qd, qdd, f_ext, root.v, root.a)
         } else {
             // A fixed root does not turn: with its zero angular acceleration stated here the
-            // compiled loop runs 12,844 instead of 15,383 instructions per call on hoap3-right
+            // compiled loop runs 12,757 instead of 15,383 instructions per call on hoap3-right
             // (callgrind, `examples/count.rs rnea`; 12,416 before the floating base).
             let a = Motion::new(Vector3::zeros(), root.a.linear);
             rnea_passes::<false>(model, data, q, qd, qdd, f_ext, Motion::ZERO, a)
@@ -190,7 +190,8 @@ fn rnea_passes<const MOVING: bool>(
     root_a: Motion,
 ) {
     let n = model.bodies.len();
-    let nv0 = model.base_nv();
+    // Only a floating base moves the root; τ's joint entries start after its six.
+    let nv0 = if MOVING { model.base_nv() } else { 0 };
     assert!(
         q.len() == n
             && data.v.len() == n
