@@ -180,35 +180,11 @@ impl Outputs {
     }
 }
 
-#[repr(C)]
-struct Timespec {
-    tv_sec: i64,
-    tv_nsec: i64,
-}
-
-extern "C" {
-    fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
-}
-
-/// CPU time of this thread (ns), `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`: unlike wall time, not
-/// inflated while other processes hold the core (Linux x86-64).
-pub fn thread_cpu_ns() -> f64 {
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut t = Timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: a valid pointer to a timespec the call fills.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
-}
-
-pub fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
-    }
-}
+// The project's one median and CPU clocks (crates/cli/src/clock.rs).
+#[path = "../../crates/cli/src/clock.rs"]
+mod clock;
+#[allow(unused_imports)] // process CPU time: the derivatives timer only
+pub use clock::{median, process_cpu_ns, thread_cpu_ns};
 
 /// ns per call of `f(k)` in each of `rounds` rounds of `calls` calls, k cycling through
 /// `states`, after a warm-up (the loop of pinocchio_bench's `time_single`): (wall, thread CPU).

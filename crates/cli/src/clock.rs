@@ -1,6 +1,7 @@
-//! The timing primitives of `bench`, `reproduce` and the examples (`examples/scaling.rs` and
-//! `crates/spatial/examples/{timing,batch_timing}.rs` include this file with `#[path]`; it
-//! depends on nothing but `std`): the median of rounds and the CPU time of the calling thread.
+//! The timing primitives of `bench`, `reproduce`, the examples and the Pinocchio comparison's
+//! timers (`examples/scaling.rs`, `crates/spatial/examples/{timing,batch_timing}.rs` and
+//! `benches/compare_pinocchio/timer_common.rs` include this file with `#[path]`; it depends on
+//! nothing but `std`): the median of rounds and the CPU time of the thread or the process.
 
 /// The median of `values` (the mean of the two middle ones for an even count; NaN sorts last;
 /// NaN when empty).
@@ -29,18 +30,30 @@ extern "C" {
     fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
 }
 
-/// CPU time of this thread (ns), `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`: unlike wall time,
-/// not inflated while other processes hold the core (Linux x86-64).
+/// `clock_gettime(clock)` in ns.
 #[allow(dead_code)]
-pub fn thread_cpu_ns() -> f64 {
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+fn clock_ns(clock: i32) -> f64 {
     let mut t = Timespec {
         tv_sec: 0,
         tv_nsec: 0,
     };
     // SAFETY: a valid pointer to a timespec that the call fills.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    unsafe { clock_gettime(clock, &mut t) };
     t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
+}
+
+/// CPU time of this thread (ns), `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`: unlike wall time,
+/// not inflated while other processes hold the core (Linux x86-64).
+#[allow(dead_code)]
+pub fn thread_cpu_ns() -> f64 {
+    clock_ns(3)
+}
+
+/// CPU time of the whole process (ns), `clock_gettime(CLOCK_PROCESS_CPUTIME_ID)`: for a
+/// one-thread batch whose pool threads are idle.
+#[allow(dead_code)]
+pub fn process_cpu_ns() -> f64 {
+    clock_ns(2)
 }
 
 #[cfg(test)]

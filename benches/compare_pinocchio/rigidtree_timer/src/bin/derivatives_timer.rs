@@ -43,33 +43,15 @@ fn finite_differences(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd
     }
 }
 
-/// Process CPU time (ns): for the one-thread batch (the other pool threads are idle), not
-/// inflated while other processes hold the core.
-fn process_cpu_ns() -> f64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clk: i32, tp: *mut Timespec) -> i32;
-    }
-    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
-    let mut t = Timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: a valid pointer to a timespec the call fills.
-    unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
-}
-
 /// ns per sample of `body()` (wall, process CPU) over batch rounds, after one warm-up round.
 fn time_batch_cpu(o: &common::Options, samples: usize, mut body: impl FnMut()) -> (Vec<f64>, Vec<f64>) {
     body();
     let (mut wall, mut cpu) = (Vec::new(), Vec::new());
     for _ in 0..o.batch_rounds {
-        let (c0, t0) = (process_cpu_ns(), std::time::Instant::now());
+        let (c0, t0) = (common::process_cpu_ns(), std::time::Instant::now());
         body();
         wall.push(t0.elapsed().as_nanos() as f64 / samples as f64);
-        cpu.push((process_cpu_ns() - c0) / samples as f64);
+        cpu.push((common::process_cpu_ns() - c0) / samples as f64);
     }
     (wall, cpu)
 }
