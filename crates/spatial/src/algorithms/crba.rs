@@ -307,26 +307,33 @@ fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
         } else {
             core::ptr::null_mut()
         };
+        // Slices taken once: read through `data` inside the loop, their pointers were loaded
+        // again at every step (the writes through `h` and `composite` might have changed them).
+        let (sin_cos, poses, subspaces) = (
+            &data.sin_cos[..],
+            &data.crba_pose[..],
+            &data.world_subspace[..],
+        );
         for i in (0..n).rev() {
             let b = model.canonical.get_unchecked(i);
-            let (s, c) = *data.sin_cos.get_unchecked(i);
+            let (s, c) = *sin_cos.get_unchecked(i);
             let parent = match *model.parents.get_unchecked(i) {
                 NONE => base,
                 p => composite.add(p),
             };
             // A reference, not a copy: the only write goes to the parent's entry (p < i).
             let ic = &*composite.add(i);
-            let pose = data.crba_pose.get_unchecked(i);
+            let pose = poses.get_unchecked(i);
             let f = by_case!(
                 b.case,
                 inward(pose, ic, b, s, c, parent),
                 inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
             );
             let (r, ci) = (o + i, (o + i) * nv);
-            *h.get_unchecked_mut(ci + r) = data.world_subspace.get_unchecked(i).dot(&f);
+            *h.get_unchecked_mut(ci + r) = subspaces.get_unchecked(i).dot(&f);
             for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
                 let j = o + *anc.get_unchecked(u);
-                let v = data.world_subspace.get_unchecked(j - o).dot(&f);
+                let v = subspaces.get_unchecked(j - o).dot(&f);
                 *h.get_unchecked_mut(j * nv + r) = v;
                 *h.get_unchecked_mut(ci + j) = v;
             }
