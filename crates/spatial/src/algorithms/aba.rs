@@ -100,116 +100,140 @@ multiversion! {
         f_ext: Option<&[Force]>,
         root: AbaRoot,
     ) -> Result<(), DynamicsError> {
-        let (base, a0) = match root {
-            AbaRoot::Fixed(a0) => (None, a0),
-            AbaRoot::Floating(b) => (Some(b), Motion::ZERO),
-        };
-        let n = model.bodies.len();
-        let nv0 = model.base_nv();
-        assert!(q.len() == n && qd.len() == n && tau.len() == n && data.qdd.len() == n + nv0);
-        super::update_sin_cos(data, q);
-        for (i, body) in model.bodies.iter().enumerate() {
-            let joint = &body.joint;
-            let (s, c) = data.sin_cos[i];
-            let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
-            data.x_up[i] = x;
-            let vj = joint.motion(qd[i]);
-            let (v, c) = match (model.parent(i), base) {
-                (Some(p), _) => {
-                    let v = x.apply_motion(&data.v[p]) + vj;
-                    (v, joint.cross_motion(&v, qd[i]))
-                }
-                (None, Some(b)) => {
-                    let v = x.apply_motion(&b.v) + vj;
-                    (v, joint.cross_motion(&v, qd[i]))
-                }
-                (None, None) => (vj, Motion::ZERO),
-            };
-            let inertia = &body.inertia;
-            let mut pa = v.cross_force(&inertia.mul_motion(&v));
-            if let Some(fe) = f_ext {
-                pa -= fe[i];
+        // One instance per kind of root, as in the RNEA: the fixed one knows that there is no
+        // base and that the root does not turn (its acceleration −a_g has no angular part).
+        match root {
+            AbaRoot::Fixed(a0) => {
+                let a0 = Motion::new(Vector3::zeros(), a0.linear);
+                aba_passes::<false>(model, data, q, qd, tau, f_ext, None, a0)
             }
-            data.v[i] = v;
-            data.bias_acceleration[i] = c;
-            data.articulated[i] = ArticulatedInertia::from(inertia);
-            data.bias_force[i] = pa;
-        }
-        if let Some(b) = base {
-            data.base_articulated = ArticulatedInertia::from(&model.root_inertia);
-            data.base_bias = b.bias;
-        }
-        for i in (0..n).rev() {
-            let joint = &model.bodies[i].joint;
-            let ia = &data.articulated[i];
-            let u_force = ia.mul_motion(&joint.motion(1.0));
-            let d = joint.project(&u_force);
-            // A NaN pivot fails too.
-            if d.is_nan() || d <= model.pivot_tolerance(i) {
-                return Err(singular(model, i));
-            }
-            let u = tau[i] - joint.project(&data.bias_force[i]);
-            data.u_force[i] = u_force;
-            data.d[i] = d;
-            data.u[i] = u;
-            let parent = model.parent(i);
-            if parent.is_some() || base.is_some() {
-                let inv_d = 1.0 / d;
-                let mut ia = *ia;
-                ia.sub_outer(&u_force, inv_d);
-                let pa = data.bias_force[i]
-                    + ia.mul_motion(&data.bias_acceleration[i])
-                    + u_force * (u * inv_d);
-                let x = &data.x_up[i];
-                let ia_parent = ia.transform_to_parent(x);
-                let pa_parent = x.transpose_apply_force(&pa);
-                match parent {
-                    Some(p) => {
-                        data.articulated[p].add_assign(&ia_parent);
-                        data.bias_force[p] += pa_parent;
-                    }
-                    None => {
-                        data.base_articulated.add_assign(&ia_parent);
-                        data.base_bias += pa_parent;
-                    }
-                }
+            AbaRoot::Floating(b) => {
+                aba_passes::<true>(model, data, q, qd, tau, f_ext, Some(b), Motion::ZERO)
             }
         }
-        let a0 = match base {
-            None => a0,
-            Some(b) => {
-                let rhs = (b.tau - data.base_bias).to_vector();
-                let a = data
-                    .base_articulated
-                    .to_matrix()
-                    .cholesky()
-                    .map(|ch| ch.solve(&rhs))
-                    .filter(|a| a.iter().all(|x| x.is_finite()))
-                    .ok_or_else(|| DynamicsError::SingularInertia {
-                        joint: model.floating.clone().unwrap_or_default(),
-                    })?;
-                let a = Motion::from_vector(&a);
-                let qdd0 = a + Motion::new(Vector3::zeros(), b.gravity);
-                data.qdd[..3].copy_from_slice(qdd0.angular.as_slice());
-                data.qdd[3..6].copy_from_slice(qdd0.linear.as_slice());
-                data.base_v = b.v;
-                data.base_a = a;
-                a
-            }
-        };
-        for i in 0..n {
-            let joint = &model.bodies[i].joint;
-            let ap = match model.parent(i) {
-                Some(p) => data.a[p],
-                None => a0,
-            };
-            let a = data.x_up[i].apply_motion(&ap) + data.bias_acceleration[i];
-            let qdd = (data.u[i] - data.u_force[i].dot(&a)) / data.d[i];
-            data.qdd[nv0 + i] = qdd;
-            data.a[i] = a + joint.motion(qdd);
-        }
-        Ok(())
     }
+}
+
+/// The passes of [`aba_joints`] for a floating (`FLOATING`, with `base`) or a fixed root of
+/// acceleration `a0`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn aba_passes<const FLOATING: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+    base: Option<&BaseInput>,
+    a0: Motion,
+) -> Result<(), DynamicsError> {
+    let base = if FLOATING { base } else { None };
+    let n = model.bodies.len();
+    let nv0 = if FLOATING { model.base_nv() } else { 0 };
+    assert!(q.len() == n && qd.len() == n && tau.len() == n && data.qdd.len() == n + nv0);
+    super::update_sin_cos(data, q);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let joint = &body.joint;
+        let (s, c) = data.sin_cos[i];
+        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
+        data.x_up[i] = x;
+        let vj = joint.motion(qd[i]);
+        let (v, c) = match (model.parent(i), base) {
+            (Some(p), _) => {
+                let v = x.apply_motion(&data.v[p]) + vj;
+                (v, joint.cross_motion(&v, qd[i]))
+            }
+            (None, Some(b)) => {
+                let v = x.apply_motion(&b.v) + vj;
+                (v, joint.cross_motion(&v, qd[i]))
+            }
+            (None, None) => (vj, Motion::ZERO),
+        };
+        let inertia = &body.inertia;
+        let mut pa = v.cross_force(&inertia.mul_motion(&v));
+        if let Some(fe) = f_ext {
+            pa -= fe[i];
+        }
+        data.v[i] = v;
+        data.bias_acceleration[i] = c;
+        data.articulated[i] = ArticulatedInertia::from(inertia);
+        data.bias_force[i] = pa;
+    }
+    if let Some(b) = base {
+        data.base_articulated = ArticulatedInertia::from(&model.root_inertia);
+        data.base_bias = b.bias;
+    }
+    for i in (0..n).rev() {
+        let joint = &model.bodies[i].joint;
+        let ia = &data.articulated[i];
+        let u_force = ia.mul_motion(&joint.motion(1.0));
+        let d = joint.project(&u_force);
+        // A NaN pivot fails too.
+        if d.is_nan() || d <= model.pivot_tolerance(i) {
+            return Err(singular(model, i));
+        }
+        let u = tau[i] - joint.project(&data.bias_force[i]);
+        data.u_force[i] = u_force;
+        data.d[i] = d;
+        data.u[i] = u;
+        let parent = model.parent(i);
+        if parent.is_some() || base.is_some() {
+            let inv_d = 1.0 / d;
+            let mut ia = *ia;
+            ia.sub_outer(&u_force, inv_d);
+            let pa = data.bias_force[i]
+                + ia.mul_motion(&data.bias_acceleration[i])
+                + u_force * (u * inv_d);
+            let x = &data.x_up[i];
+            let ia_parent = ia.transform_to_parent(x);
+            let pa_parent = x.transpose_apply_force(&pa);
+            match parent {
+                Some(p) => {
+                    data.articulated[p].add_assign(&ia_parent);
+                    data.bias_force[p] += pa_parent;
+                }
+                None => {
+                    data.base_articulated.add_assign(&ia_parent);
+                    data.base_bias += pa_parent;
+                }
+            }
+        }
+    }
+    let a0 = match base {
+        None => a0,
+        Some(b) => {
+            let rhs = (b.tau - data.base_bias).to_vector();
+            let a = data
+                .base_articulated
+                .to_matrix()
+                .cholesky()
+                .map(|ch| ch.solve(&rhs))
+                .filter(|a| a.iter().all(|x| x.is_finite()))
+                .ok_or_else(|| DynamicsError::SingularInertia {
+                    joint: model.floating.clone().unwrap_or_default(),
+                })?;
+            let a = Motion::from_vector(&a);
+            let qdd0 = a + Motion::new(Vector3::zeros(), b.gravity);
+            data.qdd[..3].copy_from_slice(qdd0.angular.as_slice());
+            data.qdd[3..6].copy_from_slice(qdd0.linear.as_slice());
+            data.base_v = b.v;
+            data.base_a = a;
+            a
+        }
+    };
+    for i in 0..n {
+        let joint = &model.bodies[i].joint;
+        let ap = match model.parent(i) {
+            Some(p) => data.a[p],
+            None => a0,
+        };
+        let a = data.x_up[i].apply_motion(&ap) + data.bias_acceleration[i];
+        let qdd = (data.u[i] - data.u_force[i].dot(&a)) / data.d[i];
+        data.qdd[nv0 + i] = qdd;
+        data.a[i] = a + joint.motion(qdd);
+    }
+    Ok(())
 }
 
 /// Allocating convenience form of [`aba`] without external forces.
