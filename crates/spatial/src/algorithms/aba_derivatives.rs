@@ -11,13 +11,15 @@
 //! so the algorithm is: q̈ through the tree-sparse factorisation `H = LᵀDL`
 //! ([`forward_dynamics_crba`](crate::forward_dynamics_crba): C by the RNEA, H by the CRBA,
 //! [`ltdl`](crate::ltdl) in O(Σ depth²), one solve; measured cheaper than the ABA, and its
-//! factors are the ones needed next); `∂τ/∂q`, `∂τ/∂q̇` (and H again) at that q̈ by
-//! [`rnea_derivatives`](crate::rnea_derivatives) (one pass); then one sparse solve with
-//! all 3·nv right-hand sides `[−∂τ/∂q  −∂τ/∂q̇  1]` at once, stored row by row so that each of its
-//! O(Σ depth) steps is a contiguous 3·nv-long row operation (vectorised). That is exact (the
-//! solves are backward stable; nothing is differenced) and costs O(n·Σ depth), the same order as
-//! writing the dense results; it reuses the engine's factorisation instead of a second,
-//! ABA-shaped recursion for `H⁻¹`.
+//! factors are the ones needed next); `∂τ/∂q`, `∂τ/∂q̇` at that q̈ by
+//! [`rnea_derivatives`](crate::rnea_derivatives) (one pass, reusing the transforms and H of
+//! the forward dynamics); then H⁻¹ from the factors by the Takahashi recursion (O(Σ_c
+//! |anc(c)|·c), see `solve_all`) and the two products `−H⁻¹ ∂τ/∂q`, `−H⁻¹ ∂τ/∂q̇` (2·nv³
+//! multiply-adds at most, fewer where ∂τ has the zeros of joints on different branches),
+//! vectorised with a result column in registers. That is exact (nothing is differenced),
+//! reuses the engine's factorisation instead of a second, ABA-shaped recursion for H⁻¹, and
+//! measured 35,000 instructions for H⁻¹ and the products on hoap3-right against 81,000 for the
+//! 3·nv-right-hand-side sparse solve it replaced (docs/PERFORMANCE.md).
 //!
 //! External forces (`f_ext`, body coordinates, one per body) enter both q̈ and the RNEA
 //! derivatives, so the results are those of the forced dynamics. `∂q̈/∂f_ext,k = H⁻¹ J_kᵀ`
