@@ -64,7 +64,8 @@ pub(crate) fn backend() -> spatial::batch::Backend {
 /// every later batch call of the module use that evaluation backend of `spatial::batch`;
 /// returns the backend in use (resolved for this CPU). `"scalar"` makes every batch a loop of single calls; with the lane
 /// backends (x86-64 with AVX2 and FMA) inverse dynamics, C, G and ABA are still bit for bit that
-/// loop, while the mass matrix and CRBA forward dynamics agree with it to rounding (1e-13).
+/// loop, while the mass matrix, CRBA forward dynamics and the RNEA and ABA derivatives agree
+/// with it to rounding (1e-13, times cond(M) for the ABA derivatives).
 #[pyfunction]
 #[pyo3(name = "_batch_backend", signature = (name=None))]
 fn batch_backend(name: Option<&str>) -> PyResult<&'static str> {

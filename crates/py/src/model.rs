@@ -48,8 +48,9 @@ pub enum Step {
 /// batch several states at a time in SIMD lanes: inverse dynamics, ``nonlinear_effects``,
 /// ``gravity_torques`` and ABA forward dynamics are still bit for bit those of a loop of single
 /// calls; the mass matrix agrees within ``1e-13 * max|H|`` and CRBA forward dynamics within
-/// 1e-13 as a normwise backward error (the forward error that allows grows with cond(H)); every
-/// other method is bit for bit a loop of single calls. Do not modify an input array
+/// 1e-13 as a normwise backward error (the forward error that allows grows with cond(H)),
+/// ``rnea_derivatives`` within ``1e-13`` of each state's largest entry and ``aba_derivatives``
+/// within ``1e-13 * cond(M)`` of it; every other method is bit for bit a loop of single calls. Do not modify an input array
 /// from another thread while a call that uses it is running.
 ///
 /// Errors: a wrong shape, a refused dtype, NaN or infinity raise ``ValueError`` naming the

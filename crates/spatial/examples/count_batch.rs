@@ -3,7 +3,8 @@
 //! under `valgrind --tool=callgrind` (machine-load independent):
 //! `RAYON_NUM_THREADS=1 count_batch <algo> <R>` with `algo` one of `crba`
 //! (`batch::mass_matrix_batch`), `fd-crba` (`batch::forward_dynamics_batch` by CRBA + LᵀDL), `fd-aba`,
-//! `rnea` (`batch::inverse_dynamics_batch`) or `none` (the set-up alone). `COUNT_BACKEND=4` for 4
+//! `rnea` (`batch::inverse_dynamics_batch`), `rnea-derivatives`, `aba-derivatives` or `none` (the
+//! set-up alone); `COUNT_URDF=path` for another model. `COUNT_BACKEND=4` for 4
 //! lanes, `scalar` for the scalar loop.
 //!
 //! Per sample: the counts of R = 2 and R = 1 (or of R and `none`) subtracted, divided by the
@@ -29,7 +30,10 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1024);
-    let model = humanoid_tree(1);
+    let model = match std::env::var("COUNT_URDF") {
+        Ok(path) => spatial::model::urdf::from_file(&path).expect("URDF"),
+        Err(_) => humanoid_tree(1),
+    };
     let n = model.dof();
     let mut rng = Rng::new(2);
     let q = rng.vec(samples * n, 1.0);
@@ -37,6 +41,8 @@ fn main() {
     let tau = rng.vec(samples * n, 1.0);
     let mut out_v = vec![0.0; samples * n];
     let mut out_h = vec![0.0; samples * n * n];
+    let derivatives = algo.ends_with("-derivatives");
+    let mut out_d = vec![0.0; if derivatives { 3 * samples * n * n } else { 0 }];
     for _ in 0..calls {
         match algo {
             "crba" => batch::mass_matrix_batch(&model, backend, black_box(&q), &mut out_h),
@@ -63,9 +69,16 @@ fn main() {
             "rnea" => {
                 batch::inverse_dynamics_batch(&model, backend, black_box(&q), &qd, &tau, &mut out_v)
             }
+            "rnea-derivatives" => {
+                batch::rnea_derivatives_batch(&model, backend, black_box(&q), &qd, &tau, &mut out_d)
+            }
+            "aba-derivatives" => {
+                batch::aba_derivatives_batch(&model, backend, black_box(&q), &qd, &tau, &mut out_d)
+                    .unwrap()
+            }
             "none" => {}
             _ => panic!("unknown algorithm {algo}"),
         }
-        black_box((&out_v, &out_h));
+        black_box((&out_v, &out_h, &out_d));
     }
 }

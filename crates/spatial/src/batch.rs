@@ -12,7 +12,8 @@
 //! x86-64 CPUs with AVX2 and FMA, each block evaluates its samples 8 at a time in SIMD lanes (the
 //! crate's `simd` module): inverse dynamics, C, G and ABA forward dynamics are then bit for bit
 //! those of a loop of single calls; the mass matrix agrees within `1e−13 ‖H‖max` and the CRBA
-//! forward dynamics within 1e−13 as a normwise backward error (per sample). Elsewhere, or with
+//! forward dynamics within 1e−13 as a normwise backward error (per sample), the RNEA and ABA
+//! derivatives within 1e−13 of each sample's largest entry (times κ∞(H) for the ABA's). Elsewhere, or with
 //! [`Backend::Scalar`], a block is a loop of single calls and every result is identical to it.
 //!
 //! The functions are named after what they compute, with `_batch`: [`inverse_dynamics_batch`]
@@ -346,10 +347,12 @@ fn write_row_major(ms: [&nalgebra::DMatrix<f64>; 3], out: &mut [f64]) {
 
 /// Batched [`rnea_derivatives`](crate::rnea_derivatives): for every sample k, `out[k]` holds `∂τ/∂q`, `∂τ/∂q̇` and
 /// `∂τ/∂q̈ = H` at `(q[k], qd[k], qdd[k])`, three n × n row-major blocks one after the other
-/// (`3·n²` values per sample: a C-contiguous `(N, 3, n, n)` array). The derivatives have no
-/// lane kernel: every backend evaluates them by single calls, so the results equal those of a
-/// loop of [`rnea_derivatives`](crate::rnea_derivatives) bit for bit (written in place, without
-/// a copy). Panics if a length is wrong.
+/// (`3·n²` values per sample: a C-contiguous `(N, 3, n, n)` array). With a lane backend (fixed
+/// base) the samples run through the lane kernel (`simd/derivatives.rs`, fused arithmetic):
+/// every entry within `1e−13` of the sample's largest entry of the per-call results
+/// (`tests/simd.rs`); with [`Backend::Scalar`] and for floating bases, a loop of
+/// [`rnea_derivatives`](crate::rnea_derivatives) bit for bit (written in place, without a copy).
+/// Panics if a length is wrong.
 pub fn rnea_derivatives_batch(
     model: &Model,
     backend: Backend,
@@ -358,12 +361,11 @@ pub fn rnea_derivatives_batch(
     qdd: &[f64],
     out: &mut [f64],
 ) {
-    let _ = backend;
     let n = model.nv();
     run(
         model,
-        Backend::Scalar,
-        Kernel::Derivatives,
+        backend,
+        Kernel::RneaDerivatives,
         &[q, qd, qdd],
         out,
         3 * n * n,
@@ -379,7 +381,10 @@ pub fn rnea_derivatives_batch(
 
 /// Batched [`aba_derivatives`]: for every sample k, `out[k]` holds `∂q̈/∂q`, `∂q̈/∂q̇` and
 /// `∂q̈/∂τ = H⁻¹` at `(q[k], qd[k], tau[k])`, three n × n row-major blocks (`3·n²` values per
-/// sample), bit for bit those of a loop of [`aba_derivatives`] (scalar path on every backend).
+/// sample). With a lane backend (fixed base) the lane kernel (CRBA forward dynamics, the RNEA
+/// derivatives, H⁻¹ by the Takahashi recursion, the products): every entry within
+/// `1e−13 κ∞(H)` of the sample's largest entry of the per-call results (`tests/simd.rs`); with
+/// [`Backend::Scalar`] and for floating bases, a loop of [`aba_derivatives`] bit for bit.
 /// Fails at the first sample (by index) whose joint-space inertia is singular.
 pub fn aba_derivatives_batch(
     model: &Model,
@@ -389,12 +394,11 @@ pub fn aba_derivatives_batch(
     tau: &[f64],
     out: &mut [f64],
 ) -> Result<(), BatchError> {
-    let _ = backend;
     let n = model.nv();
     run(
         model,
-        Backend::Scalar,
-        Kernel::Derivatives,
+        backend,
+        Kernel::AbaDerivatives,
         &[q, qd, tau],
         out,
         3 * n * n,

@@ -260,8 +260,10 @@ fn a_singular_model_fails_with_the_joint_named() {
     assert!(e.to_string().contains("the_joint"), "{e}");
 }
 
+/// The scalar backend is a loop of single calls, bit for bit (the lane backends agree to
+/// rounding: `tests/simd.rs::derivative_lanes_match_scalar`).
 #[test]
-fn batches_equal_single_calls_bit_for_bit() {
+fn scalar_batches_equal_single_calls_bit_for_bit() {
     let model = humanoid_tree(4);
     let n = model.dof();
     let mut rng = Rng::new(11);
@@ -272,7 +274,8 @@ fn batches_equal_single_calls_bit_for_bit() {
         rng.vec(samples * n, 1.0),
         rng.vec(samples * n, 1.0),
     );
-    for backend in [batch::Backend::Auto, batch::Backend::Scalar] {
+    {
+        let backend = batch::Backend::Scalar;
         let mut out = vec![f64::NAN; samples * 3 * n * n];
         batch::rnea_derivatives_batch(&model, backend, &q, &qd, &qdd, &mut out);
         let mut fd = vec![f64::NAN; samples * 3 * n * n];

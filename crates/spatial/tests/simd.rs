@@ -14,6 +14,10 @@
 //!   that the difference leaves in the scalar equation `H q̈ = τ − C`,
 //!   `‖H (q̈_a − q̈_b)‖∞ / (‖H‖∞ ‖q̈_b‖∞ + ‖τ‖∞ + ‖C‖∞) ≤ 1e−13`, and the forward difference that
 //!   it allows, `‖q̈_a − q̈_b‖∞ ≤ 1e−13 κ∞(H) (‖q̈_b‖∞ + (‖τ‖∞ + ‖C‖∞) / ‖H‖∞)`.
+//! - The RNEA derivatives `[∂τ/∂q, ∂τ/∂q̇, H]`: every entry within `1e−13` of the sample's
+//!   largest entry; the ABA derivatives `[∂q̈/∂q, ∂q̈/∂q̇, H⁻¹]` within `1e−13 κ∞(H)` of it (the
+//!   lanes differ from the per-call files in FMAs and summation order only). Measured over 120
+//!   random and 20 quarter-turn trees and the humanoid: 3.8e−15 and 8.3e−16 κ∞(H).
 //!
 //! Measured over 96,000 random samples (3,000 random trees of 1–30 bodies with random options
 //! and 3,000 [`common::quarter_turn_tree`]s, 16 states each, the inputs of [`inputs`], 8 lanes): H
@@ -602,4 +606,124 @@ fn width_one_lane_kernels_give_the_per_call_bits() {
             assert_eq!(bits_differ(&got, &want), 0, "model {m}, sample {k}: ABA");
         }
     }
+}
+
+/// The three n × n blocks of every sample of a derivative batch: the worst over samples of
+/// `max |a − b|` per block over the sample's largest entry `max |b|` (of all three blocks: a
+/// block can be zero analytically, e.g. `∂τ/∂q̇` of one revolute joint, and hold rounding only).
+fn block_differences(a: &[f64], b: &[f64], n: usize) -> [f64; 3] {
+    let mut worst = [0.0f64; 3];
+    for (x, y) in a.chunks_exact(3 * n * n).zip(b.chunks_exact(3 * n * n)) {
+        let scale = max_abs(y);
+        for (k, w) in worst.iter_mut().enumerate() {
+            let r = k * n * n..(k + 1) * n * n;
+            let d = x[r.clone()]
+                .iter()
+                .zip(&y[r])
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            *w = w.max(if d == 0.0 { 0.0 } else { d / scale });
+        }
+    }
+    worst
+}
+
+/// The RNEA and ABA derivative batches in lanes against the scalar backend (a loop of single
+/// calls, bit for bit): `∂τ/∂q`, `∂τ/∂q̇`, H within [`DERIVATIVE_TOL`] of their max entry per
+/// sample; `∂q̈/∂q`, `∂q̈/∂q̇`, H⁻¹ within `DERIVATIVE_TOL · κ∞(H)`-scaled bounds.
+fn check_derivatives(model: &Model, samples: usize, seed: u64, what: &str) -> [f64; 6] {
+    let n = model.dof();
+    let [q, qd, qdd, tau] = inputs(model, samples, seed);
+    let mut reference = vec![0.0; samples * 3 * n * n];
+    batch::rnea_derivatives_batch(model, Backend::Scalar, &q, &qd, &qdd, &mut reference);
+    let mut reference_fd = vec![0.0; samples * 3 * n * n];
+    batch::aba_derivatives_batch(model, Backend::Scalar, &q, &qd, &tau, &mut reference_fd)
+        .expect("regular");
+    // κ∞(H) of every sample (from the scalar H and H⁻¹ blocks).
+    let kappa: Vec<f64> = reference
+        .chunks_exact(3 * n * n)
+        .zip(reference_fd.chunks_exact(3 * n * n))
+        .map(|(r, f)| {
+            let norm = |m: &[f64]| {
+                m.chunks_exact(n)
+                    .map(|row| row.iter().map(|x| x.abs()).sum::<f64>())
+                    .fold(0.0, f64::max)
+            };
+            norm(&r[2 * n * n..]) * norm(&f[2 * n * n..])
+        })
+        .collect();
+    let mut worst = [0.0f64; 6];
+    for (backend, _) in lane_backends(what) {
+        let mut lanes = vec![f64::NAN; samples * 3 * n * n];
+        batch::rnea_derivatives_batch(model, backend, &q, &qd, &qdd, &mut lanes);
+        for (k, d) in block_differences(&lanes, &reference, n)
+            .into_iter()
+            .enumerate()
+        {
+            assert!(
+                d <= DERIVATIVE_TOL,
+                "{what}, {backend:?}, RNEA derivatives block {k}: {d:e} > {DERIVATIVE_TOL:e}"
+            );
+            worst[k] = worst[k].max(d);
+        }
+        let mut lanes = vec![f64::NAN; samples * 3 * n * n];
+        batch::aba_derivatives_batch(model, backend, &q, &qd, &tau, &mut lanes).expect("regular");
+        for (s, (x, y)) in lanes
+            .chunks_exact(3 * n * n)
+            .zip(reference_fd.chunks_exact(3 * n * n))
+            .enumerate()
+        {
+            let d = block_differences(x, y, n);
+            for (k, d) in d.into_iter().enumerate() {
+                let bound = DERIVATIVE_TOL * kappa[s];
+                assert!(
+                    d <= bound,
+                    "{what}, {backend:?}, sample {s}, ABA derivatives block {k}: {d:e} > {bound:e} (κ∞(H) = {:e})",
+                    kappa[s]
+                );
+                worst[3 + k] = worst[3 + k].max(d / kappa[s]);
+            }
+        }
+    }
+    worst
+}
+
+/// Tolerance of the lane derivatives (see [`check_derivatives`]).
+const DERIVATIVE_TOL: f64 = 1e-13;
+
+#[test]
+fn derivative_lanes_match_scalar() {
+    let kinds = [
+        ("general axes", 0.0, 0.0),
+        ("aligned axes", 1.0, 0.0),
+        ("mixed axes, prismatic", 0.5, 0.3),
+    ];
+    let mut worst = [0.0f64; 6];
+    let mut fold = |d: [f64; 6]| {
+        for (w, d) in worst.iter_mut().zip(d) {
+            *w = w.max(d);
+        }
+    };
+    for bodies in 1..=40 {
+        for (k, &(what, aligned, prismatic)) in kinds.iter().enumerate() {
+            let options = TreeOptions {
+                chain_probability: 0.5,
+                prismatic_probability: prismatic,
+                aligned_axis_probability: aligned,
+            };
+            let seed = 7000 + 10 * bodies as u64 + k as u64;
+            let model = random_tree(seed, bodies, &options);
+            fold(check_derivatives(
+                &model,
+                21,
+                seed,
+                &format!("{bodies} bodies, {what}"),
+            ));
+        }
+    }
+    for seed in 0..20u64 {
+        let model = common::quarter_turn_tree(9000 + seed);
+        fold(check_derivatives(&model, 13, seed, "quarter-turn tree"));
+    }
+    fold(check_derivatives(&humanoid_tree(1), 203, 3, "humanoid"));
+    eprintln!("derivative lanes: worst relative differences (∂τ/∂q, ∂τ/∂q̇, H; ∂q̈/∂q, ∂q̈/∂q̇, H⁻¹ over κ∞(H)) {worst:?}");
 }

@@ -4,6 +4,7 @@
 use super::aba::aba;
 use super::crba::crba;
 use super::data::Lanes;
+use super::derivatives::{aba_derivatives, rnea_derivatives, DerivLanes};
 use super::joint::sin_cos_all;
 use super::ltdl::ltdl_solve;
 use super::model::DenseMap;
@@ -94,9 +95,6 @@ pub(super) fn group<L: Lane>(
     s0: usize,
     out: &mut [f64],
 ) -> bool {
-    if kernel == Kernel::Derivatives {
-        return false;
-    }
     let n = ws.k.dof();
     gather(&mut ws.q, inputs[0], s0, n);
     if inputs.len() > 1 {
@@ -133,7 +131,19 @@ pub(super) fn group<L: Lane>(
                 return false;
             }
         }
-        Kernel::Derivatives => return false,
+        Kernel::RneaDerivatives | Kernel::AbaDerivatives => {
+            if ws.deriv.is_none() {
+                ws.deriv = Some(DerivLanes::new(&ws.k));
+            }
+            if kernel == Kernel::RneaDerivatives {
+                rnea_derivatives(ws);
+            } else if !aba_derivatives(ws) {
+                return false;
+            }
+            let out3 = &ws.deriv.as_ref().expect("made above").out;
+            scatter(out3, out, 3 * n * n);
+            return true;
+        }
     }
     scatter(&ws.tau, out, n);
     true

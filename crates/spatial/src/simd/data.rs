@@ -1,5 +1,6 @@
 //! The lane workspace of one batch task: the lane counterpart of [`crate::Data`].
 use super::algebra::{AbL, InL, PoseL, S6, XL};
+use super::derivatives::DerivLanes;
 use super::model::{DenseMap, ModelK};
 use crate::model::Model;
 use crate::real::lane::Lane;
@@ -33,6 +34,8 @@ pub(crate) struct Lanes<L> {
     pub(super) uf: Vec<S6<L>>,
     pub(super) d: Vec<L>,
     pub(super) u: Vec<L>,
+    /// The derivative kernels' buffers, made by their first group.
+    pub(super) deriv: Option<DerivLanes<L>>,
 }
 
 /// An all-zero value of a plain aggregate of lanes.
@@ -71,6 +74,7 @@ impl<L: Lane> Lanes<L> {
             uf: vec![zeroed(); n],
             d: vec![zeroed(); n],
             u: vec![zeroed(); n],
+            deriv: None,
         }
     }
 }

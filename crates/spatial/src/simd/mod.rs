@@ -73,6 +73,8 @@ mod crba;
 #[cfg(target_arch = "x86_64")]
 mod data;
 #[cfg(target_arch = "x86_64")]
+mod derivatives;
+#[cfg(target_arch = "x86_64")]
 mod joint;
 #[cfg(target_arch = "x86_64")]
 mod ltdl;
@@ -138,8 +140,10 @@ pub(crate) enum Kernel {
     ForwardAba,
     /// q̈ by CRBA + LᵀDL; inputs q, q̇, τ.
     ForwardCrba,
-    /// The RNEA or ABA derivatives: no lane kernel yet (`group` declines, the scalar path runs).
-    Derivatives,
+    /// `[∂τ/∂q, ∂τ/∂q̇, H]`, three n × n row-major blocks; inputs q, q̇, q̈.
+    RneaDerivatives,
+    /// `[∂q̈/∂q, ∂q̈/∂q̇, H⁻¹]`, three n × n row-major blocks; inputs q, q̇, τ.
+    AbaDerivatives,
 }
 
 /// The scalar path for one sample: `(sample index, its output row)`.
