@@ -188,7 +188,13 @@ fn aba_derivatives_match_finite_differences_and_identities() {
         assert!(e <= 1e-11, "{name}: ∂q̈/∂q = −H⁻¹ ∂τ/∂q off by {e:e}");
         let e = rel_err_mat(&dqd, &-h.lu().solve(&tqd).unwrap());
         assert!(e <= 1e-11, "{name}: ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ off by {e:e}");
-        assert!(data.dtau_dq() == &tq && data.dtau_dqd() == &tqd, "{name}");
+        // `aba_derivatives` leaves ∂τ at its q̈ (its accelerations added to the bias pass, so
+        // equal to rounding).
+        let e = rel_err_mat(data.dtau_dq(), &tq).max(rel_err_mat(data.dtau_dqd(), &tqd));
+        assert!(
+            e <= 1e-12,
+            "{name}: ∂τ left by aba_derivatives off by {e:e}"
+        );
     }
     eprintln!("worst relative error against finite differences: {worst:e}");
 }

@@ -26,16 +26,19 @@
 //! (`J_k` the body-k Jacobian in body-k coordinates): `Data::dqdd_dtau` times a Jacobian
 //! transpose.
 use super::{
-    check_len, check_q, multiversion,
+    check_len, check_q,
+    crba::crba_with_sin_cos,
+    multiversion,
     rnea_derivatives::{
-        rnea_derivatives_passes, DerivativeMatrices, Output, OwnedDerivativeMatrices,
+        add_accelerations, bias_torques, forward_pass, rnea_derivatives_passes, DerivativeMatrices,
+        Output, OwnedDerivativeMatrices,
     },
-    DynamicsError,
+    update_transforms, DynamicsError,
 };
 use crate::algebra::Force;
 use crate::data::Data;
-use crate::forward_dynamics_crba;
 use crate::model::Model;
+use crate::{ltdl, ltdl_solve};
 #[allow(unused_imports)] // mul_add, sqrt without std
 use nalgebra::ComplexField;
 
@@ -60,17 +63,40 @@ pub fn aba_derivatives<'d>(
     check_q(model, q);
     check_len(model, "qd", qd.len());
     check_len(model, "tau", tau.len());
-    // q̈ through the factorisation (RNEA for C, CRBA, LᵀDL, one solve): cheaper than the ABA,
-    // and the LᵀDL factors are those the solves below need.
-    forward_dynamics_crba(model, data, q, qd, tau, f_ext)?;
-    let mut qdd = core::mem::take(&mut data.derivatives.qdd);
-    qdd.copy_from_slice(&data.qdd);
-    // The transforms and H of this q are in `data` already.
-    rnea_derivatives_passes(model, data, q, qd, &qdd, f_ext, Output::DataAfterCrba);
-    data.derivatives.qdd = qdd;
+    aba_derivatives_passes(model, data, q, qd, tau, f_ext)?;
     solve_all(model, data);
     let ws = &data.derivatives;
     Ok((&ws.dqdd_dq, &ws.dqdd_dqd, &ws.minv))
+}
+
+multiversion! {
+    /// q̈ and the RNEA derivatives at it: the joint transforms, H by the CRBA and its LᵀDL, the
+    /// RNEA derivatives' forward pass at q̈ = 0, whose forces give C (`bias_torques`: no separate
+    /// RNEA), q̈ = H⁻¹ (τ − C) by the factors, then the accelerations of that q̈ added to the
+    /// forward pass (`add_accelerations`, O(n)) and the backward pass (H kept from the CRBA).
+    fn aba_derivatives_passes(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        f_ext: Option<&[Force]>,
+    ) -> Result<(), DynamicsError> {
+        update_transforms(model, data, q);
+        crba_with_sin_cos(model, data, &q[model.base_nq()..]);
+        ltdl(model, data)?;
+        forward_pass(model, data, qd, None, f_ext);
+        let mut qdd = core::mem::take(&mut data.qdd);
+        bias_torques(model, data, &mut qdd);
+        for (x, t) in qdd.iter_mut().zip(tau) {
+            *x = t - *x;
+        }
+        ltdl_solve(model, data, &mut qdd);
+        add_accelerations(model, data, &qdd);
+        data.qdd = qdd;
+        rnea_derivatives_passes(model, data, q, qd, &[], f_ext, Output::DataAfterForward);
+        Ok(())
+    }
 }
 
 /// `y −= a z` (distinct rows of H⁻¹).
@@ -94,28 +120,27 @@ multiversion! {
     /// ```
     ///
     /// taken column by column from the root: O(Σ_c |anc(c)|·c) multiply-adds, each ancestor one
-    /// contiguous row operation (row k = column k: H⁻¹ is symmetric, stored at `k·ld`). The
-    /// products then hold a whole result column in registers ([`minus_product`]), one fused
-    /// multiply-add of a row of H⁻¹ per non-zero entry of ∂τ/∂q (the entries of joints on
+    /// contiguous row operation (row k = column k: H⁻¹ is symmetric), straight into `Data`'s
+    /// H⁻¹. The products then hold a whole result column in registers ([`minus_product`]), one
+    /// fused multiply-add of a row of H⁻¹ per non-zero entry of ∂τ/∂q (the entries of joints on
     /// other branches are zeros and skipped). Also used by `contact_dynamics_derivatives`
     /// (with `∂τ/∂q`, `∂τ/∂q̇` at fixed forces).
     pub(crate) fn solve_all(model: &Model, data: &mut Data) {
         let nv = model.nv();
-        let ld = nv.next_multiple_of(4);
         let (anc, off) = (&model.dof_ancestors[..], &model.dof_ancestor_offset[..]);
         let (l, d) = (&data.ltdl_l[..], &data.ltdl_d[..]);
         let ws = &mut data.derivatives;
-        let x = &mut ws.minv_rows[..];
-        assert!(x.len() == ld * nv && off.len() == nv + 1 && d.len() == nv);
+        let x = ws.minv.as_mut_slice();
+        assert!(x.len() == nv * nv && off.len() == nv + 1 && d.len() == nv);
         assert!(l.len() == anc.len() && off[nv] == anc.len());
         for c in 0..nv {
-            let (done, rest) = x.split_at_mut(c * ld);
-            let row = &mut rest[..ld];
+            let (done, rest) = x.split_at_mut(c * nv);
+            let row = &mut rest[..nv];
             row[..c].fill(0.0);
             for u in off[c]..off[c + 1] {
                 let k = anc[u];
                 assert!(k < c);
-                sub_scaled(&mut row[..c], &done[k * ld..k * ld + c], l[u]);
+                sub_scaled(&mut row[..c], &done[k * nv..k * nv + c], l[u]);
             }
             let mut diag = 1.0 / d[c];
             for u in off[c]..off[c + 1] {
@@ -124,68 +149,99 @@ multiversion! {
             row[c] = diag;
             // Row c's entries left of the diagonal are column c's above it.
             for (k, &v) in row[..c].iter().enumerate() {
-                done[k * ld + c] = v;
+                done[k * nv + c] = v;
             }
         }
-        let x = &ws.minv_rows[..];
-        let minv = ws.minv.as_mut_slice();
-        for k in 0..nv {
-            minv[k * nv..(k + 1) * nv].copy_from_slice(&x[k * ld..k * ld + nv]);
+        if nv == 0 {
+            return;
         }
-        minus_product(x, ld, nv, ws.dtau_dq.as_slice(), ws.dqdd_dq.as_mut_slice());
-        minus_product(x, ld, nv, ws.dtau_dqd.as_slice(), ws.dqdd_dqd.as_mut_slice());
+        let x = ws.minv.as_slice();
+        ws.minv_last_row[..nv].copy_from_slice(&x[(nv - 1) * nv..]);
+        let last = &ws.minv_last_row[..];
+        minus_product(x, last, nv, ws.dtau_dq.as_slice(), ws.dqdd_dq.as_mut_slice());
+        minus_product(x, last, nv, ws.dtau_dqd.as_slice(), ws.dqdd_dqd.as_mut_slice());
     }
 }
 
-/// `out = −X B` for X symmetric nv × nv (rows at `k·ld`, zero padding), B and `out`
-/// column-major nv × nv: one result column at a time, its `ld` rows held in `ld / 4` registers
-/// of four (a kernel per register count up to 8, i.e. nv ≤ 32; groups of four rows at a time
-/// beyond), one fused multiply-add per register and non-zero entry of B.
+/// `out = −X B` for X symmetric nv × nv (row k at `k·nv`; `last` = row nv − 1 padded with
+/// zeros to `ld` = nv rounded up to a multiple of 4), B and `out` column-major nv × nv: one
+/// result column at a time, its `ld` rows held in `ld / 4` registers of four (a kernel per
+/// register count up to 8, i.e. nv ≤ 32; groups of four rows at a time beyond), one fused
+/// multiply-add per register and non-zero entry of B (the entries of joints on other branches
+/// are zeros: skipped; a list of the non-zero rows per column measured 2 % more instructions on
+/// hoap3-right, whose support leg is an ancestor of every joint). A row of X but the last is
+/// read `ld` entries at a time, running on into the next row: those lanes of the result are not
+/// stored.
 #[inline(always)]
-fn minus_product(x: &[f64], ld: usize, nv: usize, b: &[f64], out: &mut [f64]) {
-    match ld / 4 {
-        1 => minus_product_in_registers::<1>(x, nv, b, out),
-        2 => minus_product_in_registers::<2>(x, nv, b, out),
-        3 => minus_product_in_registers::<3>(x, nv, b, out),
-        4 => minus_product_in_registers::<4>(x, nv, b, out),
-        5 => minus_product_in_registers::<5>(x, nv, b, out),
-        6 => minus_product_in_registers::<6>(x, nv, b, out),
-        7 => minus_product_in_registers::<7>(x, nv, b, out),
-        8 => minus_product_in_registers::<8>(x, nv, b, out),
-        _ => minus_product_by_groups(x, ld, nv, b, out),
+fn minus_product(x: &[f64], last: &[f64], nv: usize, b: &[f64], out: &mut [f64]) {
+    match last.len() / 4 {
+        1 => minus_product_in_registers::<1>(x, last, nv, b, out),
+        2 => minus_product_in_registers::<2>(x, last, nv, b, out),
+        3 => minus_product_in_registers::<3>(x, last, nv, b, out),
+        4 => minus_product_in_registers::<4>(x, last, nv, b, out),
+        5 => minus_product_in_registers::<5>(x, last, nv, b, out),
+        6 => minus_product_in_registers::<6>(x, last, nv, b, out),
+        7 => minus_product_in_registers::<7>(x, last, nv, b, out),
+        8 => minus_product_in_registers::<8>(x, last, nv, b, out),
+        _ => minus_product_by_groups(x, last, nv, b, out),
+    }
+}
+
+/// `acc −= s · row` for one row of `4 G` entries.
+#[inline(always)]
+fn sub_row<const G: usize>(acc: &mut [[f64; 4]; G], s: f64, row: &[f64]) {
+    for (g, acc) in acc.iter_mut().enumerate() {
+        for (t, a) in acc.iter_mut().enumerate() {
+            *a = (-s).mul_add(row[4 * g + t], *a);
+        }
     }
 }
 
 /// [`minus_product`] with `ld = 4 G`.
 #[inline(always)]
-fn minus_product_in_registers<const G: usize>(x: &[f64], nv: usize, b: &[f64], out: &mut [f64]) {
+fn minus_product_in_registers<const G: usize>(
+    x: &[f64],
+    last: &[f64],
+    nv: usize,
+    b: &[f64],
+    out: &mut [f64],
+) {
     let ld = 4 * G;
-    for (bj, oj) in b.chunks_exact(nv).zip(out.chunks_exact_mut(nv)) {
+    // Rows k < nv − 1 read [k nv, k nv + ld) ⊂ [0, nv²) (ld < nv + 4 ≤ 2 nv for nv ≥ 4, and
+    // checked by the slicing for smaller nv); the same for the columns written below.
+    for (j, bj) in b.chunks_exact(nv).enumerate() {
         let mut acc = [[0.0; 4]; G];
-        for (k, &s) in bj.iter().enumerate() {
-            if s == 0.0 {
-                continue;
-            }
-            let row = &x[k * ld..(k + 1) * ld];
-            for (g, acc) in acc.iter_mut().enumerate() {
-                for (t, a) in acc.iter_mut().enumerate() {
-                    *a = (-s).mul_add(row[4 * g + t], *a);
-                }
+        for (k, &s) in bj[..nv - 1].iter().enumerate() {
+            if s != 0.0 {
+                sub_row(&mut acc, s, &x[k * nv..k * nv + ld]);
             }
         }
+        let s = bj[nv - 1];
+        if s != 0.0 {
+            sub_row(&mut acc, s, &last[..ld]);
+        }
         // Through a flat copy with constant indices (indexing `acc` by row kept it out of
-        // registers).
+        // registers), then `ld` values at once: a column but the last runs on into the next
+        // one, which is written after it (a copy of nv values was a `memcpy` call per column,
+        // 3 % of the time).
         let mut flat = [0.0; 32];
         for (g, acc) in acc.iter().enumerate() {
             flat[4 * g..4 * g + 4].copy_from_slice(acc);
         }
-        oj.copy_from_slice(&flat[..nv]);
+        if j + 1 < nv {
+            out[j * nv..j * nv + ld].copy_from_slice(&flat[..ld]);
+        } else {
+            for (o, f) in out[j * nv..].iter_mut().zip(&flat) {
+                *o = *f;
+            }
+        }
     }
 }
 
 /// [`minus_product`] for any `ld`: four rows of a column at a time.
 #[inline(always)]
-fn minus_product_by_groups(x: &[f64], ld: usize, nv: usize, b: &[f64], out: &mut [f64]) {
+fn minus_product_by_groups(x: &[f64], last: &[f64], nv: usize, b: &[f64], out: &mut [f64]) {
+    let ld = last.len();
     for (bj, oj) in b.chunks_exact(nv).zip(out.chunks_exact_mut(nv)) {
         for r0 in (0..ld).step_by(4) {
             let mut acc = [0.0; 4];
@@ -193,7 +249,11 @@ fn minus_product_by_groups(x: &[f64], ld: usize, nv: usize, b: &[f64], out: &mut
                 if s == 0.0 {
                     continue;
                 }
-                let row = &x[k * ld + r0..k * ld + r0 + 4];
+                let row = if k + 1 < nv {
+                    &x[k * nv + r0..k * nv + r0 + 4]
+                } else {
+                    &last[r0..r0 + 4]
+                };
                 for (a, &m) in acc.iter_mut().zip(row) {
                     *a = (-s).mul_add(m, *a);
                 }

@@ -256,10 +256,9 @@ pub(crate) fn rnea_derivatives_dispatch(
 pub(crate) enum Output<'o> {
     /// `data`'s matrices.
     Data,
-    /// `data`'s matrices, with the joint transforms and H of this q in `data` already (a
-    /// [`crba`](crate::crba) or forward dynamics at this q came just before): they are not
-    /// computed again.
-    DataAfterCrba,
+    /// `data`'s matrices, after the CRBA and a [`forward_pass`] (with [`add_accelerations`]) at
+    /// the q̈ wanted: only the backward pass runs, H kept.
+    DataAfterForward,
     /// `[∂τ/∂q, ∂τ/∂q̇, H]` row-major one after the other (3·nv² values: the batch's layout).
     #[cfg_attr(not(feature = "std"), allow(dead_code))] // the batch module needs std
     RowMajor(&'o mut [f64]),
@@ -276,177 +275,280 @@ multiversion! {
         f_ext: Option<&[Force]>,
         output: Output<'_>,
     ) {
-        let after_crba = matches!(output, Output::DataAfterCrba);
-        let n = model.bodies().len();
-        let nv = model.nv();
-        let nv0 = model.base_nv();
-        if !after_crba {
-            update_transforms(model, data, q);
+        match output {
+            Output::DataAfterForward => {}
+            Output::Data | Output::RowMajor(_) => {
+                update_transforms(model, data, q);
+                forward_pass(model, data, qd, Some(qdd), f_ext);
+            }
         }
-        let (fe0, fe) = split_f_ext(model, f_ext);
-        let (qd0, qdd0) = (&qd[..nv0], &qdd[..nv0]);
-        let (qd, qdd) = (&qd[nv0..], &qdd[nv0..]);
-        let g = Motion::new(Vector3::zeros(), -model.gravity);
-        let ws = &mut data.derivatives;
-        // The root: a fixed base (world, v = 0, a = −a_g), or the floating base, a six-column
-        // joint on the world whose world subspace is Ad(pose) (Ψ̇ = 0, Ψ̈ = −a_g × S).
-        let base_pose = data.base_pose;
-        let (v0, a0) = if nv0 > 0 {
-            let x = base_pose.to_transform();
-            let vb = x.inverse_apply_motion(&motion_of(qd0));
-            let ab = x.inverse_apply_motion(&motion_of(qdd0));
-            let r = &base_pose.rotation;
-            for l in 0..3 {
-                let e = r.column(l).into_owned();
-                ws.base_s[l] = Motion::new(e, base_pose.translation.cross(&e));
-                ws.base_s[l + 3] = Motion::new(Vector3::zeros(), e);
-            }
-            for l in 0..6 {
-                ws.base_psi_dd[l] = g.cross_motion(&ws.base_s[l]);
-                ws.base_psi_v[l] = vb.cross_motion(&ws.base_s[l]);
-            }
-            let inertia = model.root_inertia.transform_to_parent(&x);
-            let (v, a) = (vb, ab + g);
-            let h = inertia.mul_motion(&v);
-            ws.base_f = inertia.mul_motion(&a) + v.cross_force(&h)
-                - x.transpose_apply_force(&fe0);
-            ws.base_sigma = b_sigma(&inertia, &v);
-            ws.base_p = h;
-            ws.base_ic = inertia;
-            (v, a)
+        backward_pass(model, data, output);
+    }
+}
+
+/// Root to leaves, in world coordinates: every body's pose, `Sᵢ`, `vᵢ`, `aᵢ`, `fᵢ`, `Ψ̇ᵢ`,
+/// `Ψ̈ᵢ`, `Σᵢ`, `pᵢ` and world inertia into `data.derivatives` (and the floating base's), from
+/// `data.x_up` and `data.base_pose` (set by the caller). `qdd = None` is q̈ = 0: then `fᵢ` are
+/// the bias forces and `aᵢ`, `Ψ̈ᵢ` those of q̈ = 0 (see [`add_accelerations`]).
+#[inline(always)]
+pub(crate) fn forward_pass(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
+    let nv0 = model.base_nv();
+    let (fe0, fe) = split_f_ext(model, f_ext);
+    let (qd0, qd) = qd.split_at(nv0);
+    // q̈ = 0 (the bias) where none is given: the products with it are left out.
+    let (qdd0, qdd) = qdd.map_or((&[][..], &[][..]), |x| x.split_at(nv0));
+    let g = Motion::new(Vector3::zeros(), -model.gravity);
+    let ws = &mut data.derivatives;
+    // The root: a fixed base (world, v = 0, a = −a_g), or the floating base, a six-column
+    // joint on the world whose world subspace is Ad(pose) (Ψ̇ = 0, Ψ̈ = −a_g × S).
+    let base_pose = data.base_pose;
+    let (v0, a0) = if nv0 > 0 {
+        let x = base_pose.to_transform();
+        let vb = x.inverse_apply_motion(&motion_of(qd0));
+        let ab = if qdd0.is_empty() {
+            Motion::ZERO
         } else {
-            (Motion::ZERO, g)
+            x.inverse_apply_motion(&motion_of(qdd0))
         };
-        for (i, body) in model.bodies.iter().enumerate() {
-            let p = model.parents[i];
-            let local = data.x_up[i].to_pose();
-            let (pose, vp, ap) = if p != NO_PARENT {
-                (ws.pose[p].compose(&local), ws.v[p], ws.a[p])
-            } else {
-                (base_pose.compose(&local), v0, a0)
-            };
-            let s = body.joint.subspace_at(&pose);
-            let v = vp + s * qd[i];
-            let psi_d = vp.cross_motion(&s);
-            let psi_dd = ap.cross_motion(&s) + vp.cross_motion(&psi_d);
-            let a = ap + s * qdd[i] + psi_d * qd[i];
-            let x = pose.to_transform();
-            let inertia = body.inertia.transform_to_parent(&x);
-            let h = inertia.mul_motion(&v);
-            let mut f = inertia.mul_motion(&a) + v.cross_force(&h);
-            if let Some(fe) = fe {
-                f -= x.transpose_apply_force(&fe[i]);
-            }
-            ws.pose[i] = pose;
-            ws.v[i] = v;
-            ws.a[i] = a;
-            ws.f[i] = f;
-            ws.s[i] = s;
-            ws.psi_d[i] = psi_d;
-            ws.psi_dd[i] = psi_dd;
-            ws.sigma[i] = b_sigma(&inertia, &v);
-            ws.p[i] = h;
-            ws.ic[i] = inertia;
+        let r = &base_pose.rotation;
+        for l in 0..3 {
+            let e = r.column(l).into_owned();
+            ws.base_s[l] = Motion::new(e, base_pose.translation.cross(&e));
+            ws.base_s[l + 3] = Motion::new(Vector3::zeros(), e);
         }
-        let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
-        // Into `data` (column-major), or into `out`: `[∂τ/∂q, ∂τ/∂q̇, H]` row-major, one after
-        // the other (the batch's layout, written in place).
-        // Joints on different branches do not interact: those entries are zero. The same
-        // entries are written at every call, so in `data`'s own matrices (zero when made, written
-        // by this function only) the others stay zero; `out` is cleared first.
-        let (dq, dqd, h, st) = match output {
-            Output::RowMajor(out) => {
-                out.fill(0.0);
-                let (dq, rest) = out.split_at_mut(nv * nv);
-                let (dqd, h) = rest.split_at_mut(nv * nv);
-                (dq, dqd, h, (nv, 1))
-            }
-            Output::Data | Output::DataAfterCrba => (
-                ws.dtau_dq.as_mut_slice(),
-                ws.dtau_dqd.as_mut_slice(),
-                data.mass_matrix.as_mut_slice(),
-                (1, nv),
-            ),
+        for l in 0..6 {
+            ws.base_psi_dd[l] = g.cross_motion(&ws.base_s[l]);
+            ws.base_psi_v[l] = vb.cross_motion(&ws.base_s[l]);
+        }
+        let inertia = model.root_inertia.transform_to_parent(&x);
+        let (v, a) = (vb, ab + g);
+        let h = inertia.mul_motion(&v);
+        ws.base_f = inertia.mul_motion(&a) + v.cross_force(&h) - x.transpose_apply_force(&fe0);
+        ws.base_sigma = b_sigma(&inertia, &v);
+        ws.base_p = h;
+        ws.base_ic = inertia;
+        (v, a)
+    } else {
+        (Motion::ZERO, g)
+    };
+    for (i, body) in model.bodies.iter().enumerate() {
+        let p = model.parents[i];
+        let local = data.x_up[i].to_pose();
+        let (pose, vp, ap) = if p != NO_PARENT {
+            (ws.pose[p].compose(&local), ws.v[p], ws.a[p])
+        } else {
+            (base_pose.compose(&local), v0, a0)
         };
-        assert!(dq.len() == nv * nv && dqd.len() == nv * nv && h.len() == nv * nv);
-        // The mass matrix is written by other algorithms too.
-        if !after_crba && st == (1, nv) {
-            h.fill(0.0);
+        let s = body.joint.subspace_at(&pose);
+        let v = vp + s * qd[i];
+        let psi_d = vp.cross_motion(&s);
+        let psi_dd = ap.cross_motion(&s) + vp.cross_motion(&psi_d);
+        let a = match qdd.get(i) {
+            Some(&qddi) => ap + s * qddi + psi_d * qd[i],
+            None => ap + psi_d * qd[i],
+        };
+        let x = pose.to_transform();
+        let inertia = body.inertia.transform_to_parent(&x);
+        let h = inertia.mul_motion(&v);
+        let mut f = inertia.mul_motion(&a) + v.cross_force(&h);
+        if let Some(fe) = fe {
+            f -= x.transpose_apply_force(&fe[i]);
         }
-        for i in (0..n).rev() {
-            let r = i + nv0;
-            let (s_i, ic, sigma, p_i, f_i) = (ws.s[i], ws.ic[i], ws.sigma[i], ws.p[i], ws.f[i]);
-            let pf = ic.mul_motion(&s_i);
-            let q_w = bt_mul(&sigma, &p_i, &s_i);
-            data.tau[r] = s_i.dot(&f_i);
-            // Column i below its ancestors (i a descendant of each row j).
-            let gc = s_i.cross_force(&f_i)
-                + ic.mul_motion(&ws.psi_dd[i])
-                + b_mul(&sigma, &p_i, &ws.psi_d[i]);
-            let kc = ic.mul_motion(&ws.psi_d[i]) * 2.0 + b_mul(&sigma, &p_i, &s_i);
-            // Row i over i and its ancestors j.
-            let (a, b, c) = row_entry(&pf, &q_w, &s_i, &ws.psi_d[i], &ws.psi_dd[i]);
-            put(dq, st, r, r, a);
-            put(dqd, st, r, r, b);
+        ws.pose[i] = pose;
+        ws.v[i] = v;
+        ws.a[i] = a;
+        ws.f[i] = f;
+        ws.s[i] = s;
+        ws.psi_d[i] = psi_d;
+        ws.psi_dd[i] = psi_dd;
+        ws.sigma[i] = b_sigma(&inertia, &v);
+        ws.p[i] = h;
+        ws.ic[i] = inertia;
+    }
+}
+
+/// Adds what q̈ changes to a [`forward_pass`] run with q̈ = 0: with `Δa_i = Δa_λ + S_i q̈_i`
+/// (world coordinates, additive; `Δa` of the floating base `Ad(pose)` of its q̈), `aᵢ += Δaᵢ`,
+/// `Ψ̈ᵢ += Δa_λ × Sᵢ` and `fᵢ += Iᵢ Δaᵢ` (the base's force too). `data.a` holds the `Δaᵢ`.
+#[inline(always)]
+pub(crate) fn add_accelerations(model: &Model, data: &mut Data, qdd: &[f64]) {
+    let nv0 = model.base_nv();
+    let ws = &mut data.derivatives;
+    let (qdd0, qdd) = qdd.split_at(nv0);
+    let da0 = if nv0 > 0 {
+        let da = data
+            .base_pose
+            .to_transform()
+            .inverse_apply_motion(&motion_of(qdd0));
+        ws.base_f += ws.base_ic.mul_motion(&da);
+        da
+    } else {
+        Motion::ZERO
+    };
+    let da = &mut data.a[..];
+    assert!(da.len() == qdd.len() && ws.s.len() == qdd.len());
+    for (i, &qddi) in qdd.iter().enumerate() {
+        let p = model.parents[i];
+        let dap = if p != NO_PARENT { da[p] } else { da0 };
+        let s = ws.s[i];
+        ws.psi_dd[i] += dap.cross_motion(&s);
+        let dai = dap + s * qddi;
+        ws.a[i] += dai;
+        ws.f[i] += ws.ic[i].mul_motion(&dai);
+        da[i] = dai;
+    }
+}
+
+/// `τ(q, q̇, 0)` = C (with the external forces) from a [`forward_pass`] run with q̈ = 0:
+/// `Cᵢ = Sᵢ·Fᵢ` with `Fᵢ = Σ_{k⪰i} f_k` (world coordinates; `data.f` holds the sums), the base
+/// rows `S_base,l·F_base`; into `c` (nv).
+#[inline(always)]
+pub(crate) fn bias_torques(model: &Model, data: &mut Data, c: &mut [f64]) {
+    let nv0 = model.base_nv();
+    let ws = &data.derivatives;
+    let sum = &mut data.f[..];
+    sum.copy_from_slice(&ws.f);
+    let mut base = ws.base_f;
+    for i in (0..sum.len()).rev() {
+        let fi = sum[i];
+        c[nv0 + i] = ws.s[i].dot(&fi);
+        let p = model.parents[i];
+        if p != NO_PARENT {
+            sum[p] += fi;
+        } else {
+            base += fi;
+        }
+    }
+    for (c, s) in c[..nv0].iter_mut().zip(&ws.base_s) {
+        *c = s.dot(&base);
+    }
+}
+
+/// Leaves to root: the entries of `∂τ/∂q`, `∂τ/∂q̇` (and H unless `DataAfterForward`) into
+/// `output`, and τ into `data.tau`, from a [`forward_pass`] at the q̈ wanted.
+#[inline(always)]
+fn backward_pass(model: &Model, data: &mut Data, output: Output<'_>) {
+    let after_crba = matches!(output, Output::DataAfterForward);
+    let n = model.bodies().len();
+    let nv = model.nv();
+    let nv0 = model.base_nv();
+    let ws = &mut data.derivatives;
+    let (anc, off) = (&model.ancestors[..], &model.ancestor_offset[..]);
+    // Into `data` (column-major), or into `out`: `[∂τ/∂q, ∂τ/∂q̇, H]` row-major, one after
+    // the other (the batch's layout, written in place).
+    // Joints on different branches do not interact: those entries are zero. The same
+    // entries are written at every call, so in `data`'s own matrices (zero when made, written
+    // by this function only) the others stay zero; `out` is cleared first.
+    let (dq, dqd, h, st) = match output {
+        Output::RowMajor(out) => {
+            out.fill(0.0);
+            let (dq, rest) = out.split_at_mut(nv * nv);
+            let (dqd, h) = rest.split_at_mut(nv * nv);
+            (dq, dqd, h, (nv, 1))
+        }
+        Output::Data | Output::DataAfterForward => (
+            ws.dtau_dq.as_mut_slice(),
+            ws.dtau_dqd.as_mut_slice(),
+            data.mass_matrix.as_mut_slice(),
+            (1, nv),
+        ),
+    };
+    assert!(dq.len() == nv * nv && dqd.len() == nv * nv && h.len() == nv * nv);
+    // The mass matrix is written by other algorithms too.
+    if !after_crba && st == (1, nv) {
+        h.fill(0.0);
+    }
+    for i in (0..n).rev() {
+        let r = i + nv0;
+        let (s_i, ic, sigma, p_i, f_i) = (ws.s[i], ws.ic[i], ws.sigma[i], ws.p[i], ws.f[i]);
+        let pf = ic.mul_motion(&s_i);
+        let q_w = bt_mul(&sigma, &p_i, &s_i);
+        data.tau[r] = s_i.dot(&f_i);
+        // Column i below its ancestors (i a descendant of each row j).
+        let gc = s_i.cross_force(&f_i)
+            + ic.mul_motion(&ws.psi_dd[i])
+            + b_mul(&sigma, &p_i, &ws.psi_d[i]);
+        let kc = ic.mul_motion(&ws.psi_d[i]) * 2.0 + b_mul(&sigma, &p_i, &s_i);
+        // Row i over i and its ancestors j.
+        let (a, b, c) = row_entry(&pf, &q_w, &s_i, &ws.psi_d[i], &ws.psi_dd[i]);
+        put(dq, st, r, r, a);
+        put(dqd, st, r, r, b);
+        if !after_crba {
+            put(h, st, r, r, c);
+        }
+        // Per ancestor j: S_j and Ψ̇_j against P, G, K, Q_ω at once (`dots4`), Ψ̈_j·P alone.
+        let cols = columns(&pf, &gc, &kc, &q_w);
+        for &j in &anc[off[i]..off[i + 1]] {
+            let cj = j + nv0;
+            let sd = dots4(&ws.s[j], &cols);
+            let pd = dots4(&ws.psi_d[j], &cols);
+            let pdd = ws.psi_dd[j].dot(&pf);
+            put(dq, st, r, cj, pdd + pd[3]);
+            put(dqd, st, r, cj, 2.0 * pd[0] + sd[3]);
             if !after_crba {
-                put(h, st, r, r, c);
+                put(h, st, r, cj, sd[0]);
+                put(h, st, cj, r, sd[0]);
             }
-            // Per ancestor j: S_j and Ψ̇_j against P, G, K, Q_ω at once (`dots4`), Ψ̈_j·P alone.
-            let cols = columns(&pf, &gc, &kc, &q_w);
-            for &j in &anc[off[i]..off[i + 1]] {
-                let cj = j + nv0;
-                let sd = dots4(&ws.s[j], &cols);
-                let pd = dots4(&ws.psi_d[j], &cols);
-                let pdd = ws.psi_dd[j].dot(&pf);
-                put(dq, st, r, cj, pdd + pd[3]);
-                put(dqd, st, r, cj, 2.0 * pd[0] + sd[3]);
-                if !after_crba {
-                    put(h, st, r, cj, sd[0]);
-                    put(h, st, cj, r, sd[0]);
-                }
-                put(dq, st, cj, r, sd[1]);
-                put(dqd, st, cj, r, sd[2]);
-            }
-            // The floating base is an ancestor of every joint.
-            for l in 0..nv0 {
-                let s_l = &ws.base_s[l];
-                put(dq, st, r, l, ws.base_psi_dd[l].dot(&pf));
-                put(dqd, st, r, l, ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular));
-                if !after_crba {
-                    let c = s_l.dot(&pf);
-                    put(h, st, r, l, c);
-                    put(h, st, l, r, c);
-                }
-                put(dq, st, l, r, s_l.dot(&gc));
-                put(dqd, st, l, r, s_l.dot(&kc));
-            }
-            let p = model.parents[i];
-            if p != NO_PARENT {
-                ws.ic[p] += ic;
-                ws.sigma[p] += sigma;
-                ws.p[p] += p_i;
-                ws.f[p] += f_i;
-            } else if nv0 > 0 {
-                ws.base_ic += ic;
-                ws.base_sigma += sigma;
-                ws.base_p += p_i;
-                ws.base_f += f_i;
-            }
+            put(dq, st, cj, r, sd[1]);
+            put(dqd, st, cj, r, sd[2]);
         }
-        if nv0 > 0 {
-            let (ic, sigma, p_b, f_b) = (ws.base_ic, ws.base_sigma, ws.base_p, ws.base_f);
-            for l in 0..6 {
-                let s_l = ws.base_s[l];
-                let pf = ic.mul_motion(&s_l);
-                let q_w = bt_mul(&sigma, &p_b, &s_l);
-                data.tau[l] = s_l.dot(&f_b);
-                for k in 0..6 {
-                    let s_k = &ws.base_s[k];
-                    put(dq, st, l, k, ws.base_psi_dd[k].dot(&pf));
-                    put(dqd, st, l, k, ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular));
-                    if !after_crba {
-                        put(h, st, l, k, s_k.dot(&pf));
-                    }
+        // The floating base is an ancestor of every joint.
+        for l in 0..nv0 {
+            let s_l = &ws.base_s[l];
+            put(dq, st, r, l, ws.base_psi_dd[l].dot(&pf));
+            put(
+                dqd,
+                st,
+                r,
+                l,
+                ws.base_psi_v[l].dot(&pf) + q_w.dot(&s_l.angular),
+            );
+            if !after_crba {
+                let c = s_l.dot(&pf);
+                put(h, st, r, l, c);
+                put(h, st, l, r, c);
+            }
+            put(dq, st, l, r, s_l.dot(&gc));
+            put(dqd, st, l, r, s_l.dot(&kc));
+        }
+        let p = model.parents[i];
+        if p != NO_PARENT {
+            ws.ic[p] += ic;
+            ws.sigma[p] += sigma;
+            ws.p[p] += p_i;
+            ws.f[p] += f_i;
+        } else if nv0 > 0 {
+            ws.base_ic += ic;
+            ws.base_sigma += sigma;
+            ws.base_p += p_i;
+            ws.base_f += f_i;
+        }
+    }
+    if nv0 > 0 {
+        let (ic, sigma, p_b, f_b) = (ws.base_ic, ws.base_sigma, ws.base_p, ws.base_f);
+        for l in 0..6 {
+            let s_l = ws.base_s[l];
+            let pf = ic.mul_motion(&s_l);
+            let q_w = bt_mul(&sigma, &p_b, &s_l);
+            data.tau[l] = s_l.dot(&f_b);
+            for k in 0..6 {
+                let s_k = &ws.base_s[k];
+                put(dq, st, l, k, ws.base_psi_dd[k].dot(&pf));
+                put(
+                    dqd,
+                    st,
+                    l,
+                    k,
+                    ws.base_psi_v[k].dot(&pf) + q_w.dot(&s_k.angular),
+                );
+                if !after_crba {
+                    put(h, st, l, k, s_k.dot(&pf));
                 }
             }
         }

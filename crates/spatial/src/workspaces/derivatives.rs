@@ -20,8 +20,6 @@ pub(crate) struct DerivativeWorkspace {
     pub(crate) dqdd_dqd: DMatrix<f64>,
     /// `∂q̈/∂τ = H⁻¹` (nv × nv).
     pub(crate) minv: DMatrix<f64>,
-    /// The acceleration the last `aba_derivatives` linearised at.
-    pub(crate) qdd: Vec<f64>,
     /// Per body, world coordinates: `Sᵢ`, `Ψ̇ᵢ`, `Ψ̈ᵢ`, `vᵢ`, `aᵢ`.
     pub(crate) s: Vec<Motion>,
     pub(crate) psi_d: Vec<Motion>,
@@ -47,9 +45,9 @@ pub(crate) struct DerivativeWorkspace {
     pub(crate) base_sigma: Matrix3<f64>,
     pub(crate) base_p: Force,
     pub(crate) base_f: Force,
-    /// `aba_derivatives`' H⁻¹, row k (= column k) at `k·ld`, `ld` = nv rounded up to a multiple
-    /// of 4 (the padding stays zero): solved in place from the identity by `H X = 1`.
-    pub(crate) minv_rows: Vec<f64>,
+    /// The last row of H⁻¹ padded with zeros to a multiple of 4 (the products read every row
+    /// of H⁻¹ 4 entries at a time; the other rows run on into the next one).
+    pub(crate) minv_last_row: Vec<f64>,
 }
 
 impl DerivativeWorkspace {
@@ -61,7 +59,6 @@ impl DerivativeWorkspace {
             dqdd_dq: DMatrix::zeros(nv, nv),
             dqdd_dqd: DMatrix::zeros(nv, nv),
             minv: DMatrix::zeros(nv, nv),
-            qdd: vec![0.0; nv],
             s: vec![Motion::ZERO; n],
             psi_d: vec![Motion::ZERO; n],
             psi_dd: vec![Motion::ZERO; n],
@@ -79,7 +76,7 @@ impl DerivativeWorkspace {
             base_sigma: Matrix3::zeros(),
             base_p: Force::ZERO,
             base_f: Force::ZERO,
-            minv_rows: vec![0.0; nv.next_multiple_of(4) * nv],
+            minv_last_row: vec![0.0; nv.next_multiple_of(4)],
         }
     }
 }
