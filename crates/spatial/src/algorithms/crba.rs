@@ -34,8 +34,13 @@ use nalgebra::{DMatrix, Vector3};
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     data.check(model, "crba");
     check_q(model, q);
-    data.base_pose = model.base_pose(q);
-    let qj = &q[model.base_nq()..];
+    // A fixed base leaves `data.base_pose` at the identity it has from `Data::new`.
+    let qj = if model.is_floating() {
+        data.base_pose = model.base_pose(q);
+        &q[model.base_nq()..]
+    } else {
+        q
+    };
     update_sin_cos(data, qj);
     crba_with_sin_cos(model, data, qj);
     &data.mass_matrix
@@ -274,46 +279,46 @@ fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     );
     const NONE: usize = crate::model::NO_PARENT;
     assert!(q.len() == n);
+    // The buffers taken once, before both passes: read through `data` inside the loops, their
+    // pointers were loaded again at every step (a write through one of them might, for all the
+    // compiler knows, have changed the others).
+    let sin_cos = &data.sin_cos[..];
+    let poses = data.crba_pose.as_mut_ptr();
+    let subspaces = data.world_subspace.as_mut_ptr();
+    let composite = data.composite.as_mut_ptr();
+    let h = data.mass_matrix.as_mut_slice(); // column-major nv × nv: (r, c) at c·nv + r
+    let base: *mut Inertia = if FLOATING {
+        data.base_composite = model.root_inertia;
+        &mut data.base_composite
+    } else {
+        core::ptr::null_mut()
+    };
+    let (anc, off) = (&model.ancestors, &model.ancestor_offset);
     // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
-    // (asserted above); parents satisfy p < i, and the ancestor lists hold indices < i.
+    // (asserted above; the raw pointers are those
+    // buffers'); parents satisfy p < i, and the ancestor lists hold indices < i.
     unsafe {
         // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
         // joint subspaces in world coordinates.
         for i in 0..n {
             let b = model.canonical.get_unchecked(i);
-            let (s, c) = *data.sin_cos.get_unchecked(i);
+            let (s, c) = *sin_cos.get_unchecked(i);
             let parent = match *model.parents.get_unchecked(i) {
                 NONE => &Pose::IDENTITY,
-                p => data.crba_pose.get_unchecked(p),
+                p => &*poses.add(p),
             };
             let (pose, subspace) = by_case!(
                 b.case,
                 outward(parent, b, s, c),
                 outward_general(parent, b, *q.get_unchecked(i), s, c)
             );
-            *data.world_subspace.get_unchecked_mut(i) = subspace;
-            *data.crba_pose.get_unchecked_mut(i) = pose;
-            *data.composite.get_unchecked_mut(i) = b.inertia;
+            *subspaces.add(i) = subspace;
+            *poses.add(i) = pose;
+            *composite.add(i) = b.inertia;
         }
         // Leaves to root: I^c_i (canonical body coordinates) is complete once its children are
         // added; F_i = I^c_i S_i goes to world coordinates, where row i of H is `S_jᵀ F_i` for
         // j = i and the ancestors of i (`Model::ancestors`); then I^c_i moves to the parent.
-        let h = data.mass_matrix.as_mut_slice(); // column-major nv × nv: (r, c) at c·nv + r
-        let (anc, off) = (&model.ancestors, &model.ancestor_offset);
-        let composite = data.composite.as_mut_ptr();
-        data.base_composite = model.root_inertia;
-        let base: *mut Inertia = if FLOATING {
-            &mut data.base_composite
-        } else {
-            core::ptr::null_mut()
-        };
-        // Slices taken once: read through `data` inside the loop, their pointers were loaded
-        // again at every step (the writes through `h` and `composite` might have changed them).
-        let (sin_cos, poses, subspaces) = (
-            &data.sin_cos[..],
-            &data.crba_pose[..],
-            &data.world_subspace[..],
-        );
         for i in (0..n).rev() {
             let b = model.canonical.get_unchecked(i);
             let (s, c) = *sin_cos.get_unchecked(i);
@@ -323,17 +328,17 @@ fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
             };
             // A reference, not a copy: the only write goes to the parent's entry (p < i).
             let ic = &*composite.add(i);
-            let pose = poses.get_unchecked(i);
+            let pose = &*poses.add(i);
             let f = by_case!(
                 b.case,
                 inward(pose, ic, b, s, c, parent),
                 inward_general(pose, ic, b, (*q.get_unchecked(i), s, c), parent)
             );
             let (r, ci) = (o + i, (o + i) * nv);
-            *h.get_unchecked_mut(ci + r) = subspaces.get_unchecked(i).dot(&f);
+            *h.get_unchecked_mut(ci + r) = (*subspaces.add(i)).dot(&f);
             for u in *off.get_unchecked(i)..*off.get_unchecked(i + 1) {
                 let j = o + *anc.get_unchecked(u);
-                let v = subspaces.get_unchecked(j - o).dot(&f);
+                let v = (*subspaces.add(j - o)).dot(&f);
                 *h.get_unchecked_mut(j * nv + r) = v;
                 *h.get_unchecked_mut(ci + j) = v;
             }
@@ -354,7 +359,7 @@ fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
             }
         }
         if FLOATING {
-            let block = data.base_composite.to_matrix();
+            let block = (*base).to_matrix();
             // The upper triangle, mirrored: H stays exactly symmetric.
             for c in 0..6 {
                 for r in 0..=c {
