@@ -72,6 +72,7 @@ pub fn inverse_dynamics(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Ve
 /// entries) and `a₀ = q̈_base − a_g` in base coordinates (`a_g = Rᵀ g`); its row of the
 /// backward pass, `f₀ = I₀ a₀ + v₀ ×* I₀ v₀ − f_ext,0 + Σ_{λ(i)=0} X_up,iᵀ fᵢ`, is τ's first six
 /// entries: the wrench the base needs.
+#[inline(always)]
 pub(crate) fn rnea_general(
     model: &Model,
     data: &mut Data,
@@ -83,6 +84,29 @@ pub(crate) fn rnea_general(
 ) {
     check_q(model, q);
     check_f_ext(model, f_ext);
+    if model.is_floating() {
+        rnea_floating(model, data, q, qd, qdd, f_ext, gravity);
+        return;
+    }
+    // A fixed root neither moves nor turns: only the linear part −g of a₀ = −a_g is passed.
+    let g = if gravity {
+        model.gravity
+    } else {
+        Vector3::zeros()
+    };
+    rnea_fixed(model, data, q, qd, qdd, f_ext, -g);
+}
+
+/// [`rnea_general`] for a floating base (q of length nq = 7 + n).
+fn rnea_floating(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+    gravity: bool,
+) {
     let (nq0, nv0) = (model.base_nq(), model.base_nv());
     assert!(qd.is_none_or(|v| v.len() == model.nv()) && qdd.is_none_or(|v| v.len() == model.nv()));
     let g = if gravity {
@@ -90,34 +114,21 @@ pub(crate) fn rnea_general(
     } else {
         Vector3::zeros()
     };
-    if !model.is_floating() {
-        let a0 = Motion::new(Vector3::zeros(), -g);
-        let root = RootMotion {
-            v: Motion::ZERO,
-            a: a0,
-            moving: false,
-        };
-        rnea_joints(model, data, q, qd, qdd, f_ext, &root);
-        return;
-    }
     let pose = model.base_pose(q);
     let (fe0, fe) = split_f_ext(model, f_ext);
     let motion = |x: Option<&[f64]>| x.map_or(Motion::ZERO, |x| motion_of(&x[..6]));
     let v0 = motion(qd);
     let a0 = motion(qdd) + Motion::new(Vector3::zeros(), -pose.rotation.tr_mul(&g));
     data.base_pose = pose;
-    rnea_joints(
+    rnea_moving(
         model,
         data,
         &q[nq0..],
         qd.map(|x| &x[nv0..]),
         qdd.map(|x| &x[nv0..]),
         fe,
-        &RootMotion {
-            v: v0,
-            a: a0,
-            moving: true,
-        },
+        v0,
+        a0,
     );
     let inertia = &model.root_inertia;
     let mut f0 = inertia.mul_motion(&a0) + v0.cross_force(&inertia.mul_motion(&v0)) - fe0;
@@ -142,40 +153,45 @@ pub(crate) fn motion_of(x: &[f64]) -> Motion {
     )
 }
 
-/// The motion the children of the root see: velocity `v` (zero and left out unless `moving`)
-/// and acceleration `a` (including −a_g), root coordinates.
-pub(crate) struct RootMotion {
-    v: Motion,
-    a: Motion,
-    moving: bool,
-}
-
 multiversion! {
-    /// The RNEA's passes over the joints (`qj` length n; `qd`, `qdd`, and τ written from index
-    /// `model.base_nv()`): the children of the root see the root motion; with `root.moving`
-    /// false its velocity is zero and left out (the fixed-base table, bit for bit).
-    fn rnea_joints(
+    /// The RNEA's passes for a fixed base (`q`, `qd`, `qdd`, `f_ext` of length n): the root
+    /// stands still and its acceleration is `[0; a0_linear]` (−a_g). With the zero velocity and
+    /// angular acceleration known here, the compiled loop leaves their terms out (the RNEA ran
+    /// 15,383 instructions per call on hoap3-right when the root's motion was a run-time value;
+    /// callgrind, `examples/count.rs rnea`).
+    fn rnea_fixed(
         model: &Model,
         data: &mut Data,
         q: &[f64],
         qd: Option<&[f64]>,
         qdd: Option<&[f64]>,
         f_ext: Option<&[Force]>,
-        root: &RootMotion,
+        a0_linear: Vector3<f64>,
     ) {
-        if root.moving {
-            rnea_passes::<true>(model, data, q, qd, qdd, f_ext, root.v, root.a)
-        } else {
-            // A fixed root does not turn: with its zero angular acceleration stated here the
-            // compiled loop runs 12,757 instead of 15,383 instructions per call on hoap3-right
-            // (callgrind, `examples/count.rs rnea`; 12,416 before the floating base).
-            let a = Motion::new(Vector3::zeros(), root.a.linear);
-            rnea_passes::<false>(model, data, q, qd, qdd, f_ext, Motion::ZERO, a)
-        }
+        let a0 = Motion::new(Vector3::zeros(), a0_linear);
+        rnea_passes::<false>(model, data, q, qd, qdd, f_ext, Motion::ZERO, a0)
     }
 }
 
-/// The two passes of [`rnea_joints`] for a moving (`MOVING`) or a fixed root of velocity
+multiversion! {
+    /// The RNEA's passes over the joints below a floating base of velocity `v0` and
+    /// acceleration `a0` (base coordinates, −a_g included); τ's joint entries from index 6.
+    #[allow(clippy::too_many_arguments)]
+    fn rnea_moving(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: Option<&[f64]>,
+        qdd: Option<&[f64]>,
+        f_ext: Option<&[Force]>,
+        v0: Motion,
+        a0: Motion,
+    ) {
+        rnea_passes::<true>(model, data, q, qd, qdd, f_ext, v0, a0)
+    }
+}
+
+/// The two passes of [`rnea_fixed`] and [`rnea_moving`] for a moving (`MOVING`) or a fixed root of velocity
 /// `root_v` and acceleration `root_a` (root coordinates, −a_g included).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -202,19 +218,33 @@ fn rnea_passes<const MOVING: bool>(
     );
     assert!(qd.is_none_or(|v| v.len() == n) && qdd.is_none_or(|v| v.len() == n));
     assert!(f_ext.is_none_or(|f| f.len() == n));
+    assert!(model.parents.len() == n && data.sin_cos.len() == n);
     super::update_sin_cos(data, q);
+    // The buffers taken once: read through `data` inside the loops, their pointers were loaded
+    // again at every step (a write through one might, for all the compiler knows, have moved
+    // the others).
+    let (sin_cos, x_up, vel, acc, force) = (
+        &data.sin_cos[..],
+        &mut data.x_up[..],
+        &mut data.v[..],
+        &mut data.a[..],
+        &mut data.f[..],
+    );
+    let tau = &mut data.tau[nv0..];
+    let parents = &model.parents[..];
+    // SAFETY (every unchecked access below): i < n, and q, qd, qdd, f_ext, parents and every
+    // per-body buffer have n entries, τ's joint part too (asserted above); parents satisfy
+    // p < i (a model invariant).
     for (i, body) in model.bodies.iter().enumerate() {
         let joint = &body.joint;
-        // Checked indexing: unchecked reads saved 1 % of the instructions here (callgrind,
-        // `examples/count.rs rnea`, docs/ARCHITECTURE.md), not worth an `unsafe` block.
-        let (s, c) = data.sin_cos[i];
-        let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
-        data.x_up[i] = x;
-        let qd_i = qd.map_or(0.0, |v| v[i]);
-        let qdd_i = qdd.map_or(0.0, |v| v[i]);
-        let p = model.parents[i];
+        let (s, c) = unsafe { *sin_cos.get_unchecked(i) };
+        let x = joint.transform_sin_cos(unsafe { *q.get_unchecked(i) }, s, c, &body.placement);
+        unsafe { *x_up.get_unchecked_mut(i) = x };
+        let qd_i = qd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
+        let qdd_i = qdd.map_or(0.0, |v| unsafe { *v.get_unchecked(i) });
+        let p = unsafe { *parents.get_unchecked(i) };
         let (v, a) = if p != crate::model::NO_PARENT {
-            let (vp, ap) = (&data.v[p], &data.a[p]);
+            let (vp, ap) = unsafe { (vel.get_unchecked(p), acc.get_unchecked(p)) };
             let v = x.apply_motion(vp) + joint.motion(qd_i);
             let a = x.apply_motion(ap) + joint.motion(qdd_i) + joint.cross_motion(&v, qd_i);
             (v, a)
@@ -232,19 +262,24 @@ fn rnea_passes<const MOVING: bool>(
         let inertia = &body.inertia;
         let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         if let Some(fe) = f_ext {
-            f -= fe[i];
+            f -= unsafe { *fe.get_unchecked(i) };
         }
-        data.v[i] = v;
-        data.a[i] = a;
-        data.f[i] = f;
+        unsafe {
+            *vel.get_unchecked_mut(i) = v;
+            *acc.get_unchecked_mut(i) = a;
+            *force.get_unchecked_mut(i) = f;
+        }
     }
     for (i, body) in model.bodies.iter().enumerate().rev() {
-        let f = data.f[i];
-        data.tau[nv0 + i] = body.joint.project(&f);
-        let p = model.parents[i];
-        if p != crate::model::NO_PARENT {
-            let fp = data.x_up[i].transpose_apply_force(&f);
-            data.f[p] += fp;
+        // SAFETY: as above.
+        unsafe {
+            let f = *force.get_unchecked(i);
+            *tau.get_unchecked_mut(i) = body.joint.project(&f);
+            let p = *parents.get_unchecked(i);
+            if p != crate::model::NO_PARENT {
+                let fp = x_up.get_unchecked(i).transpose_apply_force(&f);
+                *force.get_unchecked_mut(p) += fp;
+            }
         }
     }
 }
