@@ -42,8 +42,7 @@ pub fn aba<'d>(
     check_len(model, "tau", tau.len());
     check_f_ext(model, f_ext);
     if !model.is_floating() {
-        let a0 = Motion::new(Vector3::zeros(), -model.gravity);
-        aba_joints(model, data, q, qd, tau, f_ext, AbaRoot::Fixed(a0))?;
+        aba_fixed(model, data, q, qd, tau, f_ext, -model.gravity)?;
         return Ok(&data.qdd);
     }
     let pose = model.base_pose(q);
@@ -60,15 +59,7 @@ pub fn aba<'d>(
         gravity: pose.rotation.tr_mul(&model.gravity),
     };
     data.base_pose = pose;
-    aba_joints(
-        model,
-        data,
-        &q[7..],
-        &qd[6..],
-        &tau[6..],
-        fe,
-        AbaRoot::Floating(&base),
-    )?;
+    aba_floating(model, data, &q[7..], &qd[6..], &tau[6..], fe, &base)?;
     Ok(&data.qdd)
 }
 
@@ -81,41 +72,48 @@ pub(crate) struct BaseInput {
     gravity: Vector3<f64>,
 }
 
-/// The root of the ABA's tree: fixed, with the acceleration `−a_g`, or a floating base.
-pub(crate) enum AbaRoot<'b> {
-    Fixed(Motion),
-    Floating(&'b BaseInput),
-}
-
 multiversion! {
-    /// The ABA's passes over the joints (`q`, `qd`, `tau` of the joints, length n; q̈ written
-    /// from index `model.base_nv()`). For a fixed base the root's acceleration is
-    /// `−a_g`; with a floating base it is solved for from the base's articulated inertia.
-    fn aba_joints(
+    /// The ABA's passes for a fixed base (`q`, `qd`, `tau`, `f_ext` of length n): the root's
+    /// acceleration is `[0; a0_linear]` (−a_g). One instance per kind of root, as in the RNEA:
+    /// this one knows that there is no base and that the root does not turn.
+    fn aba_fixed(
         model: &Model,
         data: &mut Data,
         q: &[f64],
         qd: &[f64],
         tau: &[f64],
         f_ext: Option<&[Force]>,
-        root: AbaRoot,
+        a0_linear: Vector3<f64>,
     ) -> Result<(), DynamicsError> {
-        // One instance per kind of root, as in the RNEA: the fixed one knows that there is no
-        // base and that the root does not turn (its acceleration −a_g has no angular part).
-        match root {
-            AbaRoot::Fixed(a0) => {
-                let a0 = Motion::new(Vector3::zeros(), a0.linear);
-                aba_passes::<false>(model, data, q, qd, tau, f_ext, None, a0)
-            }
-            AbaRoot::Floating(b) => {
-                aba_passes::<true>(model, data, q, qd, tau, f_ext, Some(b), Motion::ZERO)
-            }
-        }
+        let a0 = Motion::new(Vector3::zeros(), a0_linear);
+        aba_passes::<false>(model, data, q, qd, tau, f_ext, None, a0)
     }
 }
 
-/// The passes of [`aba_joints`] for a floating (`FLOATING`, with `base`) or a fixed root of
-/// acceleration `a0`.
+multiversion! {
+    /// The ABA's passes over the joints below a floating base (q̈ written from index 6): the
+    /// base's acceleration is solved for from its articulated inertia.
+    fn aba_floating(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        f_ext: Option<&[Force]>,
+        base: &BaseInput,
+    ) -> Result<(), DynamicsError> {
+        aba_passes::<true>(model, data, q, qd, tau, f_ext, Some(base), Motion::ZERO)
+    }
+}
+
+/// The passes of [`aba_fixed`] and [`aba_floating`] for a floating (`FLOATING`, with `base`)
+/// or a fixed root of acceleration `a0`.
+///
+/// Checked indexing, and the pre-issue-15 order of the steps (the parent's articulated inertia
+/// updated before its bias force is computed): a version with the buffers taken once and
+/// unchecked accesses compiled to 32,742 instead of 31,8xx instructions per call on
+/// hoap3-right (callgrind, `examples/count.rs aba`): fewer of the 3 × 3 block products
+/// were vectorised.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn aba_passes<const FLOATING: bool>(
@@ -128,7 +126,6 @@ fn aba_passes<const FLOATING: bool>(
     base: Option<&BaseInput>,
     a0: Motion,
 ) -> Result<(), DynamicsError> {
-    let base = if FLOATING { base } else { None };
     let n = model.bodies.len();
     let nv0 = if FLOATING { model.base_nv() } else { 0 };
     assert!(q.len() == n && qd.len() == n && tau.len() == n && data.qdd.len() == n + nv0);
@@ -139,16 +136,16 @@ fn aba_passes<const FLOATING: bool>(
         let x = joint.transform_sin_cos(q[i], s, c, &body.placement);
         data.x_up[i] = x;
         let vj = joint.motion(qd[i]);
-        let (v, c) = match (model.parent(i), base) {
-            (Some(p), _) => {
+        let (v, c) = match model.parent(i) {
+            Some(p) => {
                 let v = x.apply_motion(&data.v[p]) + vj;
                 (v, joint.cross_motion(&v, qd[i]))
             }
-            (None, Some(b)) => {
-                let v = x.apply_motion(&b.v) + vj;
+            None if FLOATING => {
+                let v = x.apply_motion(&base.expect("floating base").v) + vj;
                 (v, joint.cross_motion(&v, qd[i]))
             }
-            (None, None) => (vj, Motion::ZERO),
+            None => (vj, Motion::ZERO),
         };
         let inertia = &body.inertia;
         let mut pa = v.cross_force(&inertia.mul_motion(&v));
@@ -160,9 +157,9 @@ fn aba_passes<const FLOATING: bool>(
         data.articulated[i] = ArticulatedInertia::from(inertia);
         data.bias_force[i] = pa;
     }
-    if let Some(b) = base {
+    if FLOATING {
         data.base_articulated = ArticulatedInertia::from(&model.root_inertia);
-        data.base_bias = b.bias;
+        data.base_bias = base.expect("floating base").bias;
     }
     for i in (0..n).rev() {
         let joint = &model.bodies[i].joint;
@@ -178,7 +175,7 @@ fn aba_passes<const FLOATING: bool>(
         data.d[i] = d;
         data.u[i] = u;
         let parent = model.parent(i);
-        if parent.is_some() || base.is_some() {
+        if parent.is_some() || FLOATING {
             let inv_d = 1.0 / d;
             let mut ia = *ia;
             ia.sub_outer(&u_force, inv_d);
@@ -187,22 +184,19 @@ fn aba_passes<const FLOATING: bool>(
                 + u_force * (u * inv_d);
             let x = &data.x_up[i];
             let ia_parent = ia.transform_to_parent(x);
+            match parent {
+                Some(p) => data.articulated[p].add_assign(&ia_parent),
+                None => data.base_articulated.add_assign(&ia_parent),
+            }
             let pa_parent = x.transpose_apply_force(&pa);
             match parent {
-                Some(p) => {
-                    data.articulated[p].add_assign(&ia_parent);
-                    data.bias_force[p] += pa_parent;
-                }
-                None => {
-                    data.base_articulated.add_assign(&ia_parent);
-                    data.base_bias += pa_parent;
-                }
+                Some(p) => data.bias_force[p] += pa_parent,
+                None => data.base_bias += pa_parent,
             }
         }
     }
     let a0 = match base {
-        None => a0,
-        Some(b) => {
+        Some(b) if FLOATING => {
             let rhs = (b.tau - data.base_bias).to_vector();
             let a = data
                 .base_articulated
@@ -221,6 +215,7 @@ fn aba_passes<const FLOATING: bool>(
             data.base_a = a;
             a
         }
+        _ => a0,
     };
     for i in 0..n {
         let joint = &model.bodies[i].joint;
