@@ -109,11 +109,11 @@ multiversion! {
 /// The passes of [`aba_fixed`] and [`aba_floating`] for a floating (`FLOATING`, with `base`)
 /// or a fixed root of acceleration `a0`.
 ///
-/// Checked indexing, and the pre-issue-15 order of the steps (the parent's articulated inertia
-/// updated before its bias force is computed): a version with the buffers taken once and
-/// unchecked accesses compiled to 32,742 instead of 31,8xx instructions per call on
-/// hoap3-right (callgrind, `examples/count.rs aba`): fewer of the 3 × 3 block products
-/// were vectorised.
+/// Checked indexing, and the steps in the order of the build before issue 15 (the parent's
+/// articulated inertia updated before its bias force is computed): a version with the buffers
+/// taken once and unchecked accesses ran 32,742 instead of 31,694 instructions per call on
+/// hoap3-right (callgrind, `examples/count.rs aba`; fewer of the 3 × 3 block products were
+/// vectorised), and the loop as it was before this form (session 8) 32,603.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn aba_passes<const FLOATING: bool>(

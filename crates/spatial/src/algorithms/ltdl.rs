@@ -197,9 +197,11 @@ pub fn forward_dynamics_crba<'d>(
         *x = t - c;
     }
     crba_with_sin_cos(model, data, &q[model.base_nq()..]);
-    ltdl(model, data)?;
+    // `data` and the lengths are checked above: the factorisation and the solve without their
+    // public entry points' checks.
+    ltdl_dispatch(model, data)?;
     let mut qdd = core::mem::take(&mut data.qdd);
-    ltdl_solve(model, data, &mut qdd);
+    ltdl_solve_dispatch(model, data, &mut qdd);
     data.qdd = qdd;
     Ok(&data.qdd)
 }
