@@ -308,8 +308,8 @@ fn crba_impl<const FLOATING: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     };
     let (anc, off) = (&model.ancestors, &model.ancestor_offset);
     // SAFETY (unchecked accesses, both passes): i, j < n and every buffer has n (or n²) entries
-    // (asserted above; the raw pointers are those
-    // buffers'); parents satisfy p < i, and the ancestor lists hold indices < i.
+    // (asserted above; the raw pointers point into those buffers, which nothing else touches
+    // until the end); parents satisfy p < i, and the ancestor lists hold indices < i.
     unsafe {
         // Root to leaves: world poses of the canonical body frames (`CanonicalBody`) and the
         // joint subspaces in world coordinates.
