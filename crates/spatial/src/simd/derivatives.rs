@@ -166,8 +166,9 @@ fn bt_mul<L: Lane>(sigma: &S3<L>, p: &S6<L>, m: &S6<L>) -> V3<L> {
 
 /// The forward and backward passes of the RNEA derivatives on the gathered `q̇` and the given
 /// `q̈` (`qdd_in_tau`: `ws.tau`, else `ws.q3`), after the lane CRBA (poses and subspaces): `∂τ/∂q`
-/// and `∂τ/∂q̇` into `dst` (two n × n row-major blocks; entries of joints on different branches
-/// are not written).
+/// and `∂τ/∂q̇`, two n × n row-major blocks, into the first two blocks of `ws.deriv.out`
+/// (`into_out`) or into `ws.deriv.dtau` (entries of joints on different branches are not
+/// written).
 #[inline(always)]
 fn passes<L: Lane>(ws: &mut Lanes<L>, qdd_in_tau: bool, into_out: bool) {
     let Lanes {
